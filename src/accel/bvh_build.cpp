@@ -20,6 +20,12 @@ constexpr int kMaxSahDepth = 48;
 constexpr uint32_t kParallelThreshold = 8192;
 constexpr int kMaxBins = 32;
 
+// The bin of a centre coordinate; NaN and values outside the range land in the end bins.
+inline int bin_index(float c, float lo, float scale, int bins) {
+  float f = (c - lo) * scale;
+  return f > 0 ? (f < float(bins - 1) ? int(f) : bins - 1) : 0;
+}
+
 struct PrimRef {
   Bounds3 box;
   Vec3 c;
@@ -69,13 +75,13 @@ struct Builder {
     Vec3 ext = cbox.extent();
     float scale[3], lo[3];
     for (int a = 0; a < 3; ++a) {
-      scale[a] = ext[a] > 0 ? float(bins) / ext[a] : 0.0f;
+      scale[a] = ext[a] > 0 && ext[a] < kInfinity ? float(bins) / ext[a] : 0.0f;
       lo[a] = cbox.lo[a];
     }
     auto body = [&](const tbb::blocked_range<uint32_t>& r, Bins& b) {
       for (uint32_t i = r.begin(); i != r.end(); ++i)
         for (int a = 0; a < 3; ++a) {
-          int k = std::min(bins - 1, int((refs[i].c[a] - lo[a]) * scale[a]));
+          int k = bin_index(refs[i].c[a], lo[a], scale[a], bins);
           b.count[a][k]++;
           b.box[a][k].expand(refs[i].box);
         }
@@ -116,7 +122,7 @@ struct Builder {
     Bins binned;
     bin(begin, end, cbox, bins, binned);
     for (int axis = 0; axis < 3; ++axis) {
-      if (!(ext[axis] > 0)) continue;
+      if (!(ext[axis] > 0 && ext[axis] < kInfinity)) continue;
       const Bounds3* bbox = binned.box[axis];
       const uint32_t* bcount = binned.count[axis];
       float right_area[kMaxBins];
@@ -152,7 +158,7 @@ struct Builder {
       int axis = best_axis;
       float scale = float(bins) / ext[axis], lo = cbox.lo[axis];
       auto it = std::partition(refs.begin() + begin, refs.begin() + end, [&](const PrimRef& r) {
-        return std::min(bins - 1, int((r.c[axis] - lo) * scale)) <= best_bin;
+        return bin_index(r.c[axis], lo, scale, bins) <= best_bin;
       });
       mid = uint32_t(it - refs.begin());
     }
@@ -178,7 +184,12 @@ struct Builder {
 BinaryBvh build_binary_bvh(std::span<const Bounds3> boxes, const BuildOptions& opt) {
   BinaryBvh out;
   std::vector<PrimRef> refs(boxes.size());
-  tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) { refs[i] = {boxes[i], boxes[i].center(), uint32_t(i)}; });
+  tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) {
+    Vec3 c = boxes[i].center();
+    for (int a = 0; a < 3; ++a)
+      if (!(std::fabs(c[a]) < kInfinity)) c[a] = 0;  // the sorts below need ordered keys
+    refs[i] = {boxes[i], c, uint32_t(i)};
+  });
   if (refs.empty()) return out;
   Builder b{refs, opt, {}, {}};
   out.root = b.build(0, uint32_t(refs.size()), 0);

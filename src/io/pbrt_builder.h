@@ -130,7 +130,7 @@ class PbrtBuilder : public PbrtTarget {
   };
   void shape(Directive& d);
   void build_shape(Directive& d, const PbrtGraphicsState& gs, const Transform& ctm, bool in_instance);
-  void add_geometry(const ShapeGeometry& g, float area, const ShapeTarget& t);
+  void add_geometry(const ShapeGeometry& g, float area, const ShapeTarget& t, const FileLoc& loc);
   // A world-space mesh; power_area holds, per triangle, the area of the pbrt shape it belongs to
   // (for "power"), or is empty when every triangle is a shape of its own.
   void add_mesh(TriangleMesh m, std::vector<float> power_area, const ShapeTarget& t, const FileLoc& loc,

@@ -114,7 +114,9 @@ void PbrtBuilder::shape(Directive& d) {
   build_shape(d, m_gs, m_gs.ctm, false);
 }
 
-void PbrtBuilder::add_geometry(const ShapeGeometry& g, float area, const ShapeTarget& t) {
+void PbrtBuilder::add_geometry(const ShapeGeometry& g, float area, const ShapeTarget& t, const FileLoc& loc) {
+  Bounds3 box = std::visit([](const auto& x) { return x.bounds(); }, g);
+  if (!within_coordinate_limit(box)) pbrt_error(loc, "the shape reaches beyond the coordinate limit of 1e30");
   Shape s{g, t.material, -1};
   if (t.light) {
     Rgb Le = t.light->L;
@@ -137,6 +139,10 @@ void PbrtBuilder::add_mesh(TriangleMesh m, std::vector<float> power_area, const 
       Vec3 ng = cross(m.positions[i[1]] - m.positions[i[0]], m.positions[i[2]] - m.positions[i[0]]);
       if (dot(ng, m.normals[i[0]] + m.normals[i[1]] + m.normals[i[2]]) < 0) std::swap(i[1], i[2]);
     }
+  Bounds3 box;
+  for (Vec3 p : m.positions) box.expand(p);
+  if (!m.positions.empty() && !within_coordinate_limit(box))
+    pbrt_error(loc, fmt::format("{}: the mesh reaches beyond the coordinate limit of 1e30", what));
   // Drop degenerate triangles, keeping power_area in step.
   size_t kept = 0, n = m.triangle_count();
   for (size_t f = 0; f < n; ++f) {
@@ -242,7 +248,7 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
     bool partial = zmin > -r || zmax < r || phimax < 2 * kPi;
     if (!partial && similar) {
       float rw = float(r * sim);
-      add_geometry(Sphere{ctm.point(Vec3(0.0f)), rw, ro != swaps}, 4 * kPi * rw * rw, target);
+      add_geometry(Sphere{ctm.point(Vec3(0.0f)), rw, ro != swaps}, 4 * kPi * rw * rw, target, d.loc);
     } else {
       float area = phimax * r * (zmax - zmin) * float(sim > 0 ? sim * sim : 1);
       add_quadric(tessellate_sphere(r, zmin, zmax, phimax), area,
@@ -255,7 +261,7 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
     if (ri == 0 && phimax >= 2 * kPi && similar) {
       Vec3 n = normalize(ctm.normal(Vec3(0, 0, 1)));
       float rw = float(r * sim);
-      add_geometry(Disc(ctm.point(Vec3(0, 0, h)), ro != swaps ? -n : n, rw), kPi * rw * rw, target);
+      add_geometry(Disc(ctm.point(Vec3(0, 0, h)), ro != swaps ? -n : n, rw), kPi * rw * rw, target, d.loc);
     } else {
       float area = 0.5f * phimax * (r * r - ri * ri) * float(sim > 0 ? sim * sim : 1);
       add_quadric(tessellate_disk(h, r, ri, phimax), area,
@@ -325,7 +331,7 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
         float size = std::max(length(eu), length(ev));
         Quad quad = ro != swaps ? Quad(q[0], ev, eu) : Quad(q[0], eu, ev);
         if (length(q[0] + q[3] - q[1] - q[2]) <= 1e-5f * size && quad.area() > 0 && std::isfinite(quad.area())) {
-          add_geometry(quad, quad.area(), target);
+          add_geometry(quad, quad.area(), target, d.loc);
           p.report_unused(m_diag, what);
           return;
         }
@@ -366,7 +372,7 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
         if (!(t.area() > 0) || !std::isfinite(t.area())) {
           m_diag.warn(d.loc, fmt::format("{}: the triangle is degenerate and was skipped", what));
         } else {
-          add_geometry(t, t.area(), target);
+          add_geometry(t, t.area(), target, d.loc);
         }
       } else {
         add_triangles(std::move(m), {});

@@ -334,7 +334,10 @@ struct Loader {
     }
     // To world space; a mirroring transform would turn the triangles inside out, so their
     // winding is reversed to keep the front side.
-    for (Vec3& p : m.geom.positions) p = t.point(p);
+    Bounds3 box;
+    for (Vec3& p : m.geom.positions) box.expand(p = t.point(p));
+    if (!m.geom.positions.empty() && !within_coordinate_limit(box))
+      at.fail("the mesh reaches beyond the coordinate limit of 1e30 after its transform");
     for (Vec3& n : m.geom.normals) {
       n = t.normal(n);
       float l = length(n);
@@ -419,11 +422,11 @@ struct Loader {
   }
 
   uint32_t default_material() {
-    auto it = material_ids.find("\x01default");
+    auto it = material_ids.find("\x01" "default");
     if (it != material_ids.end()) return it->second;
     uint32_t id = uint32_t(scene.materials.size());
     scene.materials.push_back(Material(Lambertian{Rgb(0.5f)}));
-    material_ids["\x01default"] = id;
+    material_ids["\x01" "default"] = id;
     return id;
   }
 
@@ -434,6 +437,8 @@ struct Loader {
     Transform t;
     if (const Json* tr = o.optional("transform")) t = read_transform(*tr, o.at("transform"));
     Shape s{geometry(o, type, t)};
+    if (!within_coordinate_limit(s.bounds()))
+      at.fail(fmt::format("the {} reaches beyond the coordinate limit of 1e30 after its transform", type));
     if (o.boolean("flip_normals", false)) flip(s.geometry);
     const Json* em = o.optional("emission");
     const Json* mat = o.optional("material");
@@ -459,11 +464,11 @@ struct Loader {
   }
 
   uint32_t black_material() {
-    auto it = material_ids.find("\x01black");
+    auto it = material_ids.find("\x01" "black");
     if (it != material_ids.end()) return it->second;
     uint32_t id = uint32_t(scene.materials.size());
     scene.materials.push_back(Material{});
-    material_ids["\x01black"] = id;
+    material_ids["\x01" "black"] = id;
     return id;
   }
 

@@ -152,6 +152,24 @@ TEST(Bvh, ManyCoincidentPrimitivesStayShallow) {
   EXPECT_NEAR(h.t, 5.0f - (1.0f + 2e-4f), 1e-5f);
 }
 
+TEST(Bvh, PrimitivesBeyondTheFloatRangeDoNotBreakTheBuild) {
+  // Loaders refuse such shapes; the builder must still survive boxes whose centres or extents
+  // overflow (infinite radius, centres near FLT_MAX) and keep finding the ordinary ones.
+  std::vector<Shape> shapes;
+  for (int i = 0; i < 64; ++i) shapes.push_back({Sphere{Vec3(3.0f * float(i), 0, 0), 1.0f}});
+  shapes.push_back({Sphere{Vec3(3e38f, 0, 0), 1.0f}});
+  shapes.push_back({Sphere{Vec3(-3e38f, 3e38f, 0), 3e38f}});
+  shapes.push_back({Sphere{Vec3(0, 5, 0), kInfinity}});
+  Accelerator bvh;
+  bvh.build(SceneGeometry(shapes, {}), AccelKind::kBvh);
+  for (int i = 0; i < 64; i += 7) {
+    Hit h;
+    ASSERT_TRUE(bvh.intersect(Ray{Vec3(3.0f * float(i), 0, -5), Vec3(0, 0, 1), 10.0f}, h)) << i;
+    EXPECT_EQ(h.prim, uint32_t(i));
+    EXPECT_NEAR(h.t, 4.0f, 1e-5f);
+  }
+}
+
 TEST(Bvh, EmptySceneHasNoHits) {
   Accelerator bvh;
   bvh.build(SceneGeometry({}, {}), AccelKind::kBvh);

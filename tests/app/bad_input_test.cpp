@@ -102,7 +102,9 @@ TEST(BadInput, EveryCaseIsRefusedAndNamesTheFileAndTheProblem) {
   for (const auto& [name, bytes] : after) {
     auto it = before.find(name);
     EXPECT_TRUE(it != before.end()) << "a case left a new file: " << name;
-    if (it != before.end()) EXPECT_TRUE(it->second == bytes) << "a case changed " << name;
+    if (it != before.end()) {
+      EXPECT_TRUE(it->second == bytes) << "a case changed " << name;
+    }
   }
   for (const auto& [name, bytes] : before) EXPECT_TRUE(after.count(name)) << "a case removed " << name;
   fs::remove_all(dir);
