@@ -10,6 +10,8 @@ target_compile_options(tray_options INTERFACE -Wall -Wextra -Wpedantic -Wno-unus
 # the same way for both triangles of an edge, and the x86-64-v3 and scalar builds then give the
 # same bits.
 target_compile_options(tray_options INTERFACE -ffp-contract=off)
+# tray never reads errno: square roots and the like compile to single instructions.
+target_compile_options(tray_options INTERFACE -fno-math-errno)
 if(TRAY_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # The release baseline: x86-64-v3 (Haswell and later). Never -march=native.
   target_compile_options(tray_options INTERFACE -march=x86-64-v3)

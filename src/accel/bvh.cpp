@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "accel/bvh_build.h"
@@ -17,9 +18,8 @@ namespace tray {
 
 namespace {
 
-constexpr uint32_t kMaxItems = 1u << 27;
+constexpr uint32_t kMaxLeaves = 1u << 30;
 
-uint32_t leaf_code(uint32_t first, uint32_t count) { return Bvh::kLeaf | (count << 27) | first; }
 
 void set_empty(Bvh::Node& n, int i) {
   n.lo_x[i] = n.lo_y[i] = n.lo_z[i] = kInfinity;
@@ -34,8 +34,9 @@ void set_box(Bvh::Node& n, int i, const Bounds3& b) {
 
 // Turns the binary tree into 8-wide nodes: a node's children are found by opening, while
 // there is room, the inner child of largest surface area.
-uint32_t collapse(const BuildNode* bn, std::vector<Bvh::Node>& nodes) {
-  if (bn->is_leaf()) return leaf_code(bn->begin, bn->count);
+template <typename MakeLeaf>
+uint32_t collapse(const BuildNode* bn, std::vector<Bvh::Node>& nodes, MakeLeaf& make_leaf) {
+  if (bn->is_leaf()) return make_leaf(bn->begin, bn->count);
   const BuildNode* kids[Bvh::kWidth] = {bn->child[0], bn->child[1]};
   int n = 2;
   while (n < Bvh::kWidth) {
@@ -54,7 +55,7 @@ uint32_t collapse(const BuildNode* bn, std::vector<Bvh::Node>& nodes) {
   uint32_t id = uint32_t(nodes.size());
   nodes.emplace_back();
   uint32_t codes[Bvh::kWidth];
-  for (int i = 0; i < n; ++i) codes[i] = collapse(kids[i], nodes);
+  for (int i = 0; i < n; ++i) codes[i] = collapse(kids[i], nodes, make_leaf);
   Bvh::Node& node = nodes[id];
   for (int i = 0; i < Bvh::kWidth; ++i) {
     if (i < n) {
@@ -133,6 +134,94 @@ inline uint32_t test_boxes_avx2(const Bvh::Node& n, const RayBoxes& rb, float t_
 }
 #endif
 
+// The closest hit among a leaf's triangle lanes, all tested against the same t_max; ties go
+// to the lowest lane, so both kernels pick the same primitive. Returns the lane or -1.
+int leaf_triangles_scalar(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float t_max, float& t_out, Vec2& uv_out) {
+  int best = -1;
+  for (int lane = 0; lane < 4; ++lane) {
+    if (leaf.prim[lane] & Bvh::kShapeLane) continue;  // shapes and empty lanes
+    Vec3 p[3];
+    for (int k = 0; k < 3; ++k) p[k] = Vec3(leaf.v[3 * k][lane], leaf.v[3 * k + 1][lane], leaf.v[3 * k + 2][lane]);
+    float t;
+    Vec2 uv;
+    if (intersect_triangle(o, sh, t_max, p[0], p[1], p[2], t, uv) && (best < 0 || t < t_out)) {
+      best = lane;
+      t_out = t;
+      uv_out = uv;
+    }
+  }
+  return best;
+}
+
+#ifdef TRAY_BVH_AVX2
+// The same test on four lanes at once: every operation is the scalar one, in the same order,
+// so the results are bit for bit those of intersect_triangle. Lanes whose edge functions have
+// an exact zero are redone by the scalar test, which resolves them in double precision.
+int leaf_triangles_sse(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float t_max, float& t_out, Vec2& uv_out) {
+  const int kx = sh.kx, ky = sh.ky, kz = sh.kz;
+  const __m128 okx = _mm_set1_ps(o[kx]), oky = _mm_set1_ps(o[ky]), okz = _mm_set1_ps(o[kz]);
+  const __m128 sx = _mm_set1_ps(sh.sx), sy = _mm_set1_ps(sh.sy), sz = _mm_set1_ps(sh.sz);
+  auto load = [&](int vertex, int axis) { return _mm_load_ps(leaf.v[3 * vertex + axis]); };
+  __m128 x[3], y[3], z[3];
+  for (int k = 0; k < 3; ++k) {
+    __m128 pz = _mm_sub_ps(load(k, kz), okz);
+    x[k] = _mm_sub_ps(_mm_sub_ps(load(k, kx), okx), _mm_mul_ps(sx, pz));
+    y[k] = _mm_sub_ps(_mm_sub_ps(load(k, ky), oky), _mm_mul_ps(sy, pz));
+    z[k] = _mm_mul_ps(sz, pz);
+  }
+  // Edge functions: u for edge bc, v for ca, w for ab (x[0] = a, x[1] = b, x[2] = c).
+  __m128 u = _mm_sub_ps(_mm_mul_ps(x[2], y[1]), _mm_mul_ps(y[2], x[1]));
+  __m128 v = _mm_sub_ps(_mm_mul_ps(x[0], y[2]), _mm_mul_ps(y[0], x[2]));
+  __m128 w = _mm_sub_ps(_mm_mul_ps(x[1], y[0]), _mm_mul_ps(y[1], x[0]));
+  const __m128 zero = _mm_setzero_ps();
+  __m128 any_zero = _mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(u, zero), _mm_cmpeq_ps(v, zero)), _mm_cmpeq_ps(w, zero));
+  __m128 any_neg = _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(u, zero), _mm_cmplt_ps(v, zero)), _mm_cmplt_ps(w, zero));
+  __m128 any_pos = _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(u, zero), _mm_cmpgt_ps(v, zero)), _mm_cmpgt_ps(w, zero));
+  __m128 det = _mm_add_ps(_mm_add_ps(u, v), w);
+  __m128 tt = _mm_add_ps(_mm_add_ps(_mm_mul_ps(u, z[0]), _mm_mul_ps(v, z[1])), _mm_mul_ps(w, z[2]));
+  __m128 tmax_det = _mm_mul_ps(_mm_set1_ps(t_max), det);
+  __m128 det_neg = _mm_cmplt_ps(det, zero);
+  // det < 0: reject tt >= 0 or tt < t_max det; det > 0: reject tt <= 0 or tt > t_max det.
+  __m128 reject_neg = _mm_or_ps(_mm_cmpge_ps(tt, zero), _mm_cmplt_ps(tt, tmax_det));
+  __m128 reject_pos = _mm_or_ps(_mm_cmple_ps(tt, zero), _mm_cmpgt_ps(tt, tmax_det));
+  __m128 reject = _mm_or_ps(_mm_and_ps(any_neg, any_pos), _mm_cmpeq_ps(det, zero));
+  reject = _mm_or_ps(reject, _mm_blendv_ps(reject_pos, reject_neg, det_neg));
+  __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), det);
+  __m128 t = _mm_mul_ps(tt, inv);
+  __m128 ok = _mm_andnot_ps(reject, _mm_and_ps(_mm_cmpgt_ps(t, zero), _mm_cmplt_ps(t, _mm_set1_ps(t_max))));
+  // NaN lanes (shapes, empty) fail every ordered comparison: never ok, never any_zero.
+  int hit_mask = _mm_movemask_ps(ok) & ~_mm_movemask_ps(any_zero);
+  int redo = _mm_movemask_ps(any_zero);
+  if (!hit_mask && !redo) return -1;
+  alignas(16) float ts[4], vs[4], ws[4], invs[4];
+  _mm_store_ps(ts, t);
+  _mm_store_ps(vs, v);
+  _mm_store_ps(ws, w);
+  _mm_store_ps(invs, inv);
+  int best = -1;
+  for (int lane = 0; lane < 4; ++lane) {
+    float tl;
+    Vec2 uvl;
+    if (hit_mask & (1 << lane)) {
+      tl = ts[lane];
+      uvl = {vs[lane] * invs[lane], ws[lane] * invs[lane]};
+    } else if (redo & (1 << lane)) {
+      Vec3 p[3];
+      for (int k = 0; k < 3; ++k) p[k] = Vec3(leaf.v[3 * k][lane], leaf.v[3 * k + 1][lane], leaf.v[3 * k + 2][lane]);
+      if (!intersect_triangle(o, sh, t_max, p[0], p[1], p[2], tl, uvl)) continue;
+    } else {
+      continue;
+    }
+    if (best < 0 || tl < t_out) {
+      best = lane;
+      t_out = tl;
+      uv_out = uvl;
+    }
+  }
+  return best;
+}
+#endif
+
 struct StackEntry {
   uint32_t code;
   float t;
@@ -148,37 +237,58 @@ bool Bvh::simd_available() {
 #endif
 }
 
+uint32_t Bvh::make_leaf(const uint32_t* prims, uint32_t count) {
+  if (count == 0 || count > 4) throw std::logic_error("bvh: a leaf holds 1 to 4 primitives");
+  if (m_leaves.size() >= kMaxLeaves) throw std::length_error("the bvh holds at most 2^30 leaves");
+  Leaf4& leaf = m_leaves.emplace_back();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  uint32_t code = kLeaf | uint32_t(m_leaves.size() - 1);
+  for (uint32_t lane = 0; lane < 4; ++lane) {
+    for (auto& coord : leaf.v) coord[lane] = nan;
+    leaf.prim[lane] = kNoPrim;
+    if (lane >= count) continue;
+    uint32_t prim = prims[lane];
+    if (m_geometry.is_triangle(prim)) {
+      Vec3 p[3];
+      m_geometry.triangle(prim, p[0], p[1], p[2]);
+      for (int k = 0; k < 9; ++k) leaf.v[k][lane] = p[k / 3][k % 3];
+      leaf.prim[lane] = prim;
+    } else {
+      leaf.prim[lane] = prim | kShapeLane;
+      code |= kHasShapes;
+    }
+  }
+  return code;
+}
+
 void Bvh::build(const SceneGeometry& g) {
   m_geometry = g;
   m_nodes.clear();
-  m_items.clear();
+  m_leaves.clear();
   m_simd = simd_available();
   const uint32_t n = g.count();
   if (n == 0) return;
-  if (n >= kMaxItems) throw std::length_error("the bvh holds at most 2^27 primitives");
+  if (n >= kShapeLane) throw std::length_error("the bvh holds at most 2^31 primitives");
   std::vector<Bounds3> boxes(n);
   tbb::parallel_for(uint32_t(0), n, [&](uint32_t i) { boxes[i] = g.bounds(i); });
   BuildOptions opt;
   opt.max_leaf_size = kMaxLeafSize;
+  opt.block_size = 1;
   BinaryBvh bin = build_binary_bvh(boxes, opt);
-  m_items.resize(n);
-  tbb::parallel_for(uint32_t(0), n, [&](uint32_t i) {
-    Item& it = m_items[i];
-    it.prim = bin.order[i];
-    it.is_triangle = g.is_triangle(it.prim);
-    if (it.is_triangle) g.triangle(it.prim, it.p0, it.p1, it.p2);
-  });
   m_nodes.reserve(bin.node_count / 4 + 2);
+  m_leaves.reserve(bin.node_count / 2 + 1);
+  auto leaf = [&](uint32_t begin, uint32_t count) { return make_leaf(bin.order.data() + begin, count); };
   if (bin.root->is_leaf()) {
     // A single leaf still gets a node, so traversal always starts at node 0.
     m_nodes.emplace_back();
     set_box(m_nodes[0], 0, bin.root->box);
-    m_nodes[0].child[0] = leaf_code(bin.root->begin, bin.root->count);
+    m_nodes[0].child[0] = leaf(bin.root->begin, bin.root->count);
     for (int i = 1; i < kWidth; ++i) set_empty(m_nodes[0], i);
   } else {
-    collapse(bin.root, m_nodes);
+    collapse(bin.root, m_nodes, leaf);
   }
   m_nodes.shrink_to_fit();
+  m_leaves.shrink_to_fit();
 }
 
 template <bool kSimd, bool kAnyHit>
@@ -231,21 +341,35 @@ bool Bvh::traverse(const Ray& ray, Hit* hit) const {
       code = hits[0].code;
     }
     {
-      // A leaf.
-      uint32_t first = code & (kMaxItems - 1), count = (code >> 27) & 15;
-      for (uint32_t i = first; i < first + count; ++i) {
-        const Item& it = m_items[i];
-        float t;
-        Vec2 uv;
-        bool h = it.is_triangle ? intersect_triangle(ray.o, shear, t_max, it.p0, it.p1, it.p2, t, uv)
-                                : m_geometry.intersect(it.prim, Ray{ray.o, ray.d, t_max}, t, uv);
-        if (h) {
-          if constexpr (kAnyHit) return true;
-          found = true;
-          t_max = t;
-          *hit = {t, it.prim, uv};
-        }
+      // A leaf: its triangles four at a time, then any other shapes one by one.
+      const Leaf4& leaf = m_leaves[code & (kMaxLeaves - 1)];
+      float t;
+      Vec2 uv;
+      int lane;
+#ifdef TRAY_BVH_AVX2
+      if constexpr (kSimd)
+        lane = leaf_triangles_sse(leaf, ray.o, shear, t_max, t, uv);
+      else
+#endif
+        lane = leaf_triangles_scalar(leaf, ray.o, shear, t_max, t, uv);
+      if (lane >= 0) {
+        if constexpr (kAnyHit) return true;
+        found = true;
+        t_max = t;
+        *hit = {t, leaf.prim[lane], uv};
       }
+      if (code & kHasShapes)
+        for (int l = 0; l < 4; ++l) {
+          uint32_t prim = leaf.prim[l];
+          if (prim == kNoPrim || !(prim & kShapeLane)) continue;
+          prim &= ~kShapeLane;
+          if (m_geometry.intersect(prim, Ray{ray.o, ray.d, t_max}, t, uv)) {
+            if constexpr (kAnyHit) return true;
+            found = true;
+            t_max = t;
+            *hit = {t, prim, uv};
+          }
+        }
     }
   pop:
     for (;;) {

@@ -4,10 +4,11 @@
 // parallel with oneTBB, then collapsed into nodes of up to 8 children, always opening the
 // child of largest surface area (as Embree's wide BVHs; Wald, Benthin, Boulos 2008). Nodes are
 // stored as structures of arrays (lower_x[8], upper_x[8], ...), so one ray is tested against
-// all 8 boxes at once with AVX2; a scalar kernel does the same work without SIMD. Leaves hold
-// up to 4 primitives; triangles keep their three vertices in the leaf's item array and are
-// tested with the watertight algorithm of Woop, Benthin and Wald 2013, with the ray's shear
-// computed once per ray.
+// all 8 boxes at once with AVX2; a scalar kernel does the same work without SIMD. A leaf holds
+// up to 4 primitives in the lanes of one Leaf4: triangles keep their vertices there, as
+// structures of arrays, and are tested four at a time with the watertight algorithm of Woop,
+// Benthin and Wald 2013 (the ray's shear computed once per ray); other shapes are tested
+// through the scene geometry. The SAH counts leaves in blocks of four, so leaves fill up.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -25,22 +26,26 @@ class Bvh {
     float lo_x[kWidth], hi_x[kWidth], lo_y[kWidth], hi_y[kWidth], lo_z[kWidth], hi_z[kWidth];
     uint32_t child[kWidth];  // see kLeaf / kEmpty
   };
-  // A child entry with the top bit set is a leaf: bits 27..30 hold its primitive count (1..15),
-  // bits 0..26 its first item.
+  // A child entry with the top bit set is a leaf: bits 0..29 hold its Leaf4, bit 30 says that
+  // some of its lanes are not triangles.
   static constexpr uint32_t kLeaf = 0x80000000u;
+  static constexpr uint32_t kHasShapes = 0x40000000u;
   static constexpr uint32_t kEmpty = 0xffffffffu;
 
-  // One primitive in a leaf: a triangle's vertices, or for other shapes only the id.
-  struct Item {
-    Vec3 p0, p1, p2;  // unused for non-triangles
-    uint32_t prim;
-    uint32_t is_triangle;
+  // The primitives of one leaf, one per lane. A triangle lane holds its vertices; lanes of
+  // other shapes (their prim with kShapeLane set) and empty lanes (kNoPrim) hold NaN vertices,
+  // which no ray hits.
+  struct alignas(16) Leaf4 {
+    float v[9][4];  // p0.x, p0.y, p0.z, p1.x, ..., p2.z of each lane
+    uint32_t prim[4];
   };
+  static constexpr uint32_t kShapeLane = 0x80000000u;
+  static constexpr uint32_t kNoPrim = 0xffffffffu;
 
   void build(const SceneGeometry& geometry);
   bool intersect(const Ray& ray, Hit& hit) const { return m_simd ? traverse<true, false>(ray, &hit) : traverse<false, false>(ray, &hit); }
   bool occluded(const Ray& ray) const { return m_simd ? traverse<true, true>(ray, nullptr) : traverse<false, true>(ray, nullptr); }
-  size_t memory_bytes() const { return m_nodes.size() * sizeof(Node) + m_items.size() * sizeof(Item); }
+  size_t memory_bytes() const { return m_nodes.size() * sizeof(Node) + m_leaves.size() * sizeof(Leaf4); }
 
   // Chooses the AVX2 kernel (the default when built for x86-64-v3) or the scalar one.
   void use_simd(bool on) { m_simd = on && simd_available(); }
@@ -50,10 +55,11 @@ class Bvh {
  private:
   template <bool kSimd, bool kAnyHit>
   bool traverse(const Ray& ray, Hit* hit) const;
+  uint32_t make_leaf(const uint32_t* prims, uint32_t count);
 
   SceneGeometry m_geometry;
   std::vector<Node> m_nodes;
-  std::vector<Item> m_items;
+  std::vector<Leaf4> m_leaves;
   uint32_t m_root = kEmpty;  // a leaf or node 0
   bool m_simd = true;
 };

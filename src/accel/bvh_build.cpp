@@ -38,6 +38,11 @@ struct Builder {
   tbb::enumerable_thread_specific<std::deque<BuildNode>> nodes;
   std::atomic<size_t> count{0};
 
+  float blocks(uint32_t n) const {
+    uint32_t b = uint32_t(std::max(opt.block_size, 1));
+    return float((n + b - 1) / b);
+  }
+
   BuildNode* make() {
     ++count;
     return &nodes.local().emplace_back();
@@ -141,7 +146,7 @@ struct Builder {
         acc.expand(bbox[b]);
         cnt += bcount[b];
         if (cnt == 0 || right_count[b + 1] == 0) continue;
-        float cost = acc.surface_area() * float(cnt) + right_area[b + 1] * float(right_count[b + 1]);
+        float cost = acc.surface_area() * blocks(cnt) + right_area[b + 1] * blocks(right_count[b + 1]);
         if (cost < best_cost) {
           best_cost = cost;
           best_axis = axis;
@@ -151,7 +156,7 @@ struct Builder {
     }
     float area = std::max(box.surface_area(), 1e-30f);
     float split_cost = opt.traversal_cost + best_cost / area;
-    if (n <= uint32_t(opt.max_leaf_size) && (best_axis < 0 || float(n) <= split_cost)) return leaf();
+    if (n <= uint32_t(opt.max_leaf_size) && (best_axis < 0 || blocks(n) <= split_cost)) return leaf();
 
     uint32_t mid = begin;
     if (best_axis >= 0 && depth < kMaxSahDepth) {

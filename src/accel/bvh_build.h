@@ -28,7 +28,10 @@ struct BinaryBvh {
 
 struct BuildOptions {
   int max_leaf_size = 4;
-  float traversal_cost = 1.0f;      // relative to the cost of one primitive test
+  // Primitives a leaf tests at once (SIMD lanes): the SAH counts a leaf's cost in blocks of
+  // this many, so leaves fill their lanes (as Embree's builders do).
+  int block_size = 1;
+  float traversal_cost = 1.0f;      // relative to the cost of one primitive (block) test
   int bins = 16;
 };
 

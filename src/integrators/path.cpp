@@ -37,24 +37,54 @@ Rgb light_sample(const Vertex& v, const Light& l, float prob, float n_light, Vec
   return f * ls->L * (std::fabs(wi_local.z) * w / (pdf * n_light));
 }
 
-// Next-event estimation at a vertex with a non-delta material.
-template <typename S>
-Rgb sample_lights(const Vertex& v, S& sampler, PathStats& stats) {
+// Next-event estimation at a vertex with a non-delta material; U hands out the numbers (the
+// sampler, or a Replay of numbers drawn from it beforehand).
+template <typename U>
+Rgb sample_lights(const Vertex& v, U& u, PathStats& stats) {
   const Scene& scene = v.scene;
   if (scene.lights.empty()) return Rgb(0.0f);
   Rgb L(0.0f);
   const int n = scene.settings.light_samples;
   if (scene.light_sampler.mode() == LightSelection::kAll) {
     for (const Light& light : scene.lights)
-      for (int k = 0; k < n; ++k) L += light_sample(v, light, 1.0f, float(n), sampler.get_2d(), stats);
+      for (int k = 0; k < n; ++k) L += light_sample(v, light, 1.0f, float(n), u.get_2d(), stats);
     return L;
   }
   for (int k = 0; k < n; ++k) {
     float prob;
-    uint32_t i = scene.light_sampler.pick(sampler.get_1d(), prob);
-    L += light_sample(v, scene.lights[i], prob, float(n), sampler.get_2d(), stats);
+    uint32_t i = scene.light_sampler.pick(u.get_1d(), prob);
+    L += light_sample(v, scene.lights[i], prob, float(n), u.get_2d(), stats);
   }
   return L;
+}
+
+// Numbers drawn from the sampler ahead of their use, handed out again in the same order.
+struct Replay {
+  static constexpr int kMax = 96;
+  float v[kMax];
+  int size = 0, next = 0;
+  float get_1d() { return v[next++]; }
+  Vec2 get_2d() {
+    next += 2;
+    return {v[next - 2], v[next - 1]};
+  }
+};
+
+// Draws the numbers that sample_lights will ask for, in its order; false (and nothing drawn)
+// when they do not fit in a Replay.
+template <typename S>
+bool draw_light_numbers(const Scene& scene, S& sampler, Replay& r) {
+  const bool all = scene.light_sampler.mode() == LightSelection::kAll;
+  const int64_t shadow_rays = int64_t(scene.settings.light_samples) * (all ? int64_t(scene.lights.size()) : 1);
+  if (scene.lights.empty()) return true;
+  if (shadow_rays * (all ? 2 : 3) > Replay::kMax) return false;
+  for (int64_t k = 0; k < shadow_rays; ++k) {
+    if (!all) r.v[r.size++] = sampler.get_1d();
+    Vec2 p = sampler.get_2d();
+    r.v[r.size++] = p.x;
+    r.v[r.size++] = p.y;
+  }
+  return true;
 }
 
 }  // namespace
@@ -126,13 +156,21 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     if (mat.is_black()) break;
     Frame frame = Frame::from_normal(sp.ns);
     Vec3 wo_local = frame.to_local(wo);
-    if (!mat.is_delta())
-      add(beta * sample_lights(Vertex{scene, sp, frame, mat, wo_local}, sampler, stats), depth + 1,
-          diffuse + (mat.is_diffuse() ? 1 : 0));
-
+    // The light samples' numbers come first in the sampler's order, but the BRDF is sampled
+    // before the shadow rays are traced: the two do not depend on each other, and the CPU can
+    // then overlap the sampling arithmetic with the light sampling instead of waiting for it
+    // after the traversal.
+    const bool nee = !mat.is_delta();
+    const Vertex vertex{scene, sp, frame, mat, wo_local};
+    const int diffuse_after = diffuse + (mat.is_diffuse() ? 1 : 0);
+    Replay light_u;
+    const bool ahead = nee && draw_light_numbers(scene, sampler, light_u);
+    if (nee && !ahead) add(beta * sample_lights(vertex, sampler, stats), depth + 1, diffuse_after);
     float u_select = sampler.get_1d();
     Vec2 u = sampler.get_2d();
     auto bs = mat.sample(wo_local, u_select, u);
+    if (ahead) add(beta * sample_lights(vertex, light_u, stats), depth + 1, diffuse_after);
+
     if (!bs) break;
     Vec3 wi = frame.to_world(bs->wi);
     beta *= bs->f * (std::fabs(bs->wi.z) / bs->pdf);

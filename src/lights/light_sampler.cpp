@@ -28,6 +28,10 @@ void LightSampler::build(const std::vector<Light>& lights, LightSelection mode) 
 }
 
 uint32_t LightSampler::pick(float u, float& prob) const {
+  if (m_prob.size() == 1) {
+    prob = m_prob[0];
+    return 0;
+  }
   float pdf;
   size_t cell;
   m_dist.sample(u, pdf, cell);

@@ -8,6 +8,28 @@
 
 namespace tray {
 
+// Sobol's second dimension with its bits reversed: the index's bits times the Pascal matrix
+// mod 2 (column k: c_0 = 2^31, c_k+1 = c_k ^ (c_k >> 1)), from one table per index byte.
+struct SobolDim1Tables {
+  uint32_t t[4][256];
+};
+constexpr SobolDim1Tables make_sobol_dim1_tables() {
+  SobolDim1Tables tables{};
+  uint32_t c = 0x80000000u, column[32] = {};
+  for (int k = 0; k < 32; ++k, c ^= c >> 1) column[k] = reverse_bits(c);
+  for (int b = 0; b < 4; ++b)
+    for (uint32_t x = 0; x < 256; ++x)
+      for (int k = 0; k < 8; ++k)
+        if (x & (1u << k)) tables.t[b][x] ^= column[8 * b + k];
+  return tables;
+}
+inline constexpr SobolDim1Tables kSobolDim1 = make_sobol_dim1_tables();
+inline uint32_t sobol_dim1_reversed(uint32_t j) {
+  const auto& t = kSobolDim1.t;
+  if (j < 256) return t[0][j];
+  return t[0][j & 255] ^ t[1][(j >> 8) & 255] ^ t[2][(j >> 16) & 255] ^ t[3][j >> 24];
+}
+
 class StratifiedSampler {
  public:
   enum class Pattern : uint8_t { kJittered, kLatinHypercube, kSobol };
@@ -15,25 +37,66 @@ class StratifiedSampler {
   StratifiedSampler(uint64_t seed, uint32_t spp, Pattern pattern);
 
   void start_pixel_sample(uint32_t px, uint32_t py, uint64_t index) {
-    m_pixel_hash = hash_combine(m_seed, (uint64_t(py) << 32) | px);
+    uint64_t pixel = (uint64_t(py) << 32) | px;
+    if (pixel != m_pixel || m_cached < 0) {
+      m_pixel = pixel;
+      m_pixel_hash = hash_combine(m_seed, pixel);
+      m_cached = 0;
+    }
     m_index = uint32_t(index);
     m_dim = 0;
   }
-  float get_1d();
-  Vec2 get_2d();
+
+  // Sobol: the sample index shuffled per dimension, then the radical inverse (and for 2D
+  // also Sobol's second dimension) Owen-scrambled per dimension.
+  float get_1d() {
+    if (m_pattern != Pattern::kSobol) return get_1d_strata();
+    const DimSeeds& d = seeds();
+    uint32_t j = permute_pow2(m_index & (m_pow2 - 1), m_log2, d.shuffle);
+    ++m_dim;
+    return u32_to_float(owen_scramble_reversed(j, uint32_t(d.scramble)));
+  }
+  Vec2 get_2d() {
+    if (m_pattern != Pattern::kSobol) return get_2d_strata();
+    const DimSeeds& d = seeds();
+    uint32_t j = permute_pow2(m_index & (m_pow2 - 1), m_log2, d.shuffle);
+    ++m_dim;
+    return {u32_to_float(owen_scramble_reversed(j, uint32_t(d.scramble))),
+            u32_to_float(owen_scramble_reversed(sobol_dim1_reversed(j), uint32_t(d.scramble >> 32)))};
+  }
 
   Pattern pattern() const { return m_pattern; }
 
  private:
-  uint64_t dim_hash(uint32_t salt) const { return hash_combine(m_pixel_hash, (uint64_t(m_dim) << 8) | salt); }
-  float jitter(uint32_t salt) const { return hash_to_float(hash_combine(dim_hash(salt), m_index)); }
+  // The k-th hash of the current dimension: a splitmix64 stream from the pixel's hash.
+  uint64_t dim_hash(uint32_t k) const { return mix64(m_pixel_hash + (uint64_t(m_dim) * 4 + k) * 0x9e3779b97f4a7c15ull); }
+  float jitter(uint32_t k) const { return hash_to_float(mix64(dim_hash(k) ^ m_index)); }
+  float get_1d_strata();
+  Vec2 get_2d_strata();
+
+  // A dimension's seeds depend on the pixel, not on the sample: the samples of a pixel, which
+  // are taken one after the other, share them.
+  struct DimSeeds {
+    uint64_t shuffle, scramble;
+  };
+  static constexpr int kCachedDims = 64;
+  const DimSeeds& seeds() {
+    if (m_dim < uint32_t(m_cached)) return m_cache[m_dim];
+    DimSeeds& d = m_dim < uint32_t(kCachedDims) ? m_cache[m_dim] : m_scratch;
+    d = {dim_hash(0), dim_hash(1)};
+    if (m_dim < uint32_t(kCachedDims)) m_cached = int(m_dim) + 1;
+    return d;
+  }
 
   uint64_t m_seed;
   uint32_t m_spp, m_kx, m_ky;  // 2D strata grid, m_kx * m_ky == m_spp
-  uint32_t m_pow2;             // the power of two at or above spp, for the Sobol indices
+  uint32_t m_pow2, m_log2;     // the power of two at or above spp, for the Sobol indices
   Pattern m_pattern;
-  uint64_t m_pixel_hash = 0;
+  uint64_t m_pixel = 0, m_pixel_hash = 0;
   uint32_t m_index = 0, m_dim = 0;
+  int m_cached = -1;  // dimensions of m_pixel whose seeds are in m_cache; -1 before any pixel
+  DimSeeds m_cache[kCachedDims];
+  DimSeeds m_scratch;
 };
 
 }  // namespace tray
