@@ -190,35 +190,53 @@ int leaf_triangles_sse(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float
   __m128 t = _mm_mul_ps(tt, inv);
   __m128 ok = _mm_andnot_ps(reject, _mm_and_ps(_mm_cmpgt_ps(t, zero), _mm_cmplt_ps(t, _mm_set1_ps(t_max))));
   // NaN lanes (shapes, empty) fail every ordered comparison: never ok, never any_zero.
-  int hit_mask = _mm_movemask_ps(ok) & ~_mm_movemask_ps(any_zero);
-  int redo = _mm_movemask_ps(any_zero);
-  if (!hit_mask && !redo) return -1;
-  alignas(16) float ts[4], vs[4], ws[4], invs[4];
-  _mm_store_ps(ts, t);
-  _mm_store_ps(vs, v);
-  _mm_store_ps(ws, w);
-  _mm_store_ps(invs, inv);
-  int best = -1;
-  for (int lane = 0; lane < 4; ++lane) {
-    float tl;
-    Vec2 uvl;
-    if (hit_mask & (1 << lane)) {
-      tl = ts[lane];
-      uvl = {vs[lane] * invs[lane], ws[lane] * invs[lane]};
-    } else if (redo & (1 << lane)) {
-      Vec3 p[3];
-      for (int k = 0; k < 3; ++k) p[k] = Vec3(leaf.v[3 * k][lane], leaf.v[3 * k + 1][lane], leaf.v[3 * k + 2][lane]);
-      if (!intersect_triangle(o, sh, t_max, p[0], p[1], p[2], tl, uvl)) continue;
-    } else {
-      continue;
+  const int redo = _mm_movemask_ps(any_zero);
+  ok = _mm_andnot_ps(any_zero, ok);
+  if (redo) {
+    // Rare: an edge function is exactly zero. Lane by lane, the zero lanes by the scalar test.
+    alignas(16) float ts[4], vs[4], ws[4], invs[4];
+    _mm_store_ps(ts, t);
+    _mm_store_ps(vs, v);
+    _mm_store_ps(ws, w);
+    _mm_store_ps(invs, inv);
+    const int hit_mask = _mm_movemask_ps(ok);
+    int best = -1;
+    for (int lane = 0; lane < 4; ++lane) {
+      float tl;
+      Vec2 uvl;
+      if (hit_mask & (1 << lane)) {
+        tl = ts[lane];
+        uvl = {vs[lane] * invs[lane], ws[lane] * invs[lane]};
+      } else if (redo & (1 << lane)) {
+        Vec3 p[3];
+        for (int k = 0; k < 3; ++k) p[k] = Vec3(leaf.v[3 * k][lane], leaf.v[3 * k + 1][lane], leaf.v[3 * k + 2][lane]);
+        if (!intersect_triangle(o, sh, t_max, p[0], p[1], p[2], tl, uvl)) continue;
+      } else {
+        continue;
+      }
+      if (best < 0 || tl < t_out) {
+        best = lane;
+        t_out = tl;
+        uv_out = uvl;
+      }
     }
-    if (best < 0 || tl < t_out) {
-      best = lane;
-      t_out = tl;
-      uv_out = uvl;
-    }
+    return best;
   }
-  return best;
+  const int hit_mask = _mm_movemask_ps(ok);
+  if (!hit_mask) return -1;
+  // The nearest hit without branching on lanes: the minimum of t over the hit lanes, then the
+  // lowest lane that has it.
+  __m128 tm = _mm_blendv_ps(_mm_set1_ps(kInfinity), t, ok);
+  __m128 m = _mm_min_ps(tm, _mm_shuffle_ps(tm, tm, _MM_SHUFFLE(2, 3, 0, 1)));
+  m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+  const int lane = __builtin_ctz(uint32_t(_mm_movemask_ps(_mm_cmpeq_ps(tm, m)) & hit_mask));
+  alignas(16) float ts[4], b1[4], b2[4];
+  _mm_store_ps(ts, t);
+  _mm_store_ps(b1, _mm_mul_ps(v, inv));
+  _mm_store_ps(b2, _mm_mul_ps(w, inv));
+  t_out = ts[lane];
+  uv_out = {b1[lane], b2[lane]};
+  return lane;
 }
 #endif
 

@@ -1,5 +1,8 @@
 #include "integrators/path.h"
 
+#include <optional>
+#include <vector>
+
 namespace tray {
 
 namespace {
@@ -58,33 +61,42 @@ Rgb sample_lights(const Vertex& v, U& u, PathStats& stats) {
   return L;
 }
 
-// Numbers drawn from the sampler ahead of their use, handed out again in the same order.
-struct Replay {
-  static constexpr int kMax = 96;
-  float v[kMax];
-  int size = 0, next = 0;
-  float get_1d() { return v[next++]; }
+// The numbers of one path vertex, drawn from the sampler in its order (samplers/sampler.h)
+// before the vertex's ray is traced: they do not depend on what the ray hits, and drawing
+// them first lets the CPU overlap the sampler's arithmetic with the traversal. Every vertex
+// below the maximum depth draws them all, used or not (a mirror draws light numbers too), so
+// that a dimension means the same thing in every path.
+struct VertexNumbers {
+  std::vector<float>& light;  // what sample_lights asks for, in its order
+  size_t next = 0;
+  float select = 0;  // BRDF component
+  Vec2 bsdf;         // BRDF direction
+  float roulette = 1;
+
+  float get_1d() { return light[next++]; }
   Vec2 get_2d() {
     next += 2;
-    return {v[next - 2], v[next - 1]};
+    return {light[next - 2], light[next - 1]};
   }
 };
 
-// Draws the numbers that sample_lights will ask for, in its order; false (and nothing drawn)
-// when they do not fit in a Replay.
+// Storage for the light numbers, allocated once per thread.
+thread_local std::vector<float> t_light_numbers;
+
 template <typename S>
-bool draw_light_numbers(const Scene& scene, S& sampler, Replay& r) {
+void draw_vertex_numbers(const Scene& scene, S& sampler, int64_t shadow_rays, bool roulette, VertexNumbers& u) {
   const bool all = scene.light_sampler.mode() == LightSelection::kAll;
-  const int64_t shadow_rays = int64_t(scene.settings.light_samples) * (all ? int64_t(scene.lights.size()) : 1);
-  if (scene.lights.empty()) return true;
-  if (shadow_rays * (all ? 2 : 3) > Replay::kMax) return false;
+  u.light.clear();
+  u.next = 0;
   for (int64_t k = 0; k < shadow_rays; ++k) {
-    if (!all) r.v[r.size++] = sampler.get_1d();
+    if (!all) u.light.push_back(sampler.get_1d());
     Vec2 p = sampler.get_2d();
-    r.v[r.size++] = p.x;
-    r.v[r.size++] = p.y;
+    u.light.push_back(p.x);
+    u.light.push_back(p.y);
   }
-  return true;
+  u.select = sampler.get_1d();
+  u.bsdf = sampler.get_2d();
+  if (roulette) u.roulette = sampler.get_1d();
 }
 
 }  // namespace
@@ -111,7 +123,12 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
       if (diffuse_bounces >= 2) aovs->diffuse2 += c;
     }
   };
+  const int64_t shadow_rays = scene.lights.empty() ? 0
+                              : int64_t(cfg.light_samples) *
+                                    (scene.light_sampler.mode() == LightSelection::kAll ? int64_t(scene.lights.size()) : 1);
+  VertexNumbers u{t_light_numbers};
   for (int depth = 0;; ++depth) {
+    if (depth < max_depth) draw_vertex_numbers(scene, sampler, shadow_rays, depth + 1 >= cfg.rr_depth, u);
     Hit hit;
     ++stats.rays;
     if (!scene.intersect(ray, hit)) {
@@ -149,27 +166,19 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     if (depth >= max_depth) break;
 
     const Material& stored = scene.materials[material];
-    Material textured;
-    if (stored.textured()) textured = stored.at(sp.uv, scene.textures);
-    const Material& mat = stored.textured() ? textured : stored;
+    std::optional<Material> textured;  // constructed only when needed: a Material is large
+    if (stored.textured()) textured.emplace(stored.at(sp.uv, scene.textures));
+    const Material& mat = textured ? *textured : stored;
     if (aovs && depth == 0) aovs->albedo = mat.albedo_estimate();
     if (mat.is_black()) break;
     Frame frame = Frame::from_normal(sp.ns);
     Vec3 wo_local = frame.to_local(wo);
-    // The light samples' numbers come first in the sampler's order, but the BRDF is sampled
-    // before the shadow rays are traced: the two do not depend on each other, and the CPU can
-    // then overlap the sampling arithmetic with the light sampling instead of waiting for it
-    // after the traversal.
-    const bool nee = !mat.is_delta();
-    const Vertex vertex{scene, sp, frame, mat, wo_local};
-    const int diffuse_after = diffuse + (mat.is_diffuse() ? 1 : 0);
-    Replay light_u;
-    const bool ahead = nee && draw_light_numbers(scene, sampler, light_u);
-    if (nee && !ahead) add(beta * sample_lights(vertex, sampler, stats), depth + 1, diffuse_after);
-    float u_select = sampler.get_1d();
-    Vec2 u = sampler.get_2d();
-    auto bs = mat.sample(wo_local, u_select, u);
-    if (ahead) add(beta * sample_lights(vertex, light_u, stats), depth + 1, diffuse_after);
+    // The BRDF is sampled before the shadow rays are traced: the two do not depend on each
+    // other, and the sampling arithmetic then overlaps the light sampling.
+    auto bs = mat.sample(wo_local, u.select, u.bsdf);
+    if (!mat.is_delta())
+      add(beta * sample_lights(Vertex{scene, sp, frame, mat, wo_local}, u, stats), depth + 1,
+          diffuse + (mat.is_diffuse() ? 1 : 0));
 
     if (!bs) break;
     Vec3 wi = frame.to_world(bs->wi);
@@ -183,7 +192,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
 
     // Russian roulette, from the rr_depth-th bounce on.
     if (depth + 1 >= cfg.rr_depth) {
-      if (sampler.get_1d() < cfg.rr_probability) break;
+      if (u.roulette < cfg.rr_probability) break;
       beta *= 1.0f / (1.0f - cfg.rr_probability);
     }
   }

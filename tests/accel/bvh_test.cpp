@@ -1,6 +1,8 @@
 // Every accelerator returns the same closest primitive, distance and occlusion as brute force.
 #include <gtest/gtest.h>
 
+#include <bit>
+
 #include "accel/accelerator.h"
 #include "core/rng.h"
 #include "core/warp.h"
@@ -176,6 +178,42 @@ TEST(Bvh, EmptySceneHasNoHits) {
   Hit h;
   EXPECT_FALSE(bvh.intersect(Ray{Vec3(0.0f), Vec3(0, 0, 1), kInfinity}, h));
   EXPECT_FALSE(bvh.occluded(Ray{Vec3(0.0f), Vec3(0, 0, 1), kInfinity}));
+}
+
+TEST(Bvh, SimdAndScalarKernelsGiveTheSameBits) {
+  // Both kernels test a leaf's four triangles against the same t_max and keep the lowest lane
+  // of the nearest hit; the SSE one does the scalar arithmetic in the same order. Rays aimed at
+  // vertices and edges of a closed mesh, whose shared edges give ties and exact zeros.
+  if (!Bvh::simd_available()) GTEST_SKIP() << "built without SIMD";
+  std::vector<Mesh> meshes{noisy_sphere(12, Vec3(0.0f), 1.0f, 7)};
+  std::vector<Shape> shapes{{Sphere{Vec3(0.3f, 0.2f, 0.1f), 0.2f}}};
+  SceneGeometry g(shapes, meshes);
+  Bvh simd, scalar;
+  simd.build(g);
+  scalar.build(g);
+  scalar.use_simd(false);
+  Pcg32 rng(12, 1);
+  const auto& pos = meshes[0].geom.positions;
+  const auto& idx = meshes[0].geom.indices;
+  int hits = 0;
+  for (int i = 0; i < 6000; ++i) {
+    size_t f = rng.next_below(uint32_t(idx.size() / 3));
+    Vec3 a = pos[idx[3 * f]], b = pos[idx[3 * f + 1]];
+    Vec3 target = i % 3 == 0 ? a : i % 3 == 1 ? (a + b) * 0.5f : a * 0.3f + b * 0.7f;
+    Vec3 o = i % 2 ? Vec3(0.0f) : square_to_uniform_sphere(Vec2(rng.next_float(), rng.next_float())) * 3.0f;
+    Ray r{o, target - o, i % 5 == 0 ? 0.999f : kInfinity};
+    Hit hs, hc;
+    bool fs = simd.intersect(r, hs), fc = scalar.intersect(r, hc);
+    ASSERT_EQ(fs, fc) << "ray " << i;
+    EXPECT_EQ(simd.occluded(r), scalar.occluded(r)) << "ray " << i;
+    if (!fs) continue;
+    ++hits;
+    EXPECT_EQ(hs.prim, hc.prim) << "ray " << i;
+    EXPECT_EQ(std::bit_cast<uint32_t>(hs.t), std::bit_cast<uint32_t>(hc.t)) << "ray " << i;
+    EXPECT_EQ(std::bit_cast<uint32_t>(hs.uv.x), std::bit_cast<uint32_t>(hc.uv.x)) << "ray " << i;
+    EXPECT_EQ(std::bit_cast<uint32_t>(hs.uv.y), std::bit_cast<uint32_t>(hc.uv.y)) << "ray " << i;
+  }
+  EXPECT_GT(hits, 4000);
 }
 
 TEST(Watertight, RaysThroughSharedEdgesAndVerticesHit) {
