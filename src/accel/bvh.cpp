@@ -291,7 +291,8 @@ void Bvh::build(const SceneGeometry& g) {
   tbb::parallel_for(uint32_t(0), n, [&](uint32_t i) { boxes[i] = g.bounds(i); });
   BuildOptions opt;
   opt.max_leaf_size = kMaxLeafSize;
-  opt.block_size = 1;
+  opt.block_size = 4;
+  opt.traversal_cost = 0.25;  // an 8-wide node test against a 4-wide leaf test (measured)
   BinaryBvh bin = build_binary_bvh(boxes, opt);
   m_nodes.reserve(bin.node_count / 4 + 2);
   m_leaves.reserve(bin.node_count / 2 + 1);

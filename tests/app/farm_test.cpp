@@ -59,12 +59,16 @@ TEST_F(Farm, SplitAndMergeEqualsOneRender) {
 }
 
 TEST_F(Farm, InterruptedAtRandomMomentsAndResumedEqualsOneRender) {
+  auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(test::run(tray("render " + scene + " -q --exr-float --spp 2500 -o " + path("whole.exr"))).status, 0);
+  // Signals at random fractions of the uninterrupted render's time, so that they fall inside
+  // the render on a fast machine as on a slow one.
+  const double whole = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Pcg32 rng(17, 1);
   int interrupted = 0;
   for (int k = 0; k < 3; ++k) {
     std::string ck = path("ck" + std::to_string(k) + ".exr"), out = path("r" + std::to_string(k) + ".exr");
-    double delay = 0.2 + 0.8 * rng.next_float();
+    double delay = whole * (0.15 + 0.6 * rng.next_float());
     auto r = test::run("timeout --preserve-status -s INT " + std::to_string(delay) + " " +
                        tray("render " + scene + " -q --exr-float --spp 2500 --checkpoint " + ck + " -o " + out));
     if (r.status == 0) continue;  // finished before the signal: nothing to resume
