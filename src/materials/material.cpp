@@ -42,43 +42,4 @@ Rgb Material::albedo_estimate() const {
   return a;
 }
 
-Rgb Material::eval(Vec3 wo, Vec3 wi) const {
-  Rgb f(0.0f);
-  for (int i = 0; i < m_count; ++i) f += m_components[i].weight * tray::eval(m_components[i].brdf, wo, wi);
-  return f;
-}
-
-float Material::pdf(Vec3 wo, Vec3 wi) const {
-  float p = 0;
-  for (int i = 0; i < m_count; ++i) p += m_select[i] * tray::pdf(m_components[i].brdf, wo, wi);
-  return p;
-}
-
-std::optional<BsdfSample> Material::sample(Vec3 wo, float u_select, Vec2 u) const {
-  if (m_count == 0) return std::nullopt;
-  int k = 0;
-  float acc = m_select[0];
-  while (k + 1 < m_count && u_select >= acc) acc += m_select[++k];
-  const MaterialComponent& chosen = m_components[k];
-  // The position of u_select within the chosen component's interval is a fresh uniform number.
-  float lo = acc - m_select[k];
-  float uc = m_select[k] > 0 ? std::min((u_select - lo) / m_select[k], kOneMinusEpsilon) : 0.5f;
-  auto s = tray::sample(chosen.brdf, wo, std::max(uc, 0.0f), u);
-  if (!s) return std::nullopt;
-  if (s->is_delta()) {
-    // A Dirac lobe cannot be combined with densities; its weight is w_k / P(k).
-    s->f = s->f * chosen.weight;
-    s->pdf *= m_select[k];
-    return s;
-  }
-  if (m_count == 1) {
-    s->f = s->f * chosen.weight;
-    return s;
-  }
-  s->f = eval(wo, s->wi);
-  s->pdf = pdf(wo, s->wi);
-  if (s->pdf == 0) return std::nullopt;
-  return s;
-}
-
 }  // namespace tray

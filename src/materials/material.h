@@ -3,6 +3,7 @@
 // proportional to its average weight times its albedo, then samples it; the density is the
 // mixture density, so the estimator is unbiased whatever the choice of probabilities.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -74,6 +75,49 @@ class Material {
 
   void update_selection();
 };
+
+// Inline: evaluated at every path vertex.
+inline Rgb Material::eval(Vec3 wo, Vec3 wi) const {
+  Rgb f(0.0f);
+  for (int i = 0; i < m_count; ++i) f += m_components[i].weight * tray::eval(m_components[i].brdf, wo, wi);
+  return f;
+}
+
+inline float Material::pdf(Vec3 wo, Vec3 wi) const {
+  float p = 0;
+  for (int i = 0; i < m_count; ++i) p += m_select[i] * tray::pdf(m_components[i].brdf, wo, wi);
+  return p;
+}
+
+inline std::optional<BsdfSample> Material::sample(Vec3 wo, float u_select, Vec2 u) const {
+  if (m_count == 0) return std::nullopt;
+  if (m_count == 1) {
+    // One component: its selection probability is 1 and u_select is its own number.
+    auto s = tray::sample(m_components[0].brdf, wo, u_select, u);
+    if (s) s->f = s->f * m_components[0].weight;
+    return s;
+  }
+  int k = 0;
+  float acc = m_select[0];
+  while (k + 1 < m_count && u_select >= acc) acc += m_select[++k];
+  const MaterialComponent& chosen = m_components[k];
+  // The position of u_select within the chosen component's interval is a fresh uniform number.
+  float lo = acc - m_select[k];
+  float uc = m_select[k] > 0 ? std::min((u_select - lo) / m_select[k], kOneMinusEpsilon) : 0.5f;
+  auto s = tray::sample(chosen.brdf, wo, std::max(uc, 0.0f), u);
+  if (!s) return std::nullopt;
+  if (s->is_delta()) {
+    // A Dirac lobe cannot be combined with densities; its weight is w_k / P(k).
+    s->f = s->f * chosen.weight;
+    s->pdf *= m_select[k];
+    return s;
+  }
+  s->f = eval(wo, s->wi);
+  s->pdf = pdf(wo, s->wi);
+  if (s->pdf == 0) return std::nullopt;
+  return s;
+}
+
 
 // Sets a colour member of a BRDF model by name, when the model has it.
 template <typename M>
