@@ -24,7 +24,9 @@ struct ExactSum {
 
   void add(double x) {
     x = x > kMaxValue ? kMaxValue : (x < -kMaxValue ? -kMaxValue : x);
-    v += int128_t(std::nearbyint(x * kScale));
+    double r = std::nearbyint(x * kScale);
+    // Through a 64-bit integer when it fits (one instruction instead of a library call).
+    v += std::fabs(r) < 0x1p62 ? int128_t(int64_t(r)) : int128_t(r);
   }
   void add(const ExactSum& o) { v += o.v; }
   double value() const { return double(v) / kScale; }
