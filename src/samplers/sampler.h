@@ -1,8 +1,8 @@
 // Samplers hand out the random numbers of one pixel sample, dimension by dimension, in a fixed
-// order (pixel 2D, lens 2D, then per bounce: for each shadow ray light selection 1D and light
-// 2D, BRDF component 1D, BRDF 2D, roulette 1D from the roulette depth on; every bounce draws
-// them all, whatever the surface), so that the stratification of each dimension lines up across
-// the samples of a pixel. Every value is a pure function of (seed, pixel, sample index, dimension):
+// order (pixel 2D, lens 2D, then per bounce: for each shadow ray a light selection 1D, except
+// with "all" lights, and a light point 2D; BRDF component 1D, BRDF 2D, roulette 1D from the
+// roulette depth on; every bounce draws them all, whatever the surface), so that the
+// stratification of each dimension lines up across the samples of a pixel. Every value is a pure function of (seed, pixel, sample index, dimension):
 // renders do not depend on scheduling.
 //
 //   independent  uniform random numbers
