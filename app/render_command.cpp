@@ -97,14 +97,23 @@ std::string settings_json(const RenderArgs& a) {
 void apply_settings_json(const std::string& text, RenderArgs& a, const std::string& file) {
   try {
     auto j = nlohmann::json::parse(text);
-    if (!a.spp && j.contains("spp")) a.spp = j["spp"].get<int>();
-    if (!a.max_depth && j.contains("max_depth")) a.max_depth = j["max_depth"].get<int>();
+    // The command line's limits hold for settings read back from a checkpoint too.
+    auto integer = [&](const char* key, long long lo, long long hi) {
+      const auto& v = j[key];
+      if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi || (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(hi)))
+        throw InputError(located(file, 0, fmt::format("the checkpoint's settings are damaged: {} {} is out of range [{}, {}]", key, v.dump(), lo, hi)));
+      return int(v.get<long long>());
+    };
+    if (!a.spp && j.contains("spp")) a.spp = integer("spp", 1, 1 << 24);
+    if (!a.max_depth && j.contains("max_depth")) a.max_depth = integer("max_depth", 0, 1024);
     if (!a.seed && j.contains("seed")) a.seed = j["seed"].get<uint64_t>();
     if (!a.resolution && j.contains("resolution")) a.resolution = j["resolution"].get<std::string>();
     if (!a.accel && j.contains("accel")) a.accel = j["accel"].get<std::string>();
     if (!a.sampler && j.contains("sampler")) a.sampler = j["sampler"].get<std::string>();
     if (!a.noise && j.contains("noise")) a.noise = j["noise"].get<double>();
     if (!a.spp_range && j.contains("spp_range")) a.spp_range = j["spp_range"].get<std::string>();
+  } catch (const InputError&) {
+    throw;
   } catch (const std::exception&) {
     throw InputError(located(file, 0, "the checkpoint's settings are damaged"));
   }
@@ -128,6 +137,12 @@ uint64_t min_count(const Film& f) {
   uint64_t m = ~0ull;
   for (const auto& p : f.pixels()) m = std::min(m, p.count);
   return f.pixels().empty() ? 0 : m;
+}
+
+uint64_t max_count(const Film& f) {
+  uint64_t m = 0;
+  for (const auto& p : f.pixels()) m = std::max(m, p.count);
+  return m;
 }
 
 }  // namespace
@@ -399,6 +414,10 @@ int run_merge(const std::vector<std::string>& parts, const std::vector<std::stri
       if (f.width() != sum.width() || f.height() != sum.height())
         throw InputError(located(parts[i], 0, fmt::format("the part's size differs from {}'s", parts[0])));
       ranges.push_back({info.sample_begin, info.sample_begin + min_count(f)});
+      // Parts of one render hold at most its samples in all; more (overlapping parts) could
+      // overflow the exact sums before the overlap is found below.
+      if (max_count(sum) + max_count(f) > kMaxFilmSamples)
+        throw InputError(located(parts[i], 0, fmt::format("with the parts before it, a pixel has more than {} samples (do the parts overlap?)", kMaxFilmSamples)));
       sum.merge(f);
     }
     std::sort(ranges.begin(), ranges.end());

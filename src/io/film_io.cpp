@@ -8,6 +8,7 @@
 #include <ImfStringAttribute.h>
 #include <fmt/core.h>
 
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
@@ -53,6 +54,17 @@ void unpack(const uint32_t* in, FilmPixel& p) {
   p.count = uint64_t(in[12]) | (uint64_t(in[13]) << 32);
   uint64_t bits = uint64_t(in[14]) | (uint64_t(in[15]) << 32);
   std::memcpy(&p.sum_sq, &bits, 8);
+}
+
+// The checksum finds damage, not a film made to hold sums no render makes, which merging or
+// resuming would overflow: a render gives a pixel at most 2^24 samples, each adding at most
+// ExactSum::kMaxValue in magnitude to each sum.
+bool plausible(const FilmPixel& p) {
+  if (p.count > kMaxFilmSamples || !std::isfinite(p.sum_sq) || p.sum_sq < 0) return false;
+  const int128_t bound = int128_t(p.count) * int128_t(ExactSum::kMaxValue * ExactSum::kScale + 1);
+  for (const ExactSum& s : p.sum)
+    if (s.v > bound || s.v < -bound) return false;
+  return true;
 }
 
 uint64_t checksum(const std::vector<uint32_t>& words) {
@@ -165,7 +177,12 @@ Film read_film(const std::string& path, FilmInfo& info) {
     file.readPixels(0, int(h) - 1);
     if (checksum(words) != expected) throw InputError(located(path, 0, "the film is damaged (its checksum does not match)"));
     Film film{int(w), int(h)};
-    for (size_t i = 0; i < n; ++i) unpack(&words[i * kWords], film.pixels()[i]);
+    for (size_t i = 0; i < n; ++i) {
+      FilmPixel& p = film.pixels()[i];
+      unpack(&words[i * kWords], p);
+      if (!plausible(p))
+        throw InputError(located(path, 0, fmt::format("the film is damaged: pixel ({}, {}) holds sums that no render makes", i % size_t(w), i / size_t(w))));
+    }
     return film;
   } catch (const InputError&) {
     throw;

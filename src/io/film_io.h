@@ -13,6 +13,9 @@
 
 namespace tray {
 
+// The most samples a pixel of a film may hold: the most a render takes (--spp, --spp-range).
+constexpr uint64_t kMaxFilmSamples = uint64_t(1) << 24;
+
 struct FilmInfo {
   std::string scene;        // the scene file it renders
   uint64_t scene_hash = 0;  // hash of the scene file and the settings that change the image
@@ -25,7 +28,8 @@ struct FilmInfo {
 void write_film(const std::string& path, const Film& film, const FilmInfo& info);
 
 // Reads a film written by write_film; throws InputError naming the file when it is not one, is
-// damaged, or its checksum does not match.
+// damaged, its checksum does not match, or a pixel holds more than kMaxFilmSamples samples or
+// sums beyond what they can add up to.
 Film read_film(const std::string& path, FilmInfo& info);
 
 // True when the file is a tray film (has the film channels and attributes).

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/film_io.h"
 #include "test_util.h"
 
 namespace tray {
@@ -117,6 +118,32 @@ const char* kScene = R"({
   "shapes": [{"type": "sphere", "material": "m"}],
   "lights": [{"type": "infinite", "radiance": 1}]
 })";
+
+// Films made, with valid checksums, to hold what no render writes: the command line's limits and
+// the exact sums' range hold for them too.
+TEST(BadInput, CraftedFilmsAreRefused) {
+  const fs::path dir = test::temp_dir("crafted-films"), out = dir / "out.exr";
+  std::ofstream(dir / "scene.json") << kScene;
+  // Settings beyond --spp's and --max-depth's limits, for a resume without the scene.
+  for (const std::string& settings : {std::string(R"({"spp": 2000000000})"), std::string(R"({"max_depth": -1})")}) {
+    write_film((dir / "c.exr").string(), Film(96, 64), FilmInfo{(dir / "scene.json").string(), 1, 0, 0, 2, settings});
+    auto r = test::run(test::tray_binary() + " render --resume " + quoted(dir / "c.exr") + " -q -o " + quoted(out));
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find((dir / "c.exr").string() + ": error: the checkpoint's settings are damaged: "), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // Parts that hold, together, more samples in a pixel than a render takes: merging them would
+  // overflow the sums before their overlap is found.
+  Film full(2, 2);
+  for (FilmPixel& p : full.pixels()) p.count = kMaxFilmSamples;
+  write_film((dir / "a.exr").string(), full, FilmInfo{"s.json", 1, 0, 0, kMaxFilmSamples, "{}"});
+  write_film((dir / "b.exr").string(), full, FilmInfo{"s.json", 1, 0, kMaxFilmSamples - 1, kMaxFilmSamples, "{}"});
+  auto r = test::run(test::tray_binary() + " merge " + quoted(dir / "a.exr") + " " + quoted(dir / "b.exr") + " -o " + quoted(out));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find((dir / "b.exr").string() + ": error: with the parts before it, a pixel has more than 16777216 samples"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
 
 struct OutputFailure : ::testing::Test {
   fs::path dir = test::temp_dir("output-failure");
