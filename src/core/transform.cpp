@@ -25,35 +25,46 @@ Matrix4 operator*(const Matrix4& a, const Matrix4& b) {
 }
 
 bool invert(const Matrix4& a, Matrix4& out) {
-  // Gauss-Jordan elimination with partial pivoting, in double precision.
+  // Gauss-Jordan elimination with partial pivoting, in double precision. An affine matrix
+  // [A t; 0 1] is singular when A is, whatever t: its inverse is [A^-1, -A^-1 t; 0 1], so the
+  // pivots are judged against A alone (a translation of 1e13 must not make a rotation singular).
+  const bool affine = a.m[3][0] == 0 && a.m[3][1] == 0 && a.m[3][2] == 0 && a.m[3][3] == 1;
+  const int n = affine ? 3 : 4;
   double w[4][8];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) {
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
       w[i][j] = a.m[i][j];
-      w[i][j + 4] = i == j ? 1 : 0;
+      w[i][j + n] = i == j ? 1 : 0;
     }
   double scale = 0;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) scale = std::max(scale, std::fabs(a.m[i][j]));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) scale = std::max(scale, std::fabs(a.m[i][j]));
   if (!(scale > 0) || !std::isfinite(scale)) return false;
-  for (int c = 0; c < 4; ++c) {
+  for (int c = 0; c < n; ++c) {
     int piv = c;
-    for (int r = c + 1; r < 4; ++r)
+    for (int r = c + 1; r < n; ++r)
       if (std::fabs(w[r][c]) > std::fabs(w[piv][c])) piv = r;
     if (std::fabs(w[piv][c]) < 1e-12 * scale) return false;
     if (piv != c)
-      for (int j = 0; j < 8; ++j) std::swap(w[c][j], w[piv][j]);
+      for (int j = 0; j < 2 * n; ++j) std::swap(w[c][j], w[piv][j]);
     double inv = 1.0 / w[c][c];
-    for (int j = 0; j < 8; ++j) w[c][j] *= inv;
-    for (int r = 0; r < 4; ++r) {
+    for (int j = 0; j < 2 * n; ++j) w[c][j] *= inv;
+    for (int r = 0; r < n; ++r) {
       if (r == c) continue;
       double f = w[r][c];
       if (f == 0) continue;
-      for (int j = 0; j < 8; ++j) w[r][j] -= f * w[c][j];
+      for (int j = 0; j < 2 * n; ++j) w[r][j] -= f * w[c][j];
     }
   }
+  Matrix4 r = Matrix4::identity();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) r.m[i][j] = w[i][j + n];
+  if (affine)
+    for (int i = 0; i < 3; ++i) r.m[i][3] = -(r.m[i][0] * a.m[0][3] + r.m[i][1] * a.m[1][3] + r.m[i][2] * a.m[2][3]);
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) out.m[i][j] = w[i][j + 4];
+    for (int j = 0; j < 4; ++j)
+      if (!std::isfinite(r.m[i][j])) return false;
+  out = r;
   return true;
 }
 
