@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 
@@ -38,13 +39,19 @@ void line_col(const std::string& text, size_t byte, long& line, long& col) {
 
 }  // namespace
 
-Json parse_json(const std::string& text, const std::string& file, int max_depth) {
+Json parse_json(const std::string& text, const std::string& file, int max_depth, size_t max_values) {
   // The callback sees every key with the depth of its object; a stack of key sets finds
   // duplicates, which nlohmann::json would otherwise resolve silently.
   std::vector<std::set<std::string>> keys;
   std::string problem;
   size_t problem_depth = 0;
+  size_t values = 0;
   auto cb = [&](int depth, Json::parse_event_t ev, Json& parsed) {
+    // A value takes 16 bytes and more in memory, from 2 bytes of text ("1,"): bounded apart
+    // from the file's size.
+    if ((ev == Json::parse_event_t::value || ev == Json::parse_event_t::object_start || ev == Json::parse_event_t::array_start) &&
+        ++values > max_values)
+      throw InputError(located(file, 0, fmt::format("the JSON holds more than {} values", max_values)));
     switch (ev) {
       case Json::parse_event_t::object_start:
         keys.emplace_back();
@@ -103,10 +110,21 @@ void JsonPath::fail(const std::string& what) const {
   throw InputError(fmt::format("{}: error: {}: {}", *file, path.empty() ? "(document)" : path, what));
 }
 
+namespace {
+
+// Every number of a scene ends up a 32-bit float, in which one beyond its range is infinite.
+void check_float_range(double v, const JsonPath& at) {
+  if (!std::isfinite(v)) at.fail("the number is not finite");
+  if (std::fabs(v) > std::numeric_limits<float>::max())
+    at.fail(fmt::format("{} is out of range (tray's numbers are 32-bit floats, at most 3.4e38)", v));
+}
+
+}  // namespace
+
 double read_number(const Json& j, const JsonPath& at) {
   if (!j.is_number()) at.fail("expected a number, found " + type_name(j));
   double v = j.get<double>();
-  if (!std::isfinite(v)) at.fail("the number is not finite");
+  check_float_range(v, at);
   return v;
 }
 
@@ -152,7 +170,7 @@ std::vector<double> read_numbers(const Json& j, const JsonPath& at, size_t count
   for (size_t i = 0; i < count; ++i) {
     if (!j[i].is_number()) at.fail(fmt::format("expected {} numbers", count));
     v[i] = j[i].get<double>();
-    if (!std::isfinite(v[i])) at.index(i).fail("the number is not finite");
+    check_float_range(v[i], at.index(i));
   }
   return v;
 }

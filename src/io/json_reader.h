@@ -15,9 +15,10 @@ namespace tray {
 
 using Json = nlohmann::json;
 
-// Parses text as JSON, rejecting duplicate keys and nesting deeper than max_depth.
-// Syntax errors are reported as "FILE:LINE:COL: error: ...".
-Json parse_json(const std::string& text, const std::string& file, int max_depth = 64);
+// Parses text as JSON, rejecting duplicate keys, nesting deeper than max_depth and more than
+// max_values values (objects, arrays, numbers, strings, ...). Syntax errors are reported as
+// "FILE:LINE:COL: error: ...".
+Json parse_json(const std::string& text, const std::string& file, int max_depth = 64, size_t max_values = size_t(1) << 27);
 
 // The location of one value: the file and its JSON path.
 struct JsonPath {

@@ -11,7 +11,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
@@ -26,6 +29,9 @@ constexpr size_t kMaxFileBytes = size_t(4) << 30;
 constexpr size_t kMaxIndices = size_t(1) << 31;
 // tinyobjloader's ear clipping takes time cubic in a polygon's size in the worst case.
 constexpr size_t kMaxFaceVertices = 1000;
+// Far more than such a face takes; a longer line would cost memory out of proportion in the
+// checking pass and in tinyobjloader.
+constexpr size_t kMaxLineBytes = size_t(1) << 20;
 
 [[noreturn]] void fail(const std::string& file, long line, const std::string& msg) {
   throw InputError(located(file, line, msg));
@@ -49,6 +55,12 @@ std::vector<std::string_view> words_of(std::string_view line) {
 class ObjChecker {
  public:
   explicit ObjChecker(const std::string& file) : m_file(file) {}
+
+  // The triangles the faces make, each polygon of n vertices n - 2 of them.
+  size_t triangles() const { return m_triangles; }
+  // The line of the first mtllib naming a library, and of the first usemtl naming a material; 0 if none.
+  long mtllib_line(const std::string& name) const { auto it = m_mtllib_lines.find(name); return it == m_mtllib_lines.end() ? 0 : it->second; }
+  long usemtl_line(const std::string& name) const { auto it = m_usemtl_lines.find(name); return it == m_usemtl_lines.end() ? 0 : it->second; }
 
   void check(std::string_view text) {
     size_t pos = 0;
@@ -83,6 +95,11 @@ class ObjChecker {
       ++m_count[2];
     } else if (w[0] == "f") {
       face(w);
+      m_triangles += w.size() - 3;
+    } else if (w[0] == "mtllib" || w[0] == "usemtl") {
+      // For the warnings about them, which tinyobjloader gives without a line.
+      auto& lines = w[0] == "mtllib" ? m_mtllib_lines : m_usemtl_lines;
+      for (size_t i = 1; i < w.size(); ++i) lines.try_emplace(std::string(w[i]), m_line);
     }
   }
 
@@ -93,9 +110,15 @@ class ObjChecker {
       std::string_view s = w[i].size() > 1 && w[i][0] == '+' ? w[i].substr(1) : w[i];
       double v = 0;
       auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-      if (ec == std::errc::result_out_of_range) fail(m_file, m_line, fmt::format("'{}' in {} is out of range", w[i], what));
+      if (ec == std::errc::result_out_of_range && end == s.data() + s.size()) {
+        // Too small for a double reads as zero, as tinyobjloader reads it.
+        if (std::fabs(std::strtod(std::string(s).c_str(), nullptr)) < 1) continue;
+        fail(m_file, m_line, fmt::format("'{}' in {} is out of range", w[i], what));
+      }
       if (ec != std::errc() || end != s.data() + s.size()) fail(m_file, m_line, fmt::format("'{}' in {} is not a number", w[i], what));
       if (!std::isfinite(v)) fail(m_file, m_line, fmt::format("{} has the non-finite value '{}'", what, w[i]));
+      // tinyobjloader stores floats: beyond their range the value would be infinite.
+      if (std::fabs(v) > std::numeric_limits<float>::max()) fail(m_file, m_line, fmt::format("'{}' in {} is out of range", w[i], what));
     }
   }
 
@@ -144,42 +167,8 @@ class ObjChecker {
   int64_t m_count[3] = {};          // v, vt, vn seen so far
   int64_t m_max_forward[3] = {};    // the largest positive index of each kind, and its line
   long m_forward_line[3] = {};
-};
-
-// Reads material libraries from the OBJ's folder and remembers which file each material came from.
-class MtlReader : public tinyobj::MaterialReader {
- public:
-  explicit MtlReader(std::string dir) : m_dir(std::move(dir)) {}
-
-  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
-                  std::map<std::string, int>* names, std::string* warnings, std::string* err) override {
-    std::string path = m_dir.empty() ? name : m_dir + "/" + name;
-    // A device or a FIFO (mtllib ../../dev/zero) would never end: only regular files are read.
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-      *warnings += fmt::format("cannot open the material library '{}'; its materials are replaced by the default\n", path);
-      return false;
-    }
-    std::istringstream in(read_text_file(path, kMaxFileBytes));
-    std::string mtl_warnings;
-    tinyobj::LoadMtl(names, materials, &in, &mtl_warnings, err);
-    std::istringstream lines(mtl_warnings);
-    for (std::string l; std::getline(lines, l);)
-      if (!l.empty()) warn(path, 0, l);
-    m_sources.push_back({materials->size(), path});
-    return true;
-  }
-
-  // The library that defined material `i`.
-  std::string source_of(size_t i) const {
-    for (const auto& [end, path] : m_sources)
-      if (i < end) return path;
-    return "?";
-  }
-
- private:
-  std::string m_dir;
-  std::vector<std::pair<size_t, std::string>> m_sources;  // (one past its last material, path)
+  size_t m_triangles = 0;
+  std::map<std::string, long> m_mtllib_lines, m_usemtl_lines;
 };
 
 // The line number tinyobjloader puts in a message ("line 12" or "line: 12"), or 0.
@@ -193,13 +182,55 @@ long line_in(std::string_view msg) {
   return 0;
 }
 
+// Reads material libraries from the OBJ's folder and remembers which file each material came from.
+class MtlReader : public tinyobj::MaterialReader {
+ public:
+  MtlReader(std::string dir, const std::string& obj, const ObjChecker& lines) : m_dir(std::move(dir)), m_obj(obj), m_lines(lines) {}
+
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* names, std::string* warnings, std::string* err) override {
+    std::string path = m_dir.empty() ? name : m_dir + "/" + name;
+    // A device or a FIFO (mtllib ../../dev/zero) would never end: only regular files are read.
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      warn(m_obj, m_lines.mtllib_line(name), fmt::format("cannot open the material library '{}'; its materials are replaced by the default", path));
+      return false;
+    }
+    std::istringstream in(read_text_file(path, kMaxFileBytes, kMaxLineBytes));
+    std::string mtl_warnings;
+    tinyobj::LoadMtl(names, materials, &in, &mtl_warnings, err);
+    std::istringstream lines(mtl_warnings);
+    for (std::string l; std::getline(lines, l);)
+      if (!l.empty()) warn(path, line_in(l), l);
+    m_sources.push_back({materials->size(), path});
+    return true;
+  }
+
+  // The library that defined material `i`.
+  std::string source_of(size_t i) const {
+    for (const auto& [end, path] : m_sources)
+      if (i < end) return path;
+    return "?";
+  }
+
+ private:
+  std::string m_dir;
+  const std::string& m_obj;
+  const ObjChecker& m_lines;
+  std::vector<std::pair<size_t, std::string>> m_sources;  // (one past its last material, path)
+};
+
 // Sends each of tinyobjloader's warning lines through warn(), with its line number when it has one.
-void forward_warnings(const std::string& text, const std::string& file) {
+void forward_warnings(const std::string& text, const std::string& file, const ObjChecker& checker) {
   std::istringstream lines(text);
   for (std::string l; std::getline(lines, l);) {
     // Our MtlReader has already said why; this is tinyobjloader's echo of it.
     if (l.empty() || l == "." || l.starts_with("Failed to load material file(s)")) continue;
-    warn(file, line_in(l), l);
+    long line = line_in(l);
+    // "material [ 'NAME' ] not found in .mtl", from a usemtl line.
+    if (size_t q = l.find("[ '"), e = l.rfind("' ]"); line == 0 && l.starts_with("material [ '") && e > q)
+      line = checker.usemtl_line(l.substr(q + 3, e - q - 3));
+    warn(file, line, l);
   }
 }
 
@@ -300,17 +331,18 @@ std::string folder_of(const std::string& path) {
 ObjMesh load_obj(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) fail(path, 0, "not a regular file");
-  std::string text = read_text_file(path, kMaxFileBytes);
-  ObjChecker(path).check(text);
+  std::string text = read_text_file(path, kMaxFileBytes, kMaxLineBytes);
+  ObjChecker checker(path);
+  checker.check(text);
 
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
   std::string warnings, errors;
-  MtlReader mtl(folder_of(path));
+  MtlReader mtl(folder_of(path), path, checker);
   std::istringstream in(std::move(text));
   bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warnings, &errors, &in, &mtl, /*triangulate=*/true, /*default_vcols_fallback=*/false);
-  forward_warnings(warnings, path);
+  forward_warnings(warnings, path, checker);
   if (!ok || !errors.empty()) {
     std::string msg = errors.empty() ? "tinyobjloader could not read the file" : errors.substr(0, errors.find('\n'));
     fail(path, line_in(msg), msg);
@@ -320,7 +352,10 @@ ObjMesh load_obj(const std::string& path) {
   for (size_t i = 0; i < materials.size(); ++i) out.materials.push_back(convert_material(materials[i], mtl.source_of(i)));
   out.mesh = convert_mesh(attrib, shapes, materials.size(), path);
 
-  size_t dropped = remove_degenerate_triangles(out.mesh);
+  // tinyobjloader leaves out, without a word, triangles of polygons it cannot triangulate (with
+  // every corner on a line, or crossing themselves): they count as degenerate.
+  size_t dropped = checker.triangles() > out.mesh.triangle_count() ? checker.triangles() - out.mesh.triangle_count() : 0;
+  dropped += remove_degenerate_triangles(out.mesh);
   if (dropped > 0) warn(path, 0, fmt::format("{} degenerate triangles skipped", dropped));
   if (out.mesh.triangle_count() == 0) fail(path, 0, "the mesh has no triangles (after removing degenerate ones)");
   return out;

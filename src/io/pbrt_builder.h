@@ -131,6 +131,9 @@ class PbrtBuilder : public PbrtTarget {
   void shape(Directive& d);
   void build_shape(Directive& d, const PbrtGraphicsState& gs, const Transform& ctm, bool in_instance);
   void add_geometry(const ShapeGeometry& g, float area, const ShapeTarget& t, const FileLoc& loc);
+  // Counts shapes and triangles against the BVH's limit of 2^27, so that instances and repeated
+  // meshes stop there rather than when the memory is gone.
+  void count_primitives(size_t n, const FileLoc& loc);
   // A world-space mesh; power_area holds, per triangle, the area of the pbrt shape it belongs to
   // (for "power"), or is empty when every triangle is a shape of its own.
   void add_mesh(TriangleMesh m, std::vector<float> power_area, const ShapeTarget& t, const FileLoc& loc,
@@ -181,6 +184,7 @@ class PbrtBuilder : public PbrtTarget {
   float m_emission_scale = 1;  // pbrt's imaging ratio: exposure time * ISO / 100
   uint32_t m_default_material = UINT32_MAX;
   uint32_t m_black_material = UINT32_MAX;  // for emitters whose material is "interface"
+  size_t m_primitives = 0;
 };
 
 }  // namespace tray

@@ -3,6 +3,9 @@
 #include <fmt/core.h>
 
 #include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
 
 #include "core/error.h"
 
@@ -111,8 +114,19 @@ Token PbrtLexer::scan() {
     const char* last = first + t.text.size();
     if (*first == '+') ++first;
     auto [end, ec] = std::from_chars(first, last, t.number);
-    if (ec != std::errc() || end != last || first == last)
+    bool overflow = false;
+    if (ec == std::errc::result_out_of_range && end == last) {
+      // Too small for a double reads as zero, too large is refused below.
+      overflow = !(std::fabs(std::strtod(std::string(first, last).c_str(), nullptr)) < 1);
+      t.number = 0;
+    } else if (ec != std::errc() || end != last || first == last) {
       pbrt_error(t.loc, fmt::format("'{}' is not a number", t.text));
+    }
+    // from_chars accepts "-inf" and "-nan"; and every number becomes a 32-bit float, in which
+    // one beyond its range would be infinite.
+    if (!std::isfinite(t.number)) pbrt_error(t.loc, fmt::format("'{}' is not a finite number", t.text));
+    if (overflow || std::fabs(t.number) > std::numeric_limits<float>::max())
+      pbrt_error(t.loc, fmt::format("'{}' is out of range (tray's numbers are 32-bit floats, at most 3.4e38)", t.text));
     t.kind = TokenKind::kNumber;
     return t;
   }

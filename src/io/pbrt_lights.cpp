@@ -51,6 +51,18 @@ Rgb bilinear(const Image& img, Vec2 st) {
   return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) + (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
 }
 
+// A light's scale: negative light has no meaning.
+float light_scale(const ParamList& p, const std::string& what) {
+  float scale = float(p.get_float("scale", 1));
+  if (scale < 0) pbrt_error(p.find("scale")->loc, fmt::format("{}: \"scale\" must not be negative", what));
+  return scale;
+}
+
+// Emission that overflows 32-bit floats (a large value times a large scale or power).
+void check_emission(Rgb v, const FileLoc& loc, const std::string& what) {
+  if (!v.is_finite()) pbrt_error(loc, fmt::format("{}: the emitted light is beyond the range of 32-bit floats", what));
+}
+
 }  // namespace
 
 void PbrtBuilder::light_source(Directive& d) {
@@ -60,13 +72,14 @@ void PbrtBuilder::light_source(Directive& d) {
   if (at != m_gs.attributes.end()) p.defaults = &at->second;
   const std::string what = fmt::format("LightSource \"{}\"", type);
   const Transform& t = m_gs.ctm;
-  float scale = float(p.get_float("scale", 1)) * m_emission_scale;
+  float scale = light_scale(p, what) * m_emission_scale;
   if (type == "point" || type == "spot") {
     Rgb I = spectrum_or(p, "I", Rgb(1.0f), SpectrumUse::kIlluminant, what);
     Vec3 from = p.get_vec3("from").value_or(Vec3(0.0f));
     float power = float(p.get_float("power", -1));
     if (type == "point") {
       if (power > 0) scale *= power / (4 * kPi);
+      check_emission(I * scale, d.loc, what);
       m_scene.lights.push_back(PointLight{t.point(from), I * scale});
     } else {
       Vec3 to = p.get_vec3("to").value_or(Vec3(0, 0, 1));
@@ -76,6 +89,7 @@ void PbrtBuilder::light_source(Directive& d) {
       if (power > 0) scale *= power / (2 * kPi * ((1 - cos_start) + (cos_start - cos_end) / 2));
       Vec3 dir = t.vector(to - from);
       if (!(length(dir) > 0)) pbrt_error(d.loc, fmt::format("{}: \"from\" and \"to\" coincide", what));
+      check_emission(I * scale, d.loc, what);
       m_scene.lights.push_back(SpotLight{t.point(from), normalize(dir), I * scale, cos_start, cos_end});
     }
   } else if (type == "distant") {
@@ -85,6 +99,7 @@ void PbrtBuilder::light_source(Directive& d) {
     if (illuminance > 0) scale *= illuminance;
     Vec3 dir = t.vector(to - from);
     if (!(length(dir) > 0)) pbrt_error(d.loc, fmt::format("{}: \"from\" and \"to\" coincide", what));
+    check_emission(L * scale, d.loc, what);
     m_scene.lights.push_back(DirectionalLight{normalize(dir), L * scale});
   } else if (type == "infinite") {
     std::string file = p.get_string("filename", "");
@@ -95,6 +110,7 @@ void PbrtBuilder::light_source(Directive& d) {
     if (file.empty()) {
       // A uniform sky of radiance L gives the illuminance pi L on any upward surface.
       if (illuminance > 0) scale *= illuminance / kPi;
+      check_emission(L.value_or(Rgb(1.0f)) * scale, d.loc, what);
       m_scene.lights.push_back(ConstantInfiniteLight{L.value_or(Rgb(1.0f)) * scale});
     } else {
       Image img = read_pbrt_image(file, p.find("filename")->loc, "linear");
@@ -131,6 +147,7 @@ void PbrtBuilder::light_source(Directive& d) {
       env.map = EnvironmentLight::make_map(w, h, std::move(texels));
       env.to_world = t;
       env.to_local = t.inverse();
+      check_emission(Rgb(scale), d.loc, what);
       env.scale = scale;
       m_scene.lights.push_back(std::move(env));
     }
@@ -166,7 +183,8 @@ void PbrtBuilder::area_light_source(Directive& d) {
     a.L = sum / float(std::max<size_t>(1, img.rgb.size() / 3));
     m_diag.warn(d.loc, fmt::format("{}: textured emission is not supported; \"{}\" is replaced by its average", what, file));
   }
-  a.L = a.L * (float(p.get_float("scale", 1)) * m_emission_scale);
+  a.L = a.L * (light_scale(p, what) * m_emission_scale);
+  check_emission(a.L, d.loc, what);
   a.two_sided = p.get_bool("twosided", false);
   a.power = float(p.get_float("power", -1));
   p.report_unused(m_diag, what);

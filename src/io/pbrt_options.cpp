@@ -35,6 +35,12 @@ void PbrtBuilder::camera(Directive& d) {
     m_diag.warn(d.loc, "the camera moves during the exposure; motion blur is not supported, the start position is used");
   c.shutter_open = float(p.get_float("shutteropen", 0));
   c.shutter_close = float(p.get_float("shutterclose", 1));
+  // The exposure scales every light: a reversed interval would make them negative. pbrt swaps it.
+  if (c.shutter_close < c.shutter_open) {
+    const Param* q = p.find("shutterclose");
+    m_diag.warn(q ? q->loc : p.find("shutteropen")->loc, fmt::format("{}: shutterclose {} is before shutteropen {}; they are swapped", what, c.shutter_close, c.shutter_open));
+    std::swap(c.shutter_open, c.shutter_close);
+  }
   if (type == "perspective" || type == "orthographic") {
     if (type == "perspective") {
       c.fov = float(p.get_float("fov", 90));
@@ -135,12 +141,12 @@ void PbrtBuilder::sampler(Directive& d) {
   const std::string& type = d.strings[0];
   const ParamList& p = d.params;
   const std::string what = what_of(d);
-  int spp;
+  long long spp;
   SamplerKind kind = SamplerKind::kSobol;
   if (type == "stratified") {
     int x = p.get_int("xsamples", 4), y = p.get_int("ysamples", 4);
     if (x < 1 || y < 1) pbrt_error(d.loc, "xsamples and ysamples must be positive");
-    spp = x * y;
+    spp = (long long)x * y;  // each may be up to 2^31 - 1
     kind = SamplerKind::kStratified;
     if (!p.get_bool("jitter", true)) m_diag.warn(p.find("jitter")->loc, fmt::format("{}: tray always jitters within the strata", what));
   } else if (type == "independent" || type == "halton" || type == "sobol" || type == "zsobol" || type == "paddedsobol" ||
@@ -157,7 +163,7 @@ void PbrtBuilder::sampler(Directive& d) {
     m_diag.warn(d.loc, fmt::format("{}: tray uses its padded Sobol sampler instead; the image has the same expected value, "
                                    "its noise differs", what));
   m_scene.settings.sampler = kind;
-  m_scene.settings.spp = spp;
+  m_scene.settings.spp = int(spp);
   if (const Param* s = p.find_typed("seed", {ParamType::kInteger})) m_scene.settings.seed = uint64_t(int64_t(s->numbers.at(0)));
   p.report_unused(m_diag, what);
 }

@@ -212,6 +212,14 @@ void PbrtParser::include(const Directive& d, bool import) {
   if (int(m_stack.size()) >= kMaxIncludeDepth)
     pbrt_error(d.loc, fmt::format("{} nested more than {} files deep", d.name, kMaxIncludeDepth));
   if (!fs::exists(path)) pbrt_error(d.loc, fmt::format("{}: cannot open \"{}\"", d.name, path));
+  // A device or a FIFO would block or never end.
+  if (!fs::is_regular_file(path, ec)) pbrt_error(d.loc, fmt::format("{}: \"{}\" is not a regular file", d.name, path));
+  // Without cycles, files that include one another several times still multiply: the work and
+  // the text kept are bounded by these totals, checked before each file is read.
+  if (++m_files > kMaxFiles) pbrt_error(d.loc, fmt::format("{}: the scene reads more than {} files", d.name, kMaxFiles));
+  uintmax_t size = fs::file_size(path, ec);
+  if (ec || m_all_text.size() + size > kMaxTotalBytes)
+    pbrt_error(d.loc, fmt::format("{}: the scene's files add up to more than {} bytes", d.name, kMaxTotalBytes));
   std::string text = read_text_file(path);
   if (import) m_target.begin_import(d.loc);
   parse(text, path, d.loc);

@@ -1,7 +1,8 @@
 // The syntax of pbrt-v4 scene files: directives with their positional arguments and parameter
 // lists, handed one by one to a PbrtTarget, which gives them their meaning. The parser follows
 // Include and Import itself (relative to the including file, then to the main file's folder),
-// refusing cycles and nesting deeper than 32 files.
+// refusing cycles, nesting deeper than 32 files, more than 100000 inclusions and more than 1 GiB
+// of text in all.
 //
 // Errors in the syntax throw InputError "FILE:LINE:COL: error: ..."; an unknown directive is a
 // warning, and everything up to the next directive is skipped.
@@ -34,6 +35,9 @@ class PbrtTarget {
 class PbrtParser {
  public:
   static constexpr int kMaxIncludeDepth = 32;
+  // Every Include and Import counts, also of a file read before; the bytes are the files' total.
+  static constexpr size_t kMaxFiles = 100000;
+  static constexpr size_t kMaxTotalBytes = size_t(1) << 30;
 
   PbrtParser(PbrtTarget& target, PbrtDiagnostics& diag) : m_target(target), m_diag(diag) {}
 
@@ -60,6 +64,7 @@ class PbrtParser {
   std::vector<std::string> m_stack;  // canonical paths of the files being parsed
   std::vector<const std::string*> m_stack_names;
   std::string m_all_text;
+  size_t m_files = 0;
   std::string m_main_folder;
 };
 

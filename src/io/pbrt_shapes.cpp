@@ -11,6 +11,7 @@
 #include <fmt/core.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/math.h"
 #include "io/pbrt_builder.h"
@@ -100,7 +101,17 @@ float triangle_area(const TriangleMesh& m, size_t f) {
   return 0.5f * length(cross(b - a, c - a));
 }
 
+constexpr size_t kMaxPrimitives = size_t(1) << 27;
+// Loop subdivision keeps its topology in hash maps: a few hundred bytes a triangle.
+constexpr size_t kMaxSubdividedTriangles = size_t(1) << 22;
+
 }  // namespace
+
+void PbrtBuilder::count_primitives(size_t n, const FileLoc& loc) {
+  m_primitives += n;
+  if (m_primitives > kMaxPrimitives)
+    pbrt_error(loc, fmt::format("the scene has more than {} shapes and triangles (2^27, the BVH's limit)", kMaxPrimitives));
+}
 
 void PbrtBuilder::shape(Directive& d) {
   auto at = m_gs.attributes.find("shape");
@@ -117,10 +128,17 @@ void PbrtBuilder::shape(Directive& d) {
 void PbrtBuilder::add_geometry(const ShapeGeometry& g, float area, const ShapeTarget& t, const FileLoc& loc) {
   Bounds3 box = std::visit([](const auto& x) { return x.bounds(); }, g);
   if (!within_coordinate_limit(box)) pbrt_error(loc, "the shape reaches beyond the coordinate limit of 1e30");
+  count_primitives(1, loc);
   Shape s{g, t.material, -1};
   if (t.light) {
+    // The sampling density is one over the area, and the power (radiance times area) weighs
+    // the choice among lights: both must be finite.
+    if (!t.light->L.is_black() && !(area >= std::numeric_limits<float>::min()))
+      pbrt_error(loc, fmt::format("the area light has zero area ({})", area));
     Rgb Le = t.light->L;
     if (t.light->power > 0) Le = Le * (t.light->power / ((t.light->two_sided ? 2 : 1) * area * kPi));
+    if (!Le.is_finite() || !std::isfinite(Le.max() * area * 2 * kPi))
+      pbrt_error(t.light->loc, "AreaLightSource: the emitted light is beyond the range of 32-bit floats for this shape");
     if (!Le.is_black()) {
       s.light = int32_t(m_scene.lights.size());
       m_scene.lights.push_back(AreaLight{g, Le, t.light->two_sided});
@@ -156,6 +174,7 @@ void PbrtBuilder::add_mesh(TriangleMesh m, std::vector<float> power_area, const 
   if (!power_area.empty()) power_area.resize(kept);
   if (kept < n) m_diag.warn(loc, fmt::format("{}: {} degenerate triangles were skipped", what, n - kept));
   if (kept == 0) return;
+  count_primitives(kept, loc);
 
   Mesh mesh;
   mesh.material = t.material;
@@ -170,6 +189,9 @@ void PbrtBuilder::add_mesh(TriangleMesh m, std::vector<float> power_area, const 
         float a = power_area.empty() ? triangle_area(m, f) : power_area[f];
         Le = Le * (t.light->power / ((t.light->two_sided ? 2 : 1) * a * kPi));
       }
+      if (!Le.is_finite() || !std::isfinite(Le.max() * triangle_area(m, f) * 2 * kPi))
+        pbrt_error(t.light->loc, fmt::format("AreaLightSource: the emitted light is beyond the range of 32-bit floats for triangle {} of the {} at {}",
+                                             f, what, loc.str()));
       light.triangles.push_back(f);
       light.radiance.push_back(Le);
     }
@@ -311,6 +333,10 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
     if (type == "loopsubdiv") {
       int levels = p.get_int("levels", 3);
       if (levels < 0 || levels > 8) pbrt_error(d.loc, fmt::format("{}: levels must be in 0..8", what));
+      // Each level makes four triangles of one.
+      if ((idx.size() / 3) << (2 * levels) > kMaxSubdividedTriangles)
+        pbrt_error(d.loc, fmt::format("{}: {} levels would make {} triangles of {}, more than the {} allowed", what, levels,
+                                      (idx.size() / 3) << (2 * levels), idx.size() / 3, kMaxSubdividedTriangles));
       std::vector<uint32_t> tri(idx.begin(), idx.end());
       auto sub = loop_subdivide(m.positions, tri, levels);
       if (!sub) {

@@ -97,6 +97,9 @@ Rgb PbrtBuilder::spectrum_of(const Param& p, SpectrumUse use, const std::string&
   }
   if (p.type != ParamType::kTexture && p.numbers.size() > 3 && p.type != ParamType::kSpectrum)
     pbrt_error(p.loc, fmt::format("{}: \"{}\" takes one value", what, p.name));
+  // Negative emission or indices of refraction have no meaning (reflectances are clamped below).
+  if (use != SpectrumUse::kAlbedo && std::min({c.r, c.g, c.b}) < 0)
+    pbrt_error(p.loc, fmt::format("{}: \"{}\" must not be negative", what, p.declaration()));
   if (use == SpectrumUse::kAlbedo && (c.max() > 1 || std::min({c.r, c.g, c.b}) < 0)) {
     m_diag.warn(p.loc, fmt::format("{}: the reflectance of \"{}\" is clamped to [0, 1]", what, p.name));
     c = Rgb(std::clamp(c.r, 0.0f, 1.0f), std::clamp(c.g, 0.0f, 1.0f), std::clamp(c.b, 0.0f, 1.0f));
@@ -263,14 +266,23 @@ void PbrtBuilder::texture(Directive& d) {
     bool invert = p.get_bool("invert", false);
     auto texels = std::make_shared<std::vector<Rgb>>(size_t(img.width) * img.height);
     Rgb sum(0.0f);
+    size_t above_one = 0;
     for (size_t i = 0; i < texels->size(); ++i) {
       Rgb v = Rgb(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]) * k;
       if (invert) v = Rgb(1.0f) - v;
       v = Rgb(std::max(v.r, 0.0f), std::max(v.g, 0.0f), std::max(v.b, 0.0f));
       if (is_float) v = Rgb(v.average());
-      (*texels)[i] = v;
+      if (!v.is_finite()) pbrt_error(d.loc, fmt::format("{}: the scale makes texel values beyond the range of 32-bit floats", what));
       sum += v;
+      // A bound texture gives reflectances and weights, which pbrt clamps to [0, 1] too.
+      if (v.max() > 1) {
+        ++above_one;
+        v = Rgb(std::min(v.r, 1.0f), std::min(v.g, 1.0f), std::min(v.b, 1.0f));
+      }
+      (*texels)[i] = v;
     }
+    if (above_one > 0)
+      m_diag.warn(d.loc, fmt::format("{}: {} texels above 1 are clamped to 1 where the image gives a colour (as pbrt clamps reflectances)", what, above_one));
     out.average = texels->empty() ? Rgb(0.0f) : sum / float(texels->size());
     out.constant = false;
     std::string wrap = p.get_string("wrap", "repeat");

@@ -25,6 +25,8 @@ constexpr uint64_t kMaxVertices = uint64_t(1) << 31;  // indices are uint32; sta
 constexpr uint64_t kMaxIndices = uint64_t(1) << 31;
 constexpr int64_t kMaxFaceVertices = 1000000;
 constexpr long kMaxHeaderLines = 10000;
+// A header line is split into words; a longer line would cost memory out of proportion.
+constexpr size_t kMaxHeaderLineBytes = size_t(1) << 20;
 
 enum class Type : uint8_t { i8, u8, i16, u16, i32, u32, f32, f64 };
 constexpr size_t kTypeSize[] = {1, 1, 2, 2, 4, 4, 4, 8};
@@ -102,6 +104,7 @@ Header parse_header(std::string_view bytes, const std::string& file) {
     if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
     pos = nl == std::string_view::npos ? bytes.size() : nl + 1;
     ++line;
+    if (out.size() > kMaxHeaderLineBytes) fail_at_line(file, line, fmt::format("the header line is longer than {} bytes", kMaxHeaderLineBytes));
     return true;
   };
   std::string_view text;

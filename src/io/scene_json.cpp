@@ -3,12 +3,15 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/math.h"
 #include "io/image_io.h"
 #include "io/material_json.h"
 #include "io/obj.h"
@@ -26,12 +29,43 @@ constexpr long long kMaxResolution = 16384;
 constexpr long long kMaxPixels = 1ll << 27;
 constexpr long long kMaxSpp = 1ll << 24;
 constexpr long long kMaxDepth = 1024;
+// The BVH's limit, enforced while loading so that repeated meshes cannot fill the memory first.
+constexpr size_t kMaxPrimitives = size_t(1) << 27;
+
+// v scaled to unit length, or false when it has none (zero or not finite). Scaling by the largest
+// component first keeps the squared length from overflowing for long vectors.
+bool unit_vector(Vec3 v, Vec3& out) {
+  float m = max_component(abs(v));
+  if (!(m > 0) || !std::isfinite(m)) return false;
+  out = normalize(v / m);
+  return is_finite(out);
+}
+
+bool within_limit(Vec3 p) {
+  Bounds3 b;
+  b.expand(p);
+  return within_coordinate_limit(b);
+}
+
+// An emitter's area must have a finite reciprocal (its sampling density) and its power, radiance
+// times area, must be finite for the choice among lights.
+void check_emitter(float area, Rgb Le, const JsonPath& shape, const JsonPath& emission) {
+  if (!(area >= std::numeric_limits<float>::min())) shape.fail(fmt::format("the light has zero area ({})", area));
+  if (!std::isfinite(area) || !std::isfinite(Le.max() * area * 2 * kPi))
+    emission.key("radiance").fail("the light's power (radiance times area) is beyond the range of 32-bit floats");
+}
 
 struct Loader {
   const std::string& file;
   const std::string& file_path = file;
   Scene scene;
   std::map<std::string, uint32_t> material_ids;
+  size_t primitives = 0;
+
+  void count_primitives(size_t n, const JsonPath& at) {
+    primitives += n;
+    if (primitives > kMaxPrimitives) at.fail(fmt::format("the scene has more than {} primitives (2^27, the BVH's limit)", kMaxPrimitives));
+  }
 
   JsonPath root() const { return {&file, ""}; }
 
@@ -49,7 +83,8 @@ struct Loader {
       JsonObject l(*la, o.at("look_at"));
       Vec3 eye = l.vec3("eye"), target = l.vec3("target"), up = l.vec3("up", Vec3(0, 1, 0));
       l.finish();
-      target_distance = length(target - eye);
+      // The focus default; a distance beyond the coordinate limit is as good as infinite.
+      target_distance = std::min(length(target - eye), kMaxCoordinate);
       try {
         c.camera_to_world = Transform::look_at(eye, target, up);
       } catch (const std::domain_error& e) {
@@ -60,6 +95,8 @@ struct Loader {
     } else {
       at.fail("missing required field \"look_at\" (or \"transform\")");
     }
+    if (!within_limit(c.camera_to_world.point(Vec3(0.0f))))
+      at.fail("the camera lies beyond the coordinate limit of 1e30");
     if (type == "thin_lens") {
       c.lens_radius = float(o.number("aperture_radius", 0, 0, 1e30));
       c.focus_distance = float(o.number("focus_distance", target_distance, 1e-6, 1e30));
@@ -141,6 +178,15 @@ struct Loader {
       std::string path = resolve_path(o.string("file"));
       bool srgb = o.boolean("srgb", true);
       Image img = read_image(path, srgb);
+      // Textures give albedos, reflectances and weights, all within [0, 1]; HDR and EXR texels
+      // outside it would make a material create or take negative energy.
+      size_t clamped = 0;
+      for (float& v : img.rgb)
+        if (v < 0 || v > 1) {
+          v = std::clamp(v, 0.0f, 1.0f);
+          ++clamped;
+        }
+      if (clamped) warn(file_path, 0, fmt::format("{}: {} texel values of {} outside [0, 1] were clamped", at.path, clamped, path));
       auto texels = std::make_shared<std::vector<Rgb>>(size_t(img.width) * img.height);
       for (size_t i = 0; i < texels->size(); ++i) (*texels)[i] = Rgb(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
       t = ImageTexture{img.width, img.height, texels, uv};
@@ -149,13 +195,13 @@ struct Loader {
       if (const Json* cs = o.optional("colors")) {
         JsonPath cp = o.at("colors");
         if (!cs->is_array() || cs->size() != 2) cp.fail("expected 2 colours");
-        c.a = read_rgb((*cs)[0], cp.index(0), 0, 1e30f);
-        c.b = read_rgb((*cs)[1], cp.index(1), 0, 1e30f);
+        c.a = read_rgb((*cs)[0], cp.index(0), 0, 1);
+        c.b = read_rgb((*cs)[1], cp.index(1), 0, 1);
       }
       c.uv = uv;
       t = c;
     } else if (type == "constant") {
-      t = ConstantTexture{o.rgb("value", 0, 1e30f)};
+      t = ConstantTexture{o.rgb("value", 0, 1)};
     } else {
       o.at("type").fail(fmt::format("unknown texture type \"{}\" (expected image, checkerboard or constant)", type));
     }
@@ -244,6 +290,7 @@ struct Loader {
       if (r <= 0) o.at("radius").fail("the radius must be positive");
       double s;
       if (!t.is_similarity(s)) o.at("transform").fail("a sphere's transform must scale all axes equally");
+      if (!(float(r * s) > 0)) o.at("radius").fail("the radius is 0 after the transform");
       return Sphere{t.point(c), float(r * s), false};
     }
     if (type == "disc") {
@@ -251,10 +298,13 @@ struct Loader {
       Vec3 n = o.vec3("normal", Vec3(0, 0, 1));
       float r = float(o.number("radius", 1, 0, 1e30));
       if (r <= 0) o.at("radius").fail("the radius must be positive");
-      if (length_squared(n) == 0) o.at("normal").fail("the normal has zero length");
+      Vec3 un, wn;
+      if (!unit_vector(n, un)) o.at("normal").fail("the normal has zero length");
       double s;
       if (!t.is_similarity(s)) o.at("transform").fail("a disc's transform must scale all axes equally");
-      return Disc(t.point(c), normalize(t.normal(n)), float(r * s));
+      if (!(float(r * s) > 0)) o.at("radius").fail("the radius is 0 after the transform");
+      if (!unit_vector(t.normal(un), wn)) o.at("transform").fail("the transform leaves the normal no direction");
+      return Disc(t.point(c), wn, float(r * s));
     }
     if (type == "quad") {
       Vec3 p = o.vec3("corner", Vec3(-1, -1, 0));
@@ -274,9 +324,9 @@ struct Loader {
         JsonPath np = o.at("normals");
         if (!ns->is_array() || ns->size() != 3) np.fail("expected 3 vectors");
         for (int i = 0; i < 3; ++i) {
-          Vec3 n = read_vec3((*ns)[i], np.index(i));
-          if (length_squared(n) == 0) np.index(i).fail("the normal has zero length");
-          tri.n[i] = normalize(t.normal(n));
+          Vec3 n = read_vec3((*ns)[i], np.index(i)), un;
+          if (!unit_vector(n, un)) np.index(i).fail("the normal has zero length");
+          if (!unit_vector(t.normal(un), tri.n[i])) o.at("transform").fail("the transform leaves a normal no direction");
         }
         tri.has_normals = true;
       }
@@ -349,6 +399,7 @@ struct Loader {
     size_t dropped = remove_degenerate_triangles(m.geom);
     if (dropped) warn(file_path, 0, fmt::format("{}: {} triangles became degenerate in world space and were skipped", at.path, dropped));
     if (m.geom.triangle_count() == 0) at.fail("the mesh has no triangles");
+    count_primitives(m.geom.triangle_count(), at);
 
     const Json* em = o.optional("emission");
     const Json* mat = o.optional("material");
@@ -398,6 +449,12 @@ struct Loader {
           light.triangles.push_back(f);
           light.radiance.push_back(Le);
         }
+    }
+    for (size_t k = 0; k < light.triangles.size(); ++k) {
+      const uint32_t* i = &m.geom.indices[3 * size_t(light.triangles[k])];
+      Vec3 a = m.geom.positions[i[0]], b = m.geom.positions[i[1]], c = m.geom.positions[i[2]];
+      if (!std::isfinite(light.radiance[k].max() * length(cross(b - a, c - a)) * kPi))
+        at.fail(fmt::format("the power of emitting triangle {} (radiance times area) is beyond the range of 32-bit floats", light.triangles[k]));
     }
     if (!light.triangles.empty()) {
       m.light = int32_t(scene.lights.size());
@@ -455,11 +512,13 @@ struct Loader {
       bool two_sided = e.boolean("two_sided", false);
       e.finish();
       if (!Le.is_black()) {
+        check_emitter(s.area(), Le, at, o.at("emission"));
         s.light = int32_t(scene.lights.size());
         scene.lights.push_back(AreaLight{s.geometry, Le, two_sided});
       }
     }
     o.finish();
+    count_primitives(1, at);
     scene.shapes.push_back(s);
   }
 
@@ -475,24 +534,30 @@ struct Loader {
   void light(const Json& j, const JsonPath& at) {
     JsonObject o(j, at);
     std::string type = o.string("type");
+    auto position = [&](const char* key) {
+      Vec3 p = o.vec3(key);
+      if (!within_limit(p)) o.at(key).fail("the point lies beyond the coordinate limit of 1e30");
+      return p;
+    };
     if (type == "point") {
-      Vec3 p = o.vec3("position");
+      Vec3 p = position("position");
       Rgb I = o.rgb("intensity", 0, 1e30f);
       scene.lights.push_back(PointLight{p, I});
     } else if (type == "spot") {
-      Vec3 p = o.vec3("position");
-      Vec3 target = o.vec3("target");
+      Vec3 p = position("position");
+      Vec3 target = position("target");
       Rgb I = o.rgb("intensity", 0, 1e30f);
       float cone = float(o.number("cone_angle", 30, 1e-3, 180));
       float falloff = float(o.number("falloff_start", cone, 0, 180));
       if (falloff > cone) o.at("falloff_start").fail("must not exceed cone_angle");
-      if (length_squared(target - p) == 0) o.at("target").fail("the target coincides with the position");
-      scene.lights.push_back(SpotLight{p, normalize(target - p), I, std::cos(radians(falloff)), std::cos(radians(cone))});
+      Vec3 dir;
+      if (!unit_vector(target - p, dir)) o.at("target").fail("the target coincides with the position");
+      scene.lights.push_back(SpotLight{p, dir, I, std::cos(radians(falloff)), std::cos(radians(cone))});
     } else if (type == "directional") {
       Vec3 d = o.vec3("direction");
-      if (length_squared(d) == 0) o.at("direction").fail("the direction has zero length");
+      if (!unit_vector(d, d)) o.at("direction").fail("the direction has zero length");
       Rgb E = o.rgb("irradiance", 0, 1e30f);
-      scene.lights.push_back(DirectionalLight{normalize(d), E});
+      scene.lights.push_back(DirectionalLight{d, E});
     } else if (type == "infinite") {
       const Json* file_j = o.optional("file");
       float scale = float(o.number("scale", 1, 0, 1e30));
@@ -550,7 +615,10 @@ struct Loader {
 
 }  // namespace
 
-std::string read_text_file(const std::string& path, size_t max_bytes) {
+std::string read_text_file(const std::string& path, size_t max_bytes, size_t max_line) {
+  // A device or a FIFO would block or never end.
+  std::error_code ec;
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) throw InputError(located(path, 0, "not a regular file"));
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(located(path, 0, "cannot open the file"));
   f.seekg(0, std::ios::end);
@@ -558,15 +626,39 @@ std::string read_text_file(const std::string& path, size_t max_bytes) {
   if (size < 0) throw InputError(located(path, 0, "cannot read the file"));
   if (size_t(size) > max_bytes) throw InputError(located(path, 0, fmt::format("the file is larger than {} bytes", max_bytes)));
   f.seekg(0);
-  std::string text(size_t(size), '\0');
-  f.read(text.data(), size);
-  if (!f) throw InputError(located(path, 0, "cannot read the file"));
+  std::string text;
+  // Reserved, not yet touched: the pages fill as the chunks arrive, so a long line is refused
+  // after at most max_line bytes of it, not after the whole file.
+  text.reserve(size_t(size));
+  constexpr size_t kChunk = size_t(1) << 20;
+  long line = 1;
+  size_t line_length = 0;
+  bool after_cr = false;
+  while (text.size() < size_t(size)) {
+    size_t begin = text.size(), n = std::min(kChunk, size_t(size) - begin);
+    text.resize(begin + n);
+    f.read(text.data() + begin, std::streamsize(n));
+    if (!f) throw InputError(located(path, 0, "cannot read the file"));
+    if (max_line == 0) continue;
+    // Lines end at "\n", "\r\n" or "\r".
+    for (size_t i = begin; i < text.size(); ++i) {
+      char c = text[i];
+      if (c == '\n' || c == '\r') {
+        if (c == '\r' || !after_cr) ++line;
+        after_cr = c == '\r';
+        line_length = 0;
+      } else {
+        after_cr = false;
+        if (++line_length > max_line) throw InputError(located(path, line, fmt::format("the line is longer than {} bytes", max_line)));
+      }
+    }
+  }
   return text;
 }
 
 Scene parse_scene_json(const std::string& text, const std::string& file) {
   Json doc = parse_json(text, file);
-  Loader loader{file, file, {}, {}, {}};
+  Loader loader{file, file, {}, {}, 0, {}};
   loader.load(doc);
   loader.scene.source = file;
   return std::move(loader.scene);

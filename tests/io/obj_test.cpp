@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -151,8 +152,10 @@ TEST_F(ObjFiles, MissingMtlIsOnlyAWarning) {
   EXPECT_EQ(o.mesh.triangle_count(), 1u);
   EXPECT_TRUE(o.materials.empty());
   EXPECT_TRUE(o.mesh.face_material.empty());
-  EXPECT_NE(err.find(path + ": warning: cannot open the material library"), std::string::npos) << err;
+  // Both warnings name the line that caused them.
+  EXPECT_NE(err.find(path + ":1: warning: cannot open the material library"), std::string::npos) << err;
   EXPECT_NE(err.find("nowhere.mtl"), std::string::npos) << err;
+  EXPECT_NE(err.find(path + ":5: warning: material [ 'gold' ] not found in .mtl"), std::string::npos) << err;
 }
 
 TEST_F(ObjFiles, DegenerateTrianglesAreSkippedWithAWarning) {
@@ -162,6 +165,16 @@ TEST_F(ObjFiles, DegenerateTrianglesAreSkippedWithAWarning) {
   std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(m.triangle_count(), 1u);
   EXPECT_NE(err.find(path + ": warning: 1 degenerate triangles skipped"), std::string::npos) << err;
+}
+
+TEST_F(ObjFiles, TrianglesOfPolygonsThatCannotBeTriangulatedCountAsSkipped) {
+  // A pentagon with every corner on one line: tinyobjloader's ear clipping gives up on it.
+  std::string path = write("line.obj", std::string(kThreeVertices) + "v 2 0 0\nv 3 0 0\nv 4 0 0\nv 5 0 0\nf 1 2 3\nf 1 2 4 5 6\n");
+  ::testing::internal::CaptureStderr();
+  TriangleMesh m = load_obj(path).mesh;
+  std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(m.triangle_count(), 1u);
+  EXPECT_NE(err.find(path + ": warning: 3 degenerate triangles skipped"), std::string::npos) << err;
 }
 
 // ---- Malformed files ----
@@ -187,12 +200,37 @@ TEST_F(ObjFiles, NonFiniteCoordinateIsAnError) {
   expect_error("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", 2, "a vertex position has the non-finite value 'nan'");
   expect_error("v 0 0 0\nv 1 0 0\nv 0 1e999 0\nf 1 2 3\n", 3, "'1e999' in a vertex position is out of range");
   expect_error(std::string(kThreeVertices) + "vn 0 inf 1\n", 4, "a normal has the non-finite value 'inf'");
+  // Finite as a double, infinite as the float tinyobjloader stores.
+  expect_error("v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n", 2, "'1e39' in a vertex position is out of range");
+  expect_error(std::string(kThreeVertices) + "vn 0 -1e300 1\n", 4, "'-1e300' in a normal is out of range");
 }
 
 TEST_F(ObjFiles, GarbageNumberIsAnError) {
   expect_error("v 0 0 0\nv 1 abc 0\n", 2, "'abc' in a vertex position is not a number");
   expect_error("v 0 0 0\nv 1 0\n", 2, "a vertex position needs 3 numbers, this line has 2");
   expect_error(std::string(kThreeVertices) + "vt 0.5x 0\n", 4, "'0.5x' in a texture coordinate is not a number");
+}
+
+TEST_F(ObjFiles, OverlongLineIsAnError) {
+  const std::string line(size_t(1) << 20, '1');
+  // Lines end at "\n", "\r\n" and "\r", as the checking pass counts them.
+  expect_error("v 0 0 0\r\nv 1 0 0\rv 0 1 0\n# " + line + "\n", 4, "the line is longer than 1048576 bytes");
+  write("long.mtl", "newmtl a\nKd 1 1 1\n\n" + line + "1\n");
+  expect_error("mtllib long.mtl\n" + std::string(kThreeVertices) + "f 1 2 3\n", 4, "the line is longer than 1048576 bytes", "long.mtl");
+}
+
+TEST_F(ObjFiles, TwoGigabyteLineIsRefusedBeforeTheFileIsRead) {
+  // A sparse file: a first line of 2.5 GB of zero bytes, refused after its first megabyte.
+  std::string path = write("huge.obj", "");
+  fs::resize_file(path, (size_t(5) << 30) / 2);
+  auto start = std::chrono::steady_clock::now();
+  try {
+    load_obj(path);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":1: error: the line is longer than 1048576 bytes");
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
 
 TEST_F(ObjFiles, MalformedFaceIsAnError) {

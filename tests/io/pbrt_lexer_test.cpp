@@ -85,6 +85,20 @@ TEST(PbrtLexer, BadNumbersAndCharacters) {
   EXPECT_EQ(error_of("\n\n   {"), "t.pbrt:3:4: error: unexpected character '{'");
 }
 
+TEST(PbrtLexer, NonFiniteAndOutOfRangeNumbersAreErrors) {
+  // from_chars would read these as infinities and NaNs.
+  EXPECT_EQ(error_of("Translate 1 -inf 3"), "t.pbrt:1:13: error: '-inf' is not a finite number");
+  EXPECT_EQ(error_of("Translate +nan 2 3"), "t.pbrt:1:11: error: '+nan' is not a finite number");
+  EXPECT_EQ(error_of("Translate -nan(1) 2 3"), "t.pbrt:1:11: error: '-nan(1)' is not a finite number");
+  // Beyond a 32-bit float, and beyond a double.
+  EXPECT_EQ(error_of("Translate 1 2 1e39"), "t.pbrt:1:15: error: '1e39' is out of range (tray's numbers are 32-bit floats, at most 3.4e38)");
+  EXPECT_EQ(error_of("Translate 1 2 -1e999"), "t.pbrt:1:15: error: '-1e999' is out of range (tray's numbers are 32-bit floats, at most 3.4e38)");
+  // Too small for a double is zero.
+  PbrtLexer lex("1e-999 3e38", &kFile);
+  EXPECT_EQ(lex.next().number, 0);
+  EXPECT_EQ(lex.next().number, 3e38);
+}
+
 TEST(PbrtLexer, UnknownEscapeNamesItsColumn) {
   PbrtLexer lex("  \"ab\\qc\"", &kFile);
   Token t = lex.next();

@@ -196,6 +196,19 @@ TEST_F(PbrtParserTest, IncludeErrors) {
   EXPECT_EQ(error("Include \"bad.pbrt\""), "bad.pbrt:2:1: error: missing ']': the '[' at 1:31 is not closed before the end of the file");
 }
 
+TEST_F(PbrtParserTest, IncludesThatMultiplyWithoutACycleAreBounded) {
+  // Each file includes the next ten times: a million inclusions by the sixth, none a cycle.
+  for (int i = 0; i < 6; ++i) {
+    std::string text;
+    for (int k = 0; k < 10; ++k) text += "Include \"bomb" + std::to_string(i + 1) + ".pbrt\"\n";
+    write("bomb" + std::to_string(i) + ".pbrt", text);
+  }
+  write("bomb6.pbrt", "Shape \"s\"\n");
+  EXPECT_NE(error("Include \"bomb0.pbrt\"").find(": error: Include: the scene reads more than 100000 files"), std::string::npos);
+  // A device would never end.
+  EXPECT_EQ(error("Include \"/dev/zero\""), "s.pbrt:1:1: error: Include: \"/dev/zero\" is not a regular file");
+}
+
 TEST_F(PbrtParserTest, RecordsTheTextOfEveryFile) {
   write("inc.pbrt", "Shape \"i\"\n");
   Recorder r;

@@ -316,6 +316,13 @@ TEST_F(PlyFiles, HeaderClaimingMoreThanTheFileHoldsIsAnError) {
   expect_error(text, 9, "element 'face' declares 20 items, more than the");
 }
 
+TEST_F(PlyFiles, OverlongHeaderLineIsAnError) {
+  // Header lines are split into words: a long one would cost 16 bytes a word first.
+  std::string words;
+  for (int i = 0; i < 600000; ++i) words += " w";
+  expect_error("ply\nformat ascii 1.0\ncomment" + words + "\nend_header\n", 3, "the header line is longer than 1048576 bytes");
+}
+
 TEST_F(PlyFiles, TrillionFaceHeaderFailsAtOnce) {
   const std::string header =
       " 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"

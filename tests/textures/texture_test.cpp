@@ -94,6 +94,27 @@ TEST(Texture, ImageTextureFromAFileAndErrors) {
     "materials": [{"name": "m", "type": "lambertian", "albedo": {"type": "image", "file": "missing.png"}}]})", "missing.png: error");
   expect_error(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
     "textures": [{"name": "t", "type": "marble"}]})", "textures[0].type: unknown texture type");
+  // Constant and checkerboard values are reflectances, within [0, 1].
+  expect_error(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "textures": [{"name": "t", "type": "checkerboard", "colors": [0.5, [1, 1.5, 1]]}]})", "textures[0].colors[1]: 1.5 is out of range [0, 1]");
+}
+
+TEST(Texture, ImageTexelsOutsideTheUnitRangeAreClampedWithAWarning) {
+  auto dir = test::temp_dir("tex-clamp");
+  std::vector<float> px{2.0f, 0.5f, -1.0f, 0.25f, 0.25f, 0.25f};
+  write_image((dir / "hot.exr").string(), Image{2, 1, px}, true);
+  std::string json = fmt::format(R"({{
+    "camera": {{"look_at": {{"eye": [0, 0, 5], "target": [0, 0, 0]}}}},
+    "materials": [{{"name": "m", "type": "lambertian", "albedo": {{"type": "image", "file": "{}"}}}}]
+  }})", (dir / "hot.exr").string());
+  ::testing::internal::CaptureStderr();
+  Scene scene = parse_scene_json(json, "t.json");
+  std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err, "t.json: warning: materials[0].albedo: 2 texel values of " + (dir / "hot.exr").string() + " outside [0, 1] were clamped\n");
+  const auto& t = std::get<ImageTexture>(scene.textures.at(0));
+  EXPECT_EQ((*t.texels)[0], Rgb(1.0f, 0.5f, 0.0f));
+  EXPECT_EQ((*t.texels)[1], Rgb(0.25f));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
