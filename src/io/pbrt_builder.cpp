@@ -238,7 +238,7 @@ void PbrtBuilder::attribute(Directive& d) {
   const std::string& target = d.strings[0];
   if (target != "shape" && target != "light" && target != "material" && target != "medium" && target != "texture")
     pbrt_error(d.loc, fmt::format("Attribute: unknown target \"{}\" (expected shape, light, material, medium or texture)", target));
-  auto& list = m_gs.attributes[target];
+  auto& list = m_gs.attributes.edit(target);
   for (Param& p : d.params.params) {
     auto it = std::find_if(list.begin(), list.end(), [&](const Param& q) { return q.name == p.name; });
     if (it != list.end())

@@ -12,6 +12,7 @@
 #pragma once
 #include <array>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +38,27 @@ struct PbrtAreaLight {
   FileLoc loc;
 };
 
+// Attribute "shape" | "light" | "material" | "medium" | "texture" defaults, shared by the copies
+// of the graphics state (AttributeBegin, recorded object shapes): a copy costs a pointer however
+// much the attributes hold, and a change copies them first if they are shared.
+class PbrtAttributes {
+ public:
+  using Map = std::map<std::string, std::vector<Param>>;
+  Map::const_iterator find(const std::string& target) const { return map().find(target); }
+  Map::const_iterator end() const { return map().end(); }
+  std::vector<Param>& edit(const std::string& target) {
+    if (!m_map || m_map.use_count() > 1) m_map = std::make_shared<Map>(m_map ? *m_map : Map{});
+    return (*m_map)[target];
+  }
+
+ private:
+  const Map& map() const {
+    static const Map kEmpty;
+    return m_map ? *m_map : kEmpty;
+  }
+  std::shared_ptr<Map> m_map;
+};
+
 struct PbrtGraphicsState {
   Transform ctm, ctm_end;  // object to world at the start and end of the shutter interval
   bool active_start = true, active_end = true;
@@ -44,8 +66,7 @@ struct PbrtGraphicsState {
   PbrtMaterialRef material;
   std::optional<PbrtAreaLight> area_light;
   std::string color_space = "srgb";
-  // Attribute "shape" | "light" | "material" | "medium" | "texture" defaults.
-  std::map<std::string, std::vector<Param>> attributes;
+  PbrtAttributes attributes;
 };
 
 class PbrtBuilder : public PbrtTarget {
@@ -185,6 +206,9 @@ class PbrtBuilder : public PbrtTarget {
   uint32_t m_default_material = UINT32_MAX;
   uint32_t m_black_material = UINT32_MAX;  // for emitters whose material is "interface"
   size_t m_primitives = 0;
+  // The pixels of every image read, against this bound.
+  static constexpr size_t kMaxImagePixels = size_t(1) << 30;
+  size_t m_image_pixels = 0;
 };
 
 }  // namespace tray

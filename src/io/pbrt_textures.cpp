@@ -147,6 +147,10 @@ Image PbrtBuilder::read_pbrt_image(const std::string& file, const FileLoc& loc, 
   } catch (const InputError& e) {
     pbrt_error(loc, e.what());
   }
+  // Every read counts, so that a small scene naming one large image many times stops here.
+  m_image_pixels += size_t(img.width) * size_t(img.height);
+  if (m_image_pixels > kMaxImagePixels)
+    pbrt_error(loc, fmt::format("the scene's images hold more than {} pixels in all (2^30)", kMaxImagePixels));
   if (gamma) {
     float g = float(std::atof(encoding.c_str() + 6));
     std::string ext = std::filesystem::path(path).extension().string();

@@ -31,6 +31,9 @@ constexpr long long kMaxSpp = 1ll << 24;
 constexpr long long kMaxDepth = 1024;
 // The BVH's limit, enforced while loading so that repeated meshes cannot fill the memory first.
 constexpr size_t kMaxPrimitives = size_t(1) << 27;
+// The pixels of every image a scene reads, in all: a small scene naming one large image many
+// times would otherwise hold a copy for each.
+constexpr size_t kMaxImagePixels = size_t(1) << 30;
 
 // v scaled to unit length, or false when it has none (zero or not finite). Scaling by the largest
 // component first keeps the squared length from overflowing for long vectors.
@@ -61,6 +64,14 @@ struct Loader {
   Scene scene;
   std::map<std::string, uint32_t> material_ids;
   size_t primitives = 0;
+  size_t image_pixels = 0;
+
+  Image image(const std::string& path, bool srgb, const JsonPath& at) {
+    Image img = read_image(path, srgb);
+    image_pixels += size_t(img.width) * size_t(img.height);
+    if (image_pixels > kMaxImagePixels) at.fail(fmt::format("the scene's images hold more than {} pixels in all (2^30)", kMaxImagePixels));
+    return img;
+  }
 
   void count_primitives(size_t n, const JsonPath& at) {
     primitives += n;
@@ -177,7 +188,7 @@ struct Loader {
     if (type == "image") {
       std::string path = resolve_path(o.string("file"));
       bool srgb = o.boolean("srgb", true);
-      Image img = read_image(path, srgb);
+      Image img = image(path, srgb, o.at("file"));
       // Textures give albedos, reflectances and weights, all within [0, 1]; HDR and EXR texels
       // outside it would make a material create or take negative energy.
       size_t clamped = 0;
@@ -208,6 +219,22 @@ struct Loader {
     o.finish();
     scene.textures.push_back(std::move(t));
     return uint32_t(scene.textures.size() - 1);
+  }
+
+  // The largest value of each channel anywhere on the texture.
+  static Rgb texture_max(const Texture& t) {
+    return std::visit(
+        [](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, ConstantTexture>) return x.value;
+          if constexpr (std::is_same_v<T, CheckerboardTexture>) return Rgb(std::max(x.a.r, x.b.r), std::max(x.a.g, x.b.g), std::max(x.a.b, x.b.b));
+          if constexpr (std::is_same_v<T, ImageTexture>) {
+            Rgb m(0.0f);
+            for (Rgb v : *x.texels) m = Rgb(std::max(m.r, v.r), std::max(m.g, v.g), std::max(m.b, v.b));
+            return m;
+          }
+        },
+        t);
   }
 
   void named_texture(const Json& j, const JsonPath& at) {
@@ -267,9 +294,12 @@ struct Loader {
         Brdf b = read_brdf(c, c.string("type"));
         c.finish();
         m.add(w, b);
+        // A textured weight counts with its largest value, not with the placeholder 1.
+        for (const TextureBinding& t : bindings)
+          if (t.component == i && t.param == TextureBinding::kWeight) w = texture_max(scene.textures[t.texture]);
         total += w;
       }
-      if (total.max() > 1.0f + 1e-6f) cp.fail("the weights add up to more than 1 (the material would create energy)");
+      if (total.max() > 1.0f + 1e-6f) cp.fail("the weights add up to more than 1 (textured ones with their largest values; the material would create energy)");
     } else {
       m = Material(read_brdf(o, type));
     }
@@ -570,7 +600,7 @@ struct Loader {
       if (file_j) {
         if (o.has("radiance")) at.fail("give either \"radiance\" or \"file\", not both");
         std::string path = resolve_path(read_string(*file_j, o.at("file")));
-        Image img = read_image(path, true);
+        Image img = image(path, true, o.at("file"));
         std::vector<Rgb> texels(size_t(img.width) * img.height);
         for (size_t i = 0; i < texels.size(); ++i) {
           texels[i] = Rgb(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
@@ -658,7 +688,7 @@ std::string read_text_file(const std::string& path, size_t max_bytes, size_t max
 
 Scene parse_scene_json(const std::string& text, const std::string& file) {
   Json doc = parse_json(text, file);
-  Loader loader{file, file, {}, {}, 0, {}};
+  Loader loader{file, file, {}, {}, 0, 0, {}};
   loader.load(doc);
   loader.scene.source = file;
   return std::move(loader.scene);

@@ -117,6 +117,23 @@ TEST_F(PbrtScene, AttributeDirectiveGivesDefaults) {
   EXPECT_NE(error("WorldBegin\nAttribute \"camera\" \"float fov\" 3"), "");
 }
 
+TEST_F(PbrtScene, AttributeDefaultsAreSharedByTheSavedStatesAndChangedOnACopy) {
+  // Each AttributeBegin saves the state; the defaults are shared, not copied, so that large
+  // ones saved many times cost nothing, yet a change inside a block stays inside it.
+  std::string nested;
+  for (int i = 0; i < 10000; ++i) nested += "AttributeBegin\n";
+  PbrtLoad l = load("WorldBegin\nAttribute \"shape\" \"float radius\" 2\n"
+                    "AttributeBegin\n  Attribute \"shape\" \"float radius\" 3\n  Shape \"sphere\"\nAttributeEnd\n"
+                    "Shape \"sphere\"\n"
+                    "ObjectBegin \"o\"\n  Shape \"sphere\"\nObjectEnd\nAttribute \"shape\" \"float radius\" 4\nObjectInstance \"o\"\n" +
+                    nested + "Shape \"sphere\"\n");
+  ASSERT_EQ(l.scene.shapes.size(), 4u);
+  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[0].geometry).r, 3.0f);
+  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[1].geometry).r, 2.0f);
+  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[2].geometry).r, 2.0f) << "the defaults when the object was defined";
+  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[3].geometry).r, 4.0f);
+}
+
 TEST_F(PbrtScene, ReverseOrientationAndMirrors) {
   // A triangle facing +z; ReverseOrientation turns it over; a mirror alone does not.
   auto normal = [&](const std::string& pre) {

@@ -99,6 +99,23 @@ TEST(Texture, ImageTextureFromAFileAndErrors) {
     "textures": [{"name": "t", "type": "checkerboard", "colors": [0.5, [1, 1.5, 1]]}]})", "textures[0].colors[1]: 1.5 is out of range [0, 1]");
 }
 
+TEST(Texture, TexturedMixWeightsCountWithTheirLargestValues) {
+  auto mix = [](const std::string& second) {
+    return R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+      "materials": [{"name": "m", "type": "mix", "components": [
+        {"weight": {"type": "constant", "value": 0.5}, "type": "lambertian"},
+        {"weight": )" + second + R"(, "type": "mirror"}]}]})";
+  };
+  EXPECT_NO_THROW(parse_scene_json(mix(R"({"type": "constant", "value": 0.5})"), "t.json"));
+  EXPECT_NO_THROW(parse_scene_json(mix("0.4"), "t.json"));
+  try {
+    parse_scene_json(mix(R"({"type": "checkerboard", "colors": [0.1, [0.2, 0.6, 0.2]]})"), "t.json");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.json: error: materials[0].components: the weights add up to more than 1"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Texture, ImageTexelsOutsideTheUnitRangeAreClampedWithAWarning) {
   auto dir = test::temp_dir("tex-clamp");
   std::vector<float> px{2.0f, 0.5f, -1.0f, 0.25f, 0.25f, 0.25f};
