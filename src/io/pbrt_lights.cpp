@@ -10,6 +10,7 @@
 // latitude-longitude map instead (phi from +x toward +y across, theta from +z down).
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/math.h"
@@ -61,6 +62,7 @@ float light_scale(const ParamList& p, const std::string& what) {
 // Emission that overflows 32-bit floats (a large value times a large scale or power).
 void check_emission(Rgb v, const FileLoc& loc, const std::string& what) {
   if (!v.is_finite()) pbrt_error(loc, fmt::format("{}: the emitted light is beyond the range of 32-bit floats", what));
+  if (std::min({v.r, v.g, v.b}) < 0) pbrt_error(loc, fmt::format("{}: the emitted light is negative", what));
 }
 
 }  // namespace
@@ -143,11 +145,16 @@ void PbrtBuilder::light_source(Directive& d) {
         }
       upper *= 2.0 * kPi * kPi / (double(w) * h);  // d omega = 2 pi^2 sin(theta) du dv
       if (illuminance > 0 && upper > 0) scale *= float(illuminance / upper);
+      float brightest = 0, darkest = 0;
+      for (const Rgb& v : texels) {
+        brightest = std::max(brightest, v.max());
+        darkest = std::min({darkest, v.r, v.g, v.b});
+      }
+      check_emission(Rgb(brightest * scale, darkest, 0), d.loc, what);
       EnvironmentLight env;
       env.map = EnvironmentLight::make_map(w, h, std::move(texels));
       env.to_world = t;
       env.to_local = t.inverse();
-      check_emission(Rgb(scale), d.loc, what);
       env.scale = scale;
       m_scene.lights.push_back(std::move(env));
     }

@@ -602,10 +602,13 @@ struct Loader {
         std::string path = resolve_path(read_string(*file_j, o.at("file")));
         Image img = image(path, true, o.at("file"));
         std::vector<Rgb> texels(size_t(img.width) * img.height);
+        float brightest = 0;
         for (size_t i = 0; i < texels.size(); ++i) {
           texels[i] = Rgb(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
           if (texels[i].r < 0 || texels[i].g < 0 || texels[i].b < 0) throw InputError(located(path, 0, "the environment map has negative values"));
+          brightest = std::max(brightest, texels[i].max());
         }
+        if (!std::isfinite(brightest * scale)) o.at("scale").fail("the scaled radiance is beyond the range of 32-bit floats");
         EnvironmentLight env;
         env.map = EnvironmentLight::make_map(img.width, img.height, std::move(texels));
         env.to_world = rot;
@@ -614,6 +617,7 @@ struct Loader {
         scene.lights.push_back(std::move(env));
       } else {
         Rgb L = o.rgb("radiance", 0, 1e30f);
+        if (!(L * scale).is_finite()) o.at("scale").fail("the scaled radiance is beyond the range of 32-bit floats");
         scene.lights.push_back(ConstantInfiniteLight{L * scale});
       }
     } else {

@@ -35,7 +35,11 @@ struct CheckerboardTexture {
   UvTransform uv;  // the checks are the unit squares of the transformed coordinates
   Rgb eval(Vec2 st) const {
     Vec2 p = uv.apply(st);
-    long i = long(std::floor(p.x)) + long(std::floor(p.y));
+    // The parity of floor(x) + floor(y), from each floor's remainder by 2: converting a floor
+    // beyond the range of long (a large scale, a far uv) would be undefined.
+    double fx = std::floor(double(p.x)), fy = std::floor(double(p.y));
+    if (!std::isfinite(fx) || !std::isfinite(fy)) return a;
+    long i = long(std::fmod(fx, 2.0)) + long(std::fmod(fy, 2.0));
     return (i & 1) ? b : a;
   }
 };

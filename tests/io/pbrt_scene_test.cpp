@@ -544,6 +544,15 @@ TEST_F(PbrtScene, EnvironmentMapsUsePbrtsEqualAreaSquare) {
   EXPECT_NEAR(L(Vec3(0, 1, 0)).b, 2.0f, 0.1f);    // bottom edge: white
   EXPECT_NEAR(L(Vec3(0.01f, 0.01f, -1)).r, 2.0f, 0.2f);  // a corner (the bottom-right one is white)
   EXPECT_NE(error("WorldBegin\nLightSource \"infinite\" \"string filename\" \"none.exr\""), "");
+  // Negative texels would emit negative light; bright ones times a large scale, infinite light.
+  img.rgb[5] = -1;
+  write_image(path("dark.exr"), img, true);
+  EXPECT_EQ(error("WorldBegin\nLightSource \"infinite\" \"string filename\" \"dark.exr\""),
+            path("scene.pbrt") + ":2:1: error: LightSource \"infinite\": the emitted light is negative");
+  img.rgb[5] = 10;
+  write_image(path("bright.exr"), img, true);
+  EXPECT_EQ(error("WorldBegin\nLightSource \"infinite\" \"string filename\" \"bright.exr\" \"float scale\" 3e38"),
+            path("scene.pbrt") + ":2:1: error: LightSource \"infinite\": the emitted light is beyond the range of 32-bit floats");
 }
 
 }  // namespace

@@ -16,6 +16,21 @@ TEST(Texture, CheckerboardAlternates) {
   EXPECT_EQ(c.eval(Vec2(0.3f, 0.1f)).r, 0.0f);
   EXPECT_EQ(c.eval(Vec2(0.3f, 0.3f)).r, 1.0f);
   EXPECT_EQ(c.eval(Vec2(-0.1f, 0.1f)).r, 0.0f);
+  EXPECT_EQ(c.eval(Vec2(-0.3f, -0.1f)).r, 0.0f);
+  EXPECT_EQ(c.eval(Vec2(-0.3f, -0.3f)).r, 1.0f);
+}
+
+TEST(Texture, CheckerboardFarBeyondTheRangeOfLong) {
+  // Coordinates of 1e30 (or infinite): their floors do not fit a long, whose conversion would
+  // be undefined (UBSan reports it); beyond 2^24 every float is an even integer.
+  CheckerboardTexture c{Rgb(1.0f), Rgb(0.0f), UvTransform{Vec2(1e30f, 1e30f), Vec2(0, 0)}};
+  EXPECT_EQ(c.eval(Vec2(0.5f, 0.25f)).r, 1.0f);
+  EXPECT_EQ(c.eval(Vec2(-0.5f, 0.25f)).r, 1.0f);
+  CheckerboardTexture far{Rgb(1.0f), Rgb(0.0f), UvTransform{Vec2(1, 1), Vec2(3e38f, 1e20f)}};
+  EXPECT_EQ(far.eval(Vec2(0.5f, 0.5f)).r, 1.0f);
+  EXPECT_EQ(far.eval(Vec2(3e38f, 0.5f)).r, 1.0f);  // the sum overflows to infinity
+  CheckerboardTexture near_long{Rgb(1.0f), Rgb(0.0f), UvTransform{Vec2(1, 1), Vec2(9.3e18f, 0)}};
+  EXPECT_EQ(near_long.eval(Vec2(0, 0)).r, 1.0f);
 }
 
 TEST(Texture, ImageIsBilinearBetweenTexelCentresAndRepeats) {
