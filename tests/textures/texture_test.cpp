@@ -16,6 +16,21 @@ TEST(Texture, CheckerboardAlternates) {
   EXPECT_EQ(c.eval(Vec2(0.3f, 0.1f)).r, 0.0f);
   EXPECT_EQ(c.eval(Vec2(0.3f, 0.3f)).r, 1.0f);
   EXPECT_EQ(c.eval(Vec2(-0.1f, 0.1f)).r, 0.0f);
+  EXPECT_EQ(c.eval(Vec2(-0.3f, -0.1f)).r, 0.0f);
+  EXPECT_EQ(c.eval(Vec2(-0.3f, -0.3f)).r, 1.0f);
+}
+
+TEST(Texture, CheckerboardFarBeyondTheRangeOfLong) {
+  // Coordinates of 1e30 (or infinite): their floors do not fit a long, whose conversion would
+  // be undefined (UBSan reports it); beyond 2^24 every float is an even integer.
+  CheckerboardTexture c{Rgb(1.0f), Rgb(0.0f), UvTransform{Vec2(1e30f, 1e30f), Vec2(0, 0)}};
+  EXPECT_EQ(c.eval(Vec2(0.5f, 0.25f)).r, 1.0f);
+  EXPECT_EQ(c.eval(Vec2(-0.5f, 0.25f)).r, 1.0f);
+  CheckerboardTexture far{Rgb(1.0f), Rgb(0.0f), UvTransform{Vec2(1, 1), Vec2(3e38f, 1e20f)}};
+  EXPECT_EQ(far.eval(Vec2(0.5f, 0.5f)).r, 1.0f);
+  EXPECT_EQ(far.eval(Vec2(3e38f, 0.5f)).r, 1.0f);  // the sum overflows to infinity
+  CheckerboardTexture near_long{Rgb(1.0f), Rgb(0.0f), UvTransform{Vec2(1, 1), Vec2(9.3e18f, 0)}};
+  EXPECT_EQ(near_long.eval(Vec2(0, 0)).r, 1.0f);
 }
 
 TEST(Texture, ImageIsBilinearBetweenTexelCentresAndRepeats) {
@@ -94,6 +109,44 @@ TEST(Texture, ImageTextureFromAFileAndErrors) {
     "materials": [{"name": "m", "type": "lambertian", "albedo": {"type": "image", "file": "missing.png"}}]})", "missing.png: error");
   expect_error(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
     "textures": [{"name": "t", "type": "marble"}]})", "textures[0].type: unknown texture type");
+  // Constant and checkerboard values are reflectances, within [0, 1].
+  expect_error(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "textures": [{"name": "t", "type": "checkerboard", "colors": [0.5, [1, 1.5, 1]]}]})", "textures[0].colors[1]: 1.5 is out of range [0, 1]");
+}
+
+TEST(Texture, TexturedMixWeightsCountWithTheirLargestValues) {
+  auto mix = [](const std::string& second) {
+    return R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+      "materials": [{"name": "m", "type": "mix", "components": [
+        {"weight": {"type": "constant", "value": 0.5}, "type": "lambertian"},
+        {"weight": )" + second + R"(, "type": "mirror"}]}]})";
+  };
+  EXPECT_NO_THROW(parse_scene_json(mix(R"({"type": "constant", "value": 0.5})"), "t.json"));
+  EXPECT_NO_THROW(parse_scene_json(mix("0.4"), "t.json"));
+  try {
+    parse_scene_json(mix(R"({"type": "checkerboard", "colors": [0.1, [0.2, 0.6, 0.2]]})"), "t.json");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.json: error: materials[0].components: the weights add up to more than 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Texture, ImageTexelsOutsideTheUnitRangeAreClampedWithAWarning) {
+  auto dir = test::temp_dir("tex-clamp");
+  std::vector<float> px{2.0f, 0.5f, -1.0f, 0.25f, 0.25f, 0.25f};
+  write_image((dir / "hot.exr").string(), Image{2, 1, px}, true);
+  std::string json = fmt::format(R"({{
+    "camera": {{"look_at": {{"eye": [0, 0, 5], "target": [0, 0, 0]}}}},
+    "materials": [{{"name": "m", "type": "lambertian", "albedo": {{"type": "image", "file": "{}"}}}}]
+  }})", (dir / "hot.exr").string());
+  ::testing::internal::CaptureStderr();
+  Scene scene = parse_scene_json(json, "t.json");
+  std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err, "t.json: warning: materials[0].albedo: 2 texel values of " + (dir / "hot.exr").string() + " outside [0, 1] were clamped\n");
+  const auto& t = std::get<ImageTexture>(scene.textures.at(0));
+  EXPECT_EQ((*t.texels)[0], Rgb(1.0f, 0.5f, 0.0f));
+  EXPECT_EQ((*t.texels)[1], Rgb(0.25f));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
