@@ -207,13 +207,14 @@ void check_pnm_header(const std::string& path) {
   char magic[2] = {};
   if (!f.read(magic, 2) || magic[0] != 'P' || (magic[1] != '5' && magic[1] != '6')) return;
   long value[3] = {};  // width, height, maximum sample value
+  // Read as stb reads it: the character that ends a number begins what follows, so a comment
+  // may start right after a digit.
+  int c = f.get();
   for (long& v : value) {
-    int c = f.get();
-    while (c != EOF && (std::isspace(c) || c == '#')) {
-      if (c == '#')
-        while (c != EOF && c != '\n' && c != '\r') c = f.get();
-      else
-        c = f.get();
+    for (;;) {
+      while (c != EOF && std::isspace(c)) c = f.get();
+      if (c != '#') break;
+      while (c != EOF && c != '\n' && c != '\r') c = f.get();
     }
     int digits = 0;
     for (; c != EOF && std::isdigit(c); c = f.get()) {
