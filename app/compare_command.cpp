@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "filters/image_metrics.h"
+#include "exit_status.h"
 
 namespace tray {
 
@@ -64,7 +65,7 @@ Image read_any_image(const std::string& path) {
 }
 
 int run_compare(const std::string& image, const std::string& reference, const std::optional<std::string>& error_path) {
-  try {
+  return exit_status_of([&] {
     if (error_path) image_format_for(*error_path);
     Image a = read_any_image(image);
     Image b = read_any_image(reference);
@@ -82,13 +83,7 @@ int run_compare(const std::string& image, const std::string& reference, const st
       fmt::print(stderr, "tray: wrote {}\n", *error_path);
     }
     return 0;
-  } catch (const InputError& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "tray: error: {}\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace tray

@@ -21,6 +21,7 @@
 #include "io/scene_pbrt.h"
 #include "render/aov_images.h"
 #include "render/renderer.h"
+#include "exit_status.h"
 
 namespace tray {
 
@@ -118,7 +119,7 @@ std::vector<int> sample_counts(int max_spp) {
 }  // namespace
 
 int run_converge(const ConvergeArgs& args) {
-  try {
+  return exit_status_of([&] {
     if (args.max_spp < 1 || args.max_spp > (1 << 24)) throw InputError("--max-spp: expected 1 to 2^24");
     if (args.repeat < 1 || args.repeat > 1000) throw InputError("--repeat: expected 1 to 1000");
     std::vector<SamplerKind> samplers;
@@ -186,13 +187,7 @@ int run_converge(const ConvergeArgs& args) {
       if (!args.quiet) fmt::print(stderr, "tray: wrote {}\n", *args.plot);
     }
     return 0;
-  } catch (const InputError& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "tray: error: {}\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace tray

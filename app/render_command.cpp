@@ -20,6 +20,7 @@
 #include "progress_bar.h"
 #include "render/renderer.h"
 #include "signals.h"
+#include "exit_status.h"
 
 namespace fs = std::filesystem;
 
@@ -399,7 +400,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
 }
 
 int run_merge(const std::vector<std::string>& parts, const std::vector<std::string>& outputs, bool exr_float32) {
-  try {
+  return exit_status_of([&] {
     if (parts.empty()) throw InputError("tray merge: no partial films given");
     if (outputs.empty()) throw InputError("tray merge: no output given (-o)");
     for (const auto& o : outputs) image_format_for(o);
@@ -430,13 +431,7 @@ int run_merge(const std::vector<std::string>& parts, const std::vector<std::stri
     for (const auto& o : outputs) write_image(o, img, exr_float32);
     fmt::print(stderr, "tray: merged {} parts ({} samples per pixel) into {}\n", parts.size(), min_count(sum), outputs[0]);
     return 0;
-  } catch (const InputError& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "tray: error: {}\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace tray
