@@ -34,7 +34,7 @@ float Distribution1D::sample(float u, float& pdf, size_t& cell) const {
 }
 
 float Distribution1D::pdf(float x) const {
-  size_t i = std::min(size_t(std::max(x, 0.0f) * float(m_f.size())), m_f.size() - 1);
+  size_t i = size_t(cell_index(x, int(m_f.size())));
   return m_integral > 0 ? float(double(m_f[i]) / m_integral) : 1.0f;
 }
 
@@ -58,7 +58,7 @@ Vec2 Distribution2D::sample(Vec2 u, float& pdf) const {
 }
 
 float Distribution2D::pdf(Vec2 p) const {
-  size_t row = std::min(size_t(std::max(p.y, 0.0f) * float(m_height)), size_t(m_height - 1));
+  size_t row = size_t(cell_index(p.y, m_height));
   return m_marginal.pdf(p.y) * m_rows[row].pdf(p.x);
 }
 

@@ -16,6 +16,13 @@ inline constexpr float kInfinity = std::numeric_limits<float>::infinity();
 // Largest float strictly below one: uniform samples live in [0, kOneMinusEpsilon].
 inline constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 
+// The cell that x in [0, 1] falls in on a grid of n cells. NaN and values below 0 give cell 0,
+// values from 1 up cell n - 1, without converting an out-of-range float to an integer.
+inline int cell_index(float x, int n) {
+  float f = x * float(n);
+  return f > 0 ? (f < float(n - 1) ? int(f) : n - 1) : 0;
+}
+
 inline float radians(float deg) { return deg * (kPi / 180.0f); }
 inline float degrees(float rad) { return rad * (180.0f / kPi); }
 template <typename T> constexpr T clamp(T v, T lo, T hi) { return std::min(std::max(v, lo), hi); }

@@ -43,8 +43,7 @@ Vec3 EnvironmentLight::uv_to_direction(Vec2 uv) {
 
 Rgb EnvironmentLight::emitted(Vec3 world_dir) const {
   Vec2 uv = direction_to_uv(normalize(to_local.vector(world_dir)));
-  int x = std::min(int(uv.x * float(map->width)), map->width - 1);
-  int y = std::min(int(uv.y * float(map->height)), map->height - 1);
+  int x = cell_index(uv.x, map->width), y = cell_index(uv.y, map->height);
   return map->texels[size_t(y) * map->width + x] * scale;
 }
 
@@ -57,8 +56,7 @@ std::optional<LightSample> EnvironmentLight::sample_li(Vec3, Vec2 u) const {
   Vec3 wi = normalize(to_world.vector(uv_to_direction(uv)));
   // Change of variables (u, v) -> direction: d omega = 2 pi^2 sin(theta) du dv.
   float pdf = pdf_uv / (2 * kPi * kPi * sin_t);
-  int x = std::min(int(uv.x * float(map->width)), map->width - 1);
-  int y = std::min(int(uv.y * float(map->height)), map->height - 1);
+  int x = cell_index(uv.x, map->width), y = cell_index(uv.y, map->height);
   Rgb L = map->texels[size_t(y) * map->width + x] * scale;
   return LightSample{L, wi, Vec3(0.0f), Vec3(0.0f), pdf, false, true};
 }
