@@ -40,27 +40,6 @@ Rgb light_sample(const Vertex& v, const Light& l, float prob, float n_light, Vec
   return f * ls->L * (std::fabs(wi_local.z) * w / (pdf * n_light));
 }
 
-// Next-event estimation at a vertex with a non-delta material; U hands out the numbers (the
-// sampler, or a Replay of numbers drawn from it beforehand).
-template <typename U>
-Rgb sample_lights(const Vertex& v, U& u, PathStats& stats) {
-  const Scene& scene = v.scene;
-  if (scene.lights.empty()) return Rgb(0.0f);
-  Rgb L(0.0f);
-  const int n = scene.settings.light_samples;
-  if (scene.light_sampler.mode() == LightSelection::kAll) {
-    for (const Light& light : scene.lights)
-      for (int k = 0; k < n; ++k) L += light_sample(v, light, 1.0f, float(n), u.get_2d(), stats);
-    return L;
-  }
-  for (int k = 0; k < n; ++k) {
-    float prob;
-    uint32_t i = scene.light_sampler.pick(u.get_1d(), prob);
-    L += light_sample(v, scene.lights[i], prob, float(n), u.get_2d(), stats);
-  }
-  return L;
-}
-
 // The numbers of one path vertex, drawn from the sampler in its order (samplers/sampler.h)
 // before the vertex's ray is traced: they do not depend on what the ray hits, and drawing
 // them first lets the CPU overlap the sampler's arithmetic with the traversal. Every vertex
@@ -82,6 +61,25 @@ struct VertexNumbers {
 
 // Storage for the light numbers, allocated once per thread.
 thread_local std::vector<float> t_light_numbers;
+
+// Next-event estimation at a vertex with a non-delta material, with the vertex's numbers.
+Rgb sample_lights(const Vertex& v, VertexNumbers& u, PathStats& stats) {
+  const Scene& scene = v.scene;
+  if (scene.lights.empty()) return Rgb(0.0f);
+  Rgb L(0.0f);
+  const int n = scene.settings.light_samples;
+  if (scene.light_sampler.mode() == LightSelection::kAll) {
+    for (const Light& light : scene.lights)
+      for (int k = 0; k < n; ++k) L += light_sample(v, light, 1.0f, float(n), u.get_2d(), stats);
+    return L;
+  }
+  for (int k = 0; k < n; ++k) {
+    float prob;
+    uint32_t i = scene.light_sampler.pick(u.get_1d(), prob);
+    L += light_sample(v, scene.lights[i], prob, float(n), u.get_2d(), stats);
+  }
+  return L;
+}
 
 template <typename S>
 void draw_vertex_numbers(const Scene& scene, S& sampler, int64_t shadow_rays, bool roulette, VertexNumbers& u) {
