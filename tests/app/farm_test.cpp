@@ -66,9 +66,10 @@ TEST_F(Farm, InterruptedAtRandomMomentsAndResumedEqualsOneRender) {
   const double whole = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Pcg32 rng(17, 1);
   int interrupted = 0;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 4; ++k) {
     std::string ck = path("ck" + std::to_string(k) + ".exr"), out = path("r" + std::to_string(k) + ".exr");
-    double delay = whole * (0.15 + 0.6 * rng.next_float());
+    // In the first half: the uninterrupted render may have been slowed by other tests.
+    double delay = whole * (0.1 + 0.4 * rng.next_float());
     auto r = test::run("timeout --preserve-status -s INT " + std::to_string(delay) + " " +
                        tray("render " + scene + " -q --exr-float --spp 2500 --checkpoint " + ck + " -o " + out));
     if (r.status == 0) continue;  // finished before the signal: nothing to resume
@@ -82,6 +83,21 @@ TEST_F(Farm, InterruptedAtRandomMomentsAndResumedEqualsOneRender) {
     EXPECT_EQ(bytes(path("whole.exr")), bytes(out)) << "interrupted after " << delay << " s";
   }
   EXPECT_GT(interrupted, 0) << "the render ended before every signal: make it longer";
+}
+
+TEST_F(Farm, ASignalDeliveredTwiceAtOnceStillSavesTheWork) {
+  // timeout(1) and job schedulers may signal tray and its process group: two SIGINTs within a
+  // moment are one interruption, not the "second Ctrl-C" that quits without saving.
+  std::string ck = path("twice.exr"), out = path("twice-out.exr");
+  // A large film, so that saving it takes longer than the gap between the two signals.
+  auto r = test::run("sh -c '" +
+                     tray("render " + scene + " -q --resolution 1600x1200 --spp 1000000 --exr-float --checkpoint " + ck +
+                          " -o " + out) +
+                     " & pid=$!; sleep 1.5; kill -INT $pid; sleep 0.02; kill -INT $pid; wait $pid'");
+  ASSERT_EQ(r.status, 130) << r.output;
+  if (r.output.find("before rendering began") != std::string::npos) GTEST_SKIP() << "the render had not begun";
+  EXPECT_TRUE(fs::exists(ck)) << r.output;
+  EXPECT_NE(r.output.find("continue with: tray render --resume"), std::string::npos) << r.output;
 }
 
 TEST_F(Farm, DamagedOrForeignCheckpointsAreRefused) {
