@@ -35,6 +35,24 @@ class Accelerator {
   bool occluded(const Ray& ray) const {
     return std::visit([&](const auto& a) { return a.occluded(ray); }, m_impl);
   }
+  // The closest hit of `ray` and the occlusion of `shadow`, as intersect and occluded give
+  // them; in one traversal where the implementation has one (the bvh).
+  struct PairResult {
+    bool hit, occluded;
+  };
+  PairResult intersect_and_occluded(const Ray& ray, Hit& hit, const Ray& shadow) const {
+    return std::visit(
+        [&](const auto& a) -> PairResult {
+          if constexpr (requires { a.intersect_and_occluded(ray, hit, shadow); }) {
+            auto r = a.intersect_and_occluded(ray, hit, shadow);
+            return {r.hit, r.occluded};
+          } else {
+            bool h = a.intersect(ray, hit);
+            return {h, a.occluded(shadow)};
+          }
+        },
+        m_impl);
+  }
   size_t memory_bytes() const {
     return std::visit([](const auto& a) { return a.memory_bytes(); }, m_impl);
   }

@@ -359,36 +359,9 @@ bool Bvh::traverse(const Ray& ray, Hit* hit) const {
       for (int i = nh - 1; i > 0; --i) stack[sp++] = hits[i];
       code = hits[0].code;
     }
-    {
-      // A leaf: its triangles four at a time, then any other shapes one by one.
-      const Leaf4& leaf = m_leaves[code & (kMaxLeaves - 1)];
-      float t;
-      Vec2 uv;
-      int lane;
-#ifdef TRAY_BVH_AVX2
-      if constexpr (kSimd)
-        lane = leaf_triangles_sse(leaf, ray.o, shear, t_max, t, uv);
-      else
-#endif
-        lane = leaf_triangles_scalar(leaf, ray.o, shear, t_max, t, uv);
-      if (lane >= 0) {
-        if constexpr (kAnyHit) return true;
-        found = true;
-        t_max = t;
-        *hit = {t, leaf.prim[lane], uv};
-      }
-      if (code & kHasShapes)
-        for (int l = 0; l < 4; ++l) {
-          uint32_t prim = leaf.prim[l];
-          if (prim == kNoPrim || !(prim & kShapeLane)) continue;
-          prim &= ~kShapeLane;
-          if (m_geometry.intersect(prim, Ray{ray.o, ray.d, t_max}, t, uv)) {
-            if constexpr (kAnyHit) return true;
-            found = true;
-            t_max = t;
-            *hit = {t, prim, uv};
-          }
-        }
+    if (test_leaf<kSimd, kAnyHit>(code, ray, shear, t_max, hit)) {
+      if constexpr (kAnyHit) return true;
+      found = true;
     }
   pop:
     for (;;) {
@@ -401,6 +374,132 @@ bool Bvh::traverse(const Ray& ray, Hit* hit) const {
     }
   }
 }
+
+template <bool kSimd, bool kAnyHit>
+inline bool Bvh::test_leaf(uint32_t code, const Ray& ray, const RayShear& shear, float& t_max, Hit* hit) const {
+  // The triangles four at a time, then any other shapes one by one.
+  const Leaf4& leaf = m_leaves[code & (kMaxLeaves - 1)];
+  float t;
+  Vec2 uv;
+  int lane;
+#ifdef TRAY_BVH_AVX2
+  if constexpr (kSimd)
+    lane = leaf_triangles_sse(leaf, ray.o, shear, t_max, t, uv);
+  else
+#endif
+    lane = leaf_triangles_scalar(leaf, ray.o, shear, t_max, t, uv);
+  bool found = false;
+  if (lane >= 0) {
+    if constexpr (kAnyHit) return true;
+    found = true;
+    t_max = t;
+    *hit = {t, leaf.prim[lane], uv};
+  }
+  if (code & kHasShapes)
+    for (int l = 0; l < 4; ++l) {
+      uint32_t prim = leaf.prim[l];
+      if (prim == kNoPrim || !(prim & kShapeLane)) continue;
+      prim &= ~kShapeLane;
+      if (m_geometry.intersect(prim, Ray{ray.o, ray.d, t_max}, t, uv)) {
+        if constexpr (kAnyHit) return true;
+        found = true;
+        t_max = t;
+        *hit = {t, prim, uv};
+      }
+    }
+  return found;
+}
+
+namespace {
+
+// A node or leaf still to visit in a pair traversal: its entry distance along the closest-hit
+// ray and which of the two rays (bit 0: closest-hit, bit 1: shadow) entered its box.
+struct PairEntry {
+  uint32_t code;
+  float t;
+  uint32_t rays;
+};
+
+}  // namespace
+
+// The closest-hit ray visits the children it enters nearest first, exactly as traverse does;
+// children only the shadow ray enters go after them. A ray whose box entry lies beyond its
+// nearest hit (or a shadow ray already blocked) drops out of an entry when it is popped.
+template <bool kSimd>
+Bvh::PairResult Bvh::traverse_pair(const Ray& ray, Hit& hit, const Ray& shadow) const {
+  if (m_nodes.empty()) return {false, false};
+  const RayBoxes ra = ray_boxes(ray), rs = ray_boxes(shadow);
+  const RayShear sha(ray.d), shs(shadow.d);
+  float t_max = ray.t_max, t_shadow = shadow.t_max;
+  bool found = false, blocked = false;
+  PairEntry stack[kWidth * 64];
+  int sp = 0;
+  uint32_t code = 0, rays = 3;
+  for (;;) {
+    while (!(code & kLeaf)) {
+      const Node& node = m_nodes[code];
+      alignas(32) float t_near[kWidth], t_near_s[kWidth];
+      uint32_t ma = 0, ms = 0;
+#ifdef TRAY_BVH_AVX2
+      if constexpr (kSimd) {
+        if (rays & 1) ma = test_boxes_avx2(node, ra, t_max, t_near);
+        if (rays & 2) ms = test_boxes_avx2(node, rs, t_shadow, t_near_s);
+      } else
+#endif
+      {
+        if (rays & 1) ma = test_boxes_scalar(node, ra, t_max, t_near);
+        if (rays & 2) ms = test_boxes_scalar(node, rs, t_shadow, t_near_s);
+      }
+      uint32_t mask = ma | ms;
+      if (mask == 0) goto pop;
+      auto rays_of = [&](int i) { return ((ma >> i) & 1u) | (((ms >> i) & 1u) << 1); };
+      int first = __builtin_ctz(mask);
+      if ((mask & (mask - 1)) == 0) {
+        code = node.child[first];
+        rays = rays_of(first);
+        continue;
+      }
+      // The children the closest-hit ray enters, by entry distance (insertion sort, as in
+      // traverse), then those only the shadow ray enters.
+      PairEntry hits[kWidth];
+      int nh = 0;
+      for (uint32_t m = ma; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        PairEntry e{node.child[i], t_near[i], rays_of(i)};
+        int j = nh++;
+        while (j > 0 && hits[j - 1].t > e.t) {
+          hits[j] = hits[j - 1];
+          --j;
+        }
+        hits[j] = e;
+      }
+      for (uint32_t m = ms & ~ma; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        hits[nh++] = {node.child[i], kInfinity, 2u};
+      }
+      for (int i = nh - 1; i > 0; --i) stack[sp++] = hits[i];
+      code = hits[0].code;
+      rays = hits[0].rays;
+    }
+    if ((rays & 1) && test_leaf<kSimd, false>(code, ray, sha, t_max, &hit)) found = true;
+    if ((rays & 2) && test_leaf<kSimd, true>(code, shadow, shs, t_shadow, nullptr)) blocked = true;
+  pop:
+    for (;;) {
+      if (sp == 0) return {found, blocked};
+      const PairEntry& e = stack[--sp];
+      rays = e.rays;
+      if (e.t > t_max) rays &= ~1u;
+      if (blocked) rays &= ~2u;
+      if (rays) {
+        code = e.code;
+        break;
+      }
+    }
+  }
+}
+
+template Bvh::PairResult Bvh::traverse_pair<true>(const Ray&, Hit&, const Ray&) const;
+template Bvh::PairResult Bvh::traverse_pair<false>(const Ray&, Hit&, const Ray&) const;
 
 template bool Bvh::traverse<true, true>(const Ray&, Hit*) const;
 template bool Bvh::traverse<true, false>(const Ray&, Hit*) const;

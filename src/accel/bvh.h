@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "accel/scene_geometry.h"
+#include "geometry/watertight.h"
 
 namespace tray {
 
@@ -45,6 +46,16 @@ class Bvh {
   void build(const SceneGeometry& geometry);
   bool intersect(const Ray& ray, Hit& hit) const { return m_simd ? traverse<true, false>(ray, &hit) : traverse<false, false>(ray, &hit); }
   bool occluded(const Ray& ray) const { return m_simd ? traverse<true, true>(ray, nullptr) : traverse<false, true>(ray, nullptr); }
+  // Both queries of a path vertex in one traversal: the closest hit of `ray` and whether
+  // `shadow` is blocked. The two rays share the node loads and the loop's branches, and their
+  // independent arithmetic interleaves. Each answer is bit for bit that of the single query:
+  // `ray` visits its nodes in the same order as intersect does.
+  struct PairResult {
+    bool hit, occluded;
+  };
+  PairResult intersect_and_occluded(const Ray& ray, Hit& hit, const Ray& shadow) const {
+    return m_simd ? traverse_pair<true>(ray, hit, shadow) : traverse_pair<false>(ray, hit, shadow);
+  }
   size_t memory_bytes() const { return m_nodes.size() * sizeof(Node) + m_leaves.size() * sizeof(Leaf4); }
 
   // Chooses the AVX2 kernel (the default when built for x86-64-v3) or the scalar one.
@@ -55,6 +66,12 @@ class Bvh {
  private:
   template <bool kSimd, bool kAnyHit>
   bool traverse(const Ray& ray, Hit* hit) const;
+  template <bool kSimd>
+  PairResult traverse_pair(const Ray& ray, Hit& hit, const Ray& shadow) const;
+  // A leaf's primitives against one ray: returns whether one was hit, and for closest-hit
+  // queries narrows t_max and writes the hit.
+  template <bool kSimd, bool kAnyHit>
+  bool test_leaf(uint32_t code, const Ray& ray, const RayShear& shear, float& t_max, Hit* hit) const;
   uint32_t make_leaf(const uint32_t* prims, uint32_t count);
 
   SceneGeometry m_geometry;

@@ -61,6 +61,9 @@ struct Scene {
 
   bool intersect(const Ray& ray, Hit& hit) const { return accel.intersect(ray, hit); }
   bool occluded(const Ray& ray) const { return accel.occluded(ray); }
+  Accelerator::PairResult intersect_and_occluded(const Ray& ray, Hit& hit, const Ray& shadow) const {
+    return accel.intersect_and_occluded(ray, hit, shadow);
+  }
 
   // What a hit found: the surface point, its material and its light (-1 when it does not emit).
   struct HitInfo {

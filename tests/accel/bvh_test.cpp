@@ -216,6 +216,46 @@ TEST(Bvh, SimdAndScalarKernelsGiveTheSameBits) {
   EXPECT_GT(hits, 4000);
 }
 
+TEST(Bvh, PairTraversalAnswersAsTheSingleQueries) {
+  // intersect_and_occluded gives bit for bit the closest hit of intersect and the answer of
+  // occluded, with both kernels: rays from points of a closed mesh and a cloud of shapes, each
+  // with a shadow ray toward another point, as a path vertex traces them.
+  std::vector<Mesh> meshes{noisy_sphere(16, Vec3(0.0f), 2.0f, 3)};
+  std::vector<Shape> shapes = random_shapes(200, 5);
+  SceneGeometry g(shapes, meshes);
+  Pcg32 rng(31, 4);
+  int hits = 0, blocked = 0, open = 0;
+  for (bool simd : {true, false}) {
+    Bvh bvh;
+    bvh.build(g);
+    bvh.use_simd(simd);
+    for (int i = 0; i < 6000; ++i) {
+      Vec3 o(8 * rng.next_float() - 4, 8 * rng.next_float() - 4, 8 * rng.next_float() - 4);
+      Vec3 q(8 * rng.next_float() - 4, 8 * rng.next_float() - 4, 8 * rng.next_float() - 4);
+      Vec3 d = square_to_uniform_sphere(Vec2(rng.next_float(), rng.next_float()));
+      Ray ray{o, d, i % 4 == 0 ? 3.0f : kInfinity};
+      Ray shadow{o, q - o, 1.0f - 1e-4f};
+      Hit single, paired;
+      bool h = bvh.intersect(ray, single);
+      bool occ = bvh.occluded(shadow);
+      auto r = bvh.intersect_and_occluded(ray, paired, shadow);
+      ASSERT_EQ(r.hit, h) << "ray " << i;
+      ASSERT_EQ(r.occluded, occ) << "ray " << i;
+      (occ ? blocked : open) += 1;
+      if (!h) continue;
+      ++hits;
+      EXPECT_EQ(paired.prim, single.prim) << "ray " << i;
+      EXPECT_EQ(std::bit_cast<uint32_t>(paired.t), std::bit_cast<uint32_t>(single.t)) << "ray " << i;
+      EXPECT_EQ(std::bit_cast<uint32_t>(paired.uv.x), std::bit_cast<uint32_t>(single.uv.x)) << "ray " << i;
+      EXPECT_EQ(std::bit_cast<uint32_t>(paired.uv.y), std::bit_cast<uint32_t>(single.uv.y)) << "ray " << i;
+    }
+  }
+  // Both answers of both queries occur often.
+  EXPECT_GT(hits, 3000);
+  EXPECT_GT(blocked, 1000);
+  EXPECT_GT(open, 1000);
+}
+
 TEST(Watertight, RaysThroughSharedEdgesAndVerticesHit) {
   // A closed octahedron; rays from points inside it aimed exactly at its edges and vertices
   // must hit it: a leak between two triangles would let them escape.
