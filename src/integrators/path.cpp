@@ -22,22 +22,30 @@ struct Vertex {
   Vec3 wo_local;
 };
 
+// A light sample whose shadow ray is still to be traced: it adds `c` when the ray is not
+// blocked. Tracing the shadow rays after the vertex's next ray is known lets the first of them
+// share a traversal with that ray (Scene::intersect_and_occluded).
+struct PendingLight {
+  Ray shadow;
+  Rgb c;
+};
+
 // One light sample toward light `l` picked with probability `prob` (1 when every light is
-// sampled), weighted by MIS against BRDF sampling when the light is not a delta light.
-Rgb light_sample(const Vertex& v, const Light& l, float prob, float n_light, Vec2 u, PathStats& stats) {
+// sampled), weighted by MIS against BRDF sampling when the light is not a delta light. Returns
+// false when it cannot contribute, and then has no shadow ray.
+bool light_sample(const Vertex& v, const Light& l, float prob, float n_light, Vec2 u, PendingLight& out) {
   auto ls = sample_li(l, v.sp.p, u);
-  if (!ls || ls->pdf == 0) return Rgb(0.0f);
+  if (!ls || ls->pdf == 0) return false;
   Vec3 wi_local = v.frame.to_local(ls->wi);
   Rgb f = v.mat.eval(v.wo_local, wi_local);
-  if (f.is_black()) return Rgb(0.0f);
-  Ray shadow = ls->infinite ? spawn_ray(v.sp.p, v.sp.ng, ls->wi)
+  if (f.is_black()) return false;
+  out.shadow = ls->infinite ? spawn_ray(v.sp.p, v.sp.ng, ls->wi)
                             : spawn_ray_to(v.sp.p, v.sp.ng, ls->n == Vec3(0.0f) ? ls->p : offset_origin(ls->p, ls->n, -ls->wi));
-  ++stats.rays;
-  if (v.scene.occluded(shadow)) return Rgb(0.0f);
   float pdf = ls->pdf * prob;
   float w = 1;
   if (!ls->delta && v.scene.settings.mis) w = power_heuristic(n_light * pdf, v.mat.pdf(v.wo_local, wi_local));
-  return f * ls->L * (std::fabs(wi_local.z) * w / (pdf * n_light));
+  out.c = f * ls->L * (std::fabs(wi_local.z) * w / (pdf * n_light));
+  return true;
 }
 
 // The numbers of one path vertex, drawn from the sampler in its order (samplers/sampler.h)
@@ -46,7 +54,7 @@ Rgb light_sample(const Vertex& v, const Light& l, float prob, float n_light, Vec
 // below the maximum depth draws them all, used or not (a mirror draws light numbers too), so
 // that a dimension means the same thing in every path.
 struct VertexNumbers {
-  std::vector<float>& light;  // what sample_lights asks for, in its order
+  std::vector<float>& light;  // what sample_lights asks for, in its order, then the others
   size_t next = 0;
   float select = 0;  // BRDF component
   Vec2 bsdf;         // BRDF direction
@@ -59,42 +67,56 @@ struct VertexNumbers {
   }
 };
 
-// Storage for the light numbers, allocated once per thread.
+// Storage for the light numbers and samples, allocated once per thread.
 thread_local std::vector<float> t_light_numbers;
+thread_local std::vector<PendingLight> t_pending;
 
-// Next-event estimation at a vertex with a non-delta material, with the vertex's numbers.
-Rgb sample_lights(const Vertex& v, VertexNumbers& u, PathStats& stats) {
+// Next-event estimation at a vertex with a non-delta material, with the vertex's numbers:
+// appends the light samples that may contribute, in the order their contributions are summed.
+void sample_lights(const Vertex& v, VertexNumbers& u, std::vector<PendingLight>& out) {
   const Scene& scene = v.scene;
-  if (scene.lights.empty()) return Rgb(0.0f);
-  Rgb L(0.0f);
+  if (scene.lights.empty()) return;
   const int n = scene.settings.light_samples;
+  PendingLight p;
   if (scene.light_sampler.mode() == LightSelection::kAll) {
     for (const Light& light : scene.lights)
-      for (int k = 0; k < n; ++k) L += light_sample(v, light, 1.0f, float(n), u.get_2d(), stats);
-    return L;
+      for (int k = 0; k < n; ++k)
+        if (light_sample(v, light, 1.0f, float(n), u.get_2d(), p)) out.push_back(p);
+    return;
   }
   for (int k = 0; k < n; ++k) {
     float prob;
     uint32_t i = scene.light_sampler.pick(u.get_1d(), prob);
-    L += light_sample(v, scene.lights[i], prob, float(n), u.get_2d(), stats);
+    if (light_sample(v, scene.lights[i], prob, float(n), u.get_2d(), p)) out.push_back(p);
   }
-  return L;
+}
+
+// The widths (1 or 2 numbers) of a vertex's dimensions in the order they are drawn: for each
+// shadow ray the light choice (unless every light is sampled) and the point on the light, then
+// the BRDF component, the BRDF direction and last the roulette. Built once per thread.
+const std::vector<uint8_t>& vertex_widths(bool all, int64_t shadow_rays) {
+  thread_local std::vector<uint8_t> widths;
+  thread_local int64_t key = -1;
+  if (key != shadow_rays * 2 + all) {
+    key = shadow_rays * 2 + all;
+    widths.clear();
+    for (int64_t k = 0; k < shadow_rays; ++k) {
+      if (!all) widths.push_back(1);
+      widths.push_back(2);
+    }
+    for (uint8_t w : {1, 2, 1}) widths.push_back(w);
+  }
+  return widths;
 }
 
 template <typename S>
-void draw_vertex_numbers(const Scene& scene, S& sampler, int64_t shadow_rays, bool roulette, VertexNumbers& u) {
-  const bool all = scene.light_sampler.mode() == LightSelection::kAll;
-  u.light.clear();
+void draw_vertex_numbers(S& sampler, const std::vector<uint8_t>& widths, size_t light_floats, bool roulette, VertexNumbers& u) {
+  u.light.resize(light_floats + 4);
+  sampler.get_dims(widths.data(), int(widths.size()) - (roulette ? 0 : 1), u.light.data());
   u.next = 0;
-  for (int64_t k = 0; k < shadow_rays; ++k) {
-    if (!all) u.light.push_back(sampler.get_1d());
-    Vec2 p = sampler.get_2d();
-    u.light.push_back(p.x);
-    u.light.push_back(p.y);
-  }
-  u.select = sampler.get_1d();
-  u.bsdf = sampler.get_2d();
-  if (roulette) u.roulette = sampler.get_1d();
+  u.select = u.light[light_floats];
+  u.bsdf = {u.light[light_floats + 1], u.light[light_floats + 2]};
+  if (roulette) u.roulette = u.light[light_floats + 3];
 }
 
 }  // namespace
@@ -124,12 +146,19 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
   const int64_t shadow_rays = scene.lights.empty() ? 0
                               : int64_t(cfg.light_samples) *
                                     (scene.light_sampler.mode() == LightSelection::kAll ? int64_t(scene.lights.size()) : 1);
+  const bool all_lights = scene.light_sampler.mode() == LightSelection::kAll;
+  const std::vector<uint8_t>& widths = vertex_widths(all_lights, shadow_rays);
+  const size_t light_floats = size_t(shadow_rays) * (all_lights ? 2 : 3);
   VertexNumbers u{t_light_numbers};
+  std::vector<PendingLight>& pending = t_pending;
+  if (max_depth > 0) draw_vertex_numbers(sampler, widths, light_floats, 1 >= cfg.rr_depth, u);
+  Hit hit;
+  ++stats.rays;
+  bool found = scene.intersect(ray, hit);
+  // Each pass handles the hit of `ray` (depth: scattering events before it), then traces the
+  // vertex's shadow rays and its next ray.
   for (int depth = 0;; ++depth) {
-    if (depth < max_depth) draw_vertex_numbers(scene, sampler, shadow_rays, depth + 1 >= cfg.rr_depth, u);
-    Hit hit;
-    ++stats.rays;
-    if (!scene.intersect(ray, hit)) {
+    if (!found) {
       for (uint32_t i : scene.infinite_lights) {
         const Light& l = scene.lights[i];
         Rgb Le = escaped_emitted(l, ray.d);
@@ -171,28 +200,58 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     if (mat.is_black()) break;
     Frame frame = Frame::from_normal(sp.ns);
     Vec3 wo_local = frame.to_local(wo);
-    // The BRDF is sampled before the shadow rays are traced: the two do not depend on each
-    // other, and the sampling arithmetic then overlaps the light sampling.
+    // The BRDF is sampled before the light: the two do not depend on each other, and the
+    // sampling arithmetic then overlaps the light sampling.
     auto bs = mat.sample(wo_local, u.select, u.bsdf);
-    if (!mat.is_delta())
-      add(beta * sample_lights(Vertex{scene, sp, frame, mat, wo_local}, u, stats), depth + 1,
-          diffuse + (mat.is_diffuse() ? 1 : 0));
+    const bool nee = !mat.is_delta();
+    pending.clear();
+    if (nee) sample_lights(Vertex{scene, sp, frame, mat, wo_local}, u, pending);
+    const Rgb beta_nee = beta;
+    const int diffuse_nee = diffuse + (mat.is_diffuse() ? 1 : 0);
 
-    if (!bs) break;
-    Vec3 wi = frame.to_world(bs->wi);
-    beta *= bs->f * (std::fabs(bs->wi.z) / bs->pdf);
-    specular = bs->is_delta();
-    if (bs->flags & kLobeDiffuse) ++diffuse;
-    pdf_bsdf = bs->pdf;
-    prev_p = sp.p;
-    if (beta.is_black()) break;
-    ray = spawn_ray(sp.p, sp.ng, wi);
-
-    // Russian roulette, from the rr_depth-th bounce on.
-    if (depth + 1 >= cfg.rr_depth) {
-      if (u.roulette < cfg.rr_probability) break;
-      beta *= 1.0f / (1.0f - cfg.rr_probability);
+    // The next ray, unless the path ends here.
+    bool next = false;
+    if (bs) {
+      Vec3 wi = frame.to_world(bs->wi);
+      beta *= bs->f * (std::fabs(bs->wi.z) / bs->pdf);
+      specular = bs->is_delta();
+      if (bs->flags & kLobeDiffuse) ++diffuse;
+      pdf_bsdf = bs->pdf;
+      prev_p = sp.p;
+      if (!beta.is_black()) {
+        ray = spawn_ray(sp.p, sp.ng, wi);
+        next = true;
+        // Russian roulette, from the rr_depth-th bounce on.
+        if (depth + 1 >= cfg.rr_depth) {
+          if (u.roulette < cfg.rr_probability)
+            next = false;
+          else
+            beta *= 1.0f / (1.0f - cfg.rr_probability);
+        }
+      }
     }
+    if (next && depth + 1 < max_depth) draw_vertex_numbers(sampler, widths, light_floats, depth + 2 >= cfg.rr_depth, u);
+
+    // The shadow rays, the first one together with the next ray; the light samples that reach
+    // their light add up in their order.
+    Rgb direct(0.0f);
+    size_t k = 0;
+    if (next && !pending.empty()) {
+      stats.rays += 2;
+      auto r = scene.intersect_and_occluded(ray, hit, pending[0].shadow);
+      found = r.hit;
+      if (!r.occluded) direct += pending[0].c;
+      k = 1;
+    } else if (next) {
+      ++stats.rays;
+      found = scene.intersect(ray, hit);
+    }
+    for (; k < pending.size(); ++k) {
+      ++stats.rays;
+      if (!scene.occluded(pending[k].shadow)) direct += pending[k].c;
+    }
+    if (nee) add(beta_nee * direct, depth + 1, diffuse_nee);
+    if (!next) break;
   }
   return L;
 }

@@ -48,9 +48,18 @@ static_assert(BrdfModel<Plastic>);
 
 using Brdf = std::variant<Lambertian, Phong, OrenNayar, Mirror, Dielectric, Conductor, RoughDielectric, Plastic>;
 
-inline Rgb eval(const Brdf& b, Vec3 wo, Vec3 wi) { return std::visit([&](const auto& m) { return m.eval(wo, wi); }, b); }
-inline float pdf(const Brdf& b, Vec3 wo, Vec3 wi) { return std::visit([&](const auto& m) { return m.pdf(wo, wi); }, b); }
+// The Lambertian model, the most common by far, is tested first: the test is a predictable
+// branch and lets the compiler inline it, where the variant's dispatch is an indirect call.
+inline Rgb eval(const Brdf& b, Vec3 wo, Vec3 wi) {
+  if (const auto* l = std::get_if<Lambertian>(&b)) return l->eval(wo, wi);
+  return std::visit([&](const auto& m) { return m.eval(wo, wi); }, b);
+}
+inline float pdf(const Brdf& b, Vec3 wo, Vec3 wi) {
+  if (const auto* l = std::get_if<Lambertian>(&b)) return l->pdf(wo, wi);
+  return std::visit([&](const auto& m) { return m.pdf(wo, wi); }, b);
+}
 inline std::optional<BsdfSample> sample(const Brdf& b, Vec3 wo, float uc, Vec2 u) {
+  if (const auto* l = std::get_if<Lambertian>(&b)) return l->sample(wo, uc, u);
   return std::visit([&](const auto& m) { return m.sample(wo, uc, u); }, b);
 }
 inline bool is_delta(const Brdf& b) {

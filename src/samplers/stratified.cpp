@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(TRAY_SIMD_AVX2) && defined(__AVX2__)
+#include <immintrin.h>
+#define TRAY_SAMPLER_AVX2 1
+#endif
+
 namespace tray {
 
 StratifiedSampler::StratifiedSampler(uint64_t seed, uint32_t spp, Pattern pattern)
@@ -36,6 +41,108 @@ Vec2 StratifiedSampler::get_2d_strata() {
   }
   ++m_dim;
   return {std::min(v.x, kOneMinusEpsilon), std::min(v.y, kOneMinusEpsilon)};
+}
+
+namespace {
+
+#ifdef TRAY_SAMPLER_AVX2
+// reverse_bits on eight lanes: the byte swap by a shuffle, then the same nibble, pair and bit
+// swaps.
+inline __m256i reverse_bits8(__m256i v) {
+  const __m256i bswap = _mm256_setr_epi8(3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12,  //
+                                         3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12);
+  auto swap = [](__m256i x, int shift, uint32_t mask) {
+    const __m256i m = _mm256_set1_epi32(int(mask));
+    return _mm256_or_si256(_mm256_and_si256(_mm256_srli_epi32(x, shift), m), _mm256_slli_epi32(_mm256_and_si256(x, m), shift));
+  };
+  v = _mm256_shuffle_epi8(v, bswap);
+  v = swap(v, 4, 0x0f0f0f0fu);
+  v = swap(v, 2, 0x33333333u);
+  return swap(v, 1, 0x55555555u);
+}
+
+inline __m256i mul8(__m256i a, uint32_t b) { return _mm256_mullo_epi32(a, _mm256_set1_epi32(int(b))); }
+
+// permute_pow2(i, bits, seed) for the eight seeds (s0, s1) of the lanes.
+inline __m256i permute_pow2_8(uint32_t i, uint32_t bits, __m256i s0, __m256i s1) {
+  if (bits == 0) return _mm256_setzero_si256();
+  const __m256i mask = _mm256_set1_epi32(int(bits >= 32 ? 0xffffffffu : (1u << bits) - 1));
+  const __m128i half = _mm_cvtsi32_si128(int(bits / 2 + 1)), third = _mm_cvtsi32_si128(int(bits / 3 + 1));
+  __m256i v = _mm256_xor_si256(_mm256_set1_epi32(int(i)), s0);
+  v = _mm256_and_si256(v, mask);
+  v = _mm256_and_si256(_mm256_mullo_epi32(v, s1), mask);
+  v = _mm256_xor_si256(v, _mm256_srl_epi32(v, half));
+  v = _mm256_and_si256(mul8(v, 0x2c1b3c6du | 1u), mask);
+  v = _mm256_xor_si256(v, _mm256_and_si256(_mm256_srli_epi32(s0, 7), mask));
+  v = _mm256_xor_si256(v, _mm256_srl_epi32(v, third));
+  v = _mm256_and_si256(mul8(v, 0x297a2d39u), mask);
+  return _mm256_xor_si256(v, _mm256_srl_epi32(v, half));
+}
+
+// u32_to_float(owen_scramble_reversed(v, seed)) on eight lanes.
+inline __m256 scramble_to_float8(__m256i v, __m256i seed) {
+  v = _mm256_xor_si256(v, mul8(v, 0x3d20adeau));
+  v = _mm256_add_epi32(v, seed);
+  v = _mm256_mullo_epi32(v, _mm256_or_si256(_mm256_srli_epi32(seed, 16), _mm256_set1_epi32(1)));
+  v = _mm256_xor_si256(v, mul8(v, 0x05526c56u));
+  v = _mm256_xor_si256(v, mul8(v, 0x53a22864u));
+  v = _mm256_srli_epi32(reverse_bits8(v), 8);
+  return _mm256_mul_ps(_mm256_cvtepi32_ps(v), _mm256_set1_ps(0x1p-24f));
+}
+// sobol_dim1_reversed on eight lanes, by table gathers: one table while the indices are below
+// pow2 <= 256, four otherwise.
+inline __m256i sobol_dim1_reversed8(__m256i j, uint32_t pow2) {
+  const int* t = reinterpret_cast<const int*>(kSobolDim1.t);
+  const __m256i byte = _mm256_set1_epi32(255);
+  __m256i r = _mm256_i32gather_epi32(t, _mm256_and_si256(j, byte), 4);
+  if (pow2 <= 256) return r;
+  for (int b = 1; b < 4; ++b)
+    r = _mm256_xor_si256(r, _mm256_i32gather_epi32(t + 256 * b, _mm256_and_si256(_mm256_srli_epi32(j, 8 * b), byte), 4));
+  return r;
+}
+#endif
+
+}  // namespace
+
+void StratifiedSampler::get_dims(const uint8_t* widths, int n, float* out, bool simd) {
+  if (m_pattern != Pattern::kSobol || !simd) {
+    for (int i = 0; i < n; ++i) {
+      if (widths[i] == 1) {
+        *out++ = get_1d();
+      } else {
+        Vec2 v = get_2d();
+        *out++ = v.x;
+        *out++ = v.y;
+      }
+    }
+    return;
+  }
+#ifdef TRAY_SAMPLER_AVX2
+  const uint32_t index = m_index & (m_pow2 - 1);
+  while (n > 0) {
+    const int m = std::min(n, 8);
+    if (m_dim + uint32_t(m) > uint32_t(kCachedDims)) {
+      get_dims(widths, n, out, false);  // past the cached dimensions: one by one
+      return;
+    }
+    cache_seeds(m_dim + uint32_t(m));
+    auto load = [&](const uint32_t* a) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + m_dim)); };
+    const __m256i j = permute_pow2_8(index, m_log2, load(m_shuffle_lo), _mm256_or_si256(load(m_shuffle_hi), _mm256_set1_epi32(1)));
+    // Every lane's first number, and its Sobol second dimension for the pairs.
+    alignas(32) float first[8], second[8];
+    _mm256_store_ps(first, scramble_to_float8(j, load(m_scramble_lo)));
+    _mm256_store_ps(second, scramble_to_float8(sobol_dim1_reversed8(j, m_pow2), load(m_scramble_hi)));
+    for (int i = 0; i < m; ++i) {
+      *out++ = first[i];
+      if (widths[i] == 2) *out++ = second[i];
+    }
+    m_dim += uint32_t(m);
+    widths += m;
+    n -= m;
+  }
+#else
+  get_dims(widths, n, out, false);
+#endif
 }
 
 }  // namespace tray

@@ -51,19 +51,25 @@ class StratifiedSampler {
   // also Sobol's second dimension) Owen-scrambled per dimension.
   float get_1d() {
     if (m_pattern != Pattern::kSobol) return get_1d_strata();
-    const DimSeeds& d = seeds();
+    const DimSeeds d = seeds();
     uint32_t j = permute_pow2(m_index & (m_pow2 - 1), m_log2, d.shuffle);
     ++m_dim;
     return u32_to_float(owen_scramble_reversed(j, uint32_t(d.scramble)));
   }
   Vec2 get_2d() {
     if (m_pattern != Pattern::kSobol) return get_2d_strata();
-    const DimSeeds& d = seeds();
+    const DimSeeds d = seeds();
     uint32_t j = permute_pow2(m_index & (m_pow2 - 1), m_log2, d.shuffle);
     ++m_dim;
     return {u32_to_float(owen_scramble_reversed(j, uint32_t(d.scramble))),
             u32_to_float(owen_scramble_reversed(sobol_dim1_reversed(j), uint32_t(d.scramble >> 32)))};
   }
+
+  // The numbers of the next n dimensions at once, as get_1d (width 1) and get_2d (width 2)
+  // would give them one after the other: widths[i] numbers for dimension i, written to out in
+  // order. The Sobol pattern computes up to eight dimensions side by side in AVX2 lanes (the
+  // same integer arithmetic, so the same bits); `simd` false forces the scalar code.
+  void get_dims(const uint8_t* widths, int n, float* out, bool simd = true);
 
   Pattern pattern() const { return m_pattern; }
 
@@ -75,17 +81,29 @@ class StratifiedSampler {
   Vec2 get_2d_strata();
 
   // A dimension's seeds depend on the pixel, not on the sample: the samples of a pixel, which
-  // are taken one after the other, share them.
+  // are taken one after the other, share them. They are cached as four arrays of 32-bit
+  // halves, which get_dims loads eight dimensions at a time (the arrays have room for the
+  // eight lanes past the last cached dimension).
   struct DimSeeds {
     uint64_t shuffle, scramble;
   };
   static constexpr int kCachedDims = 64;
-  const DimSeeds& seeds() {
-    if (m_dim < uint32_t(m_cached)) return m_cache[m_dim];
-    DimSeeds& d = m_dim < uint32_t(kCachedDims) ? m_cache[m_dim] : m_scratch;
-    d = {dim_hash(0), dim_hash(1)};
-    if (m_dim < uint32_t(kCachedDims)) m_cached = int(m_dim) + 1;
-    return d;
+  void cache_seeds(uint32_t dims) {
+    for (; m_cached < int(dims); ++m_cached) {
+      uint32_t saved = m_dim;
+      m_dim = uint32_t(m_cached);
+      uint64_t shuffle = dim_hash(0), scramble = dim_hash(1);
+      m_dim = saved;
+      m_shuffle_lo[m_cached] = uint32_t(shuffle);
+      m_shuffle_hi[m_cached] = uint32_t(shuffle >> 32);
+      m_scramble_lo[m_cached] = uint32_t(scramble);
+      m_scramble_hi[m_cached] = uint32_t(scramble >> 32);
+    }
+  }
+  DimSeeds seeds() {
+    if (m_dim >= uint32_t(kCachedDims)) return {dim_hash(0), dim_hash(1)};
+    cache_seeds(m_dim + 1);
+    return {m_shuffle_lo[m_dim] | uint64_t(m_shuffle_hi[m_dim]) << 32, m_scramble_lo[m_dim] | uint64_t(m_scramble_hi[m_dim]) << 32};
   }
 
   uint64_t m_seed;
@@ -94,9 +112,9 @@ class StratifiedSampler {
   Pattern m_pattern;
   uint64_t m_pixel = 0, m_pixel_hash = 0;
   uint32_t m_index = 0, m_dim = 0;
-  int m_cached = -1;  // dimensions of m_pixel whose seeds are in m_cache; -1 before any pixel
-  DimSeeds m_cache[kCachedDims];
-  DimSeeds m_scratch;
+  int m_cached = -1;  // dimensions of m_pixel whose seeds are cached; -1 before any pixel
+  alignas(32) uint32_t m_shuffle_lo[kCachedDims + 8] = {}, m_shuffle_hi[kCachedDims + 8] = {};
+  alignas(32) uint32_t m_scramble_lo[kCachedDims + 8] = {}, m_scramble_hi[kCachedDims + 8] = {};
 };
 
 }  // namespace tray

@@ -2,6 +2,7 @@
 // rate and below independent sampling at equal sample counts.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <set>
 
@@ -93,6 +94,51 @@ TEST(Sampler, ValuesArePureFunctionsOfSeedPixelIndexAndDimension) {
     // Dimensions are decorrelated: the same sample's dimensions differ.
     EXPECT_NE(a[0][5].x, a[1][5].x) << sampler_name(k);
   }
+}
+
+TEST(Sampler, BatchedDimensionsEqualOneByOneDraws) {
+  // get_dims gives the bits of get_1d / get_2d called in turn, for the SIMD and the scalar code,
+  // with spp of one (no shuffle), below and above 256 (one and four tables), and dimensions
+  // well past the cached ones.
+  std::vector<uint8_t> widths;
+  for (int d = 0; d < 90; ++d) widths.push_back(uint8_t(d % 3 == 1 ? 1 : 2));
+  for (SamplerKind k : {SamplerKind::kIndependent, SamplerKind::kStratified, SamplerKind::kLatinHypercube, SamplerKind::kSobol})
+    for (uint32_t spp : {1u, 16u, 100u, 300u, 70000u})
+      for (bool simd : {true, false}) {
+        Sampler one = make_sampler(k, 9, spp), batch = make_sampler(k, 9, spp);
+        std::visit(
+            [&](auto& a) {
+              auto& b = std::get<std::decay_t<decltype(a)>>(batch);
+              for (uint32_t i : {0u, 1u, spp / 2, spp - 1}) {
+                for (uint32_t px : {2u, 3u}) {
+                  a.start_pixel_sample(px, 7, i);
+                  b.start_pixel_sample(px, 7, i);
+                  std::vector<float> expected, got(200);
+                  for (uint8_t w : widths) {
+                    if (w == 1) {
+                      expected.push_back(a.get_1d());
+                    } else {
+                      Vec2 v = a.get_2d();
+                      expected.push_back(v.x);
+                      expected.push_back(v.y);
+                    }
+                  }
+                  // In uneven pieces, as a path draws them vertex by vertex.
+                  float* out = got.data();
+                  for (size_t at = 0, piece = 1; at < widths.size(); at += piece, piece = piece % 11 + 2) {
+                    size_t n = std::min(piece, widths.size() - at);
+                    b.get_dims(widths.data() + at, int(n), out, simd);
+                    for (size_t d = at; d < at + n; ++d) out += widths[d];
+                  }
+                  got.resize(expected.size());
+                  for (size_t d = 0; d < expected.size(); ++d)
+                    ASSERT_EQ(std::bit_cast<uint32_t>(got[d]), std::bit_cast<uint32_t>(expected[d]))
+                        << sampler_name(k) << " spp " << spp << " simd " << simd << " sample " << i << " number " << d;
+                }
+              }
+            },
+            one);
+      }
 }
 
 // RMSE of estimating the integral of f over [0,1]^(2*dims) with n samples, over many pixels
