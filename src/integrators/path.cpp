@@ -1,6 +1,8 @@
 #include "integrators/path.h"
 
+#include <new>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace tray {
@@ -193,9 +195,11 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     if (depth >= max_depth) break;
 
     const Material& stored = scene.materials[material];
-    std::optional<Material> textured;  // constructed only when needed: a Material is large
-    if (stored.textured()) textured.emplace(stored.at(sp.uv, scene.textures));
-    const Material& mat = textured ? *textured : stored;
+    // A textured material is resolved into storage of its own, constructed only when needed:
+    // a Material is large, and neither zeroed nor destroyed here.
+    static_assert(std::is_trivially_destructible_v<Material>);
+    alignas(Material) unsigned char textured[sizeof(Material)];
+    const Material& mat = stored.textured() ? *new (textured) Material(stored.at(sp.uv, scene.textures)) : stored;
     if (aovs && depth == 0) aovs->albedo = mat.albedo_estimate();
     if (mat.is_black()) break;
     Frame frame = Frame::from_normal(sp.ns);
