@@ -9,6 +9,7 @@
 namespace tray {
 
 inline constexpr float kPi = 3.14159265358979323846f;
+inline constexpr double kPiD = 3.14159265358979323846;
 inline constexpr float kInvPi = 0.31830988618379067154f;
 inline constexpr float kInv2Pi = 0.15915494309189533577f;
 inline constexpr float kInv4Pi = 0.07957747154594766788f;

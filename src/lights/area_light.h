@@ -79,7 +79,7 @@ struct AreaLight {
     return LightSample{Le, wi, p, ns, uniform_cone_pdf(cos_max), false, false};
   }
 
-  Rgb power() const { return Le * (area() * kPi * (two_sided ? 2.0f : 1.0f)); }
+  double power() const { return double(Le.luminance()) * double(area()) * kPiD * (two_sided ? 2 : 1); }
 };
 
 }  // namespace tray

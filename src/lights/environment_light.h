@@ -38,7 +38,9 @@ struct EnvironmentLight {
   Rgb emitted(Vec3 world_dir) const;
   std::optional<LightSample> sample_li(Vec3 ref, Vec2 u) const;
   float pdf_li(Vec3 world_dir) const;
-  Rgb power() const { return map->average * (scale * 4.0f * kPi * kPi * scene_radius * scene_radius); }
+  double power() const {
+    return double(map->average.luminance()) * double(scale) * 4 * kPiD * kPiD * double(scene_radius) * double(scene_radius);
+  }
 
   // The (u, v) image coordinates of a light-frame direction and back.
   static Vec2 direction_to_uv(Vec3 d);

@@ -19,7 +19,7 @@ struct ConstantInfiniteLight {
     return LightSample{L, wi, Vec3(0.0f), Vec3(0.0f), uniform_sphere_pdf(), false, true};
   }
   float pdf_li(Vec3) const { return uniform_sphere_pdf(); }
-  Rgb power() const { return L * (4.0f * kPi * kPi * scene_radius * scene_radius); }
+  double power() const { return double(L.luminance()) * 4 * kPiD * kPiD * double(scene_radius) * double(scene_radius); }
 };
 
 }  // namespace tray

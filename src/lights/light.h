@@ -56,7 +56,10 @@ inline float escaped_pdf_li(const Light& l, Vec3 dir) {
 inline std::optional<LightSample> sample_li(const Light& l, Vec3 ref, Vec2 u) {
   return std::visit([&](const auto& x) { return x.sample_li(ref, u); }, l);
 }
-inline Rgb power(const Light& l) { return std::visit([](const auto& x) { return x.power(); }, l); }
+// The luminance of the light's emitted power, in double precision: lights whose power grows with
+// the scene's radius (infinite, environment and directional lights) would overflow a float in
+// scenes wider than about 1e19.
+inline double power(const Light& l) { return std::visit([](const auto& x) { return x.power(); }, l); }
 inline bool is_infinite(const Light& l) {
   return std::holds_alternative<ConstantInfiniteLight>(l) || std::holds_alternative<EnvironmentLight>(l) ||
          std::holds_alternative<DirectionalLight>(l);

@@ -44,11 +44,11 @@ std::optional<LightSample> MeshLight::sample_li(Vec3 ref, Vec2 u) const {
   return LightSample{L, wi, p, n, r2 / (cos_l * total_area), false, false};
 }
 
-Rgb MeshLight::power() const {
-  Rgb p(0.0f);
+double MeshLight::power() const {
+  double p = 0;
   for (size_t i = 0; i < triangles.size(); ++i) {
-    float area = (cdf[i] - (i ? cdf[i - 1] : 0.0f)) * total_area;
-    p += radiance[i] * (area * kPi * (two_sided ? 2.0f : 1.0f));
+    double area = double(cdf[i] - (i ? cdf[i - 1] : 0.0f)) * double(total_area);
+    p += double(radiance[i].luminance()) * area * kPiD * (two_sided ? 2 : 1);
   }
   return p;
 }

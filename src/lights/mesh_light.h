@@ -30,7 +30,7 @@ struct MeshLight {
   }
 
   std::optional<LightSample> sample_li(Vec3 ref, Vec2 u) const;
-  Rgb power() const;
+  double power() const;
 };
 
 }  // namespace tray

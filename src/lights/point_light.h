@@ -18,7 +18,7 @@ struct PointLight {
     if (r2 == 0) return std::nullopt;
     return LightSample{intensity / r2, d / std::sqrt(r2), p, Vec3(0.0f), 1.0f, true, false};
   }
-  Rgb power() const { return intensity * (4.0f * kPi); }
+  double power() const { return double(intensity.luminance()) * 4 * kPiD; }
 };
 
 }  // namespace tray

@@ -31,8 +31,9 @@ struct SpotLight {
     return LightSample{intensity * (f / r2), wi, p, Vec3(0.0f), 1.0f, true, false};
   }
   // The integral of the falloff over the sphere (pbrt-v4 eq. 12.3 in closed form).
-  Rgb power() const {
-    return intensity * (2 * kPi * ((1 - cos_falloff_start) + (cos_falloff_start - cos_total_width) / 2));
+  double power() const {
+    return double(intensity.luminance()) * 2 * kPiD *
+           ((1 - double(cos_falloff_start)) + (double(cos_falloff_start) - double(cos_total_width)) / 2);
   }
 };
 
@@ -46,7 +47,7 @@ struct DirectionalLight {
   std::optional<LightSample> sample_li(Vec3, Vec2) const {
     return LightSample{irradiance, -direction, Vec3(0.0f), Vec3(0.0f), 1.0f, true, true};
   }
-  Rgb power() const { return irradiance * (kPi * scene_radius * scene_radius); }
+  double power() const { return double(irradiance.luminance()) * kPiD * double(scene_radius) * double(scene_radius); }
 };
 
 }  // namespace tray

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "lights/light.h"
+#include "lights/light_sampler.h"
 #include "stats/chi2.h"
 
 namespace tray {
@@ -115,6 +116,34 @@ TEST(ChiSquare, MeshLight) {
       },
       pdf, o);
   EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST(LightSampler, PowersOfHugeScenesGiveFiniteProbabilities) {
+  // The power of an infinite or directional light grows with the scene's radius squared: at a
+  // radius of 1e25 it overflows a float. The probabilities stay those of the powers, in
+  // proportion, and every draw returns one of them.
+  ConstantInfiniteLight sky;
+  sky.L = Rgb(1.0f);
+  sky.scene_radius = 1e25f;
+  DirectionalLight sun{Vec3(0, 0, -1), Rgb(2.0f), 1e25f};
+  PointLight lamp;
+  lamp.intensity = Rgb(1.0f);
+  std::vector<Light> lights{sky, sun, lamp};
+  LightSampler ls;
+  ls.build(lights, LightSelection::kPower);
+  // 4 pi^2 r^2 against pi r^2 * 2: the sky has 2 pi times the sun's power; the lamp next to none.
+  const double sky_p = 4 * kPiD * kPiD, sun_p = 2 * kPiD;
+  EXPECT_NEAR(ls.probability(0), sky_p / (sky_p + sun_p), 1e-6);
+  EXPECT_NEAR(ls.probability(1), sun_p / (sky_p + sun_p), 1e-6);
+  EXPECT_GE(ls.probability(2), 0.0f);
+  EXPECT_LT(ls.probability(2), 1e-30f);
+  for (float u : {0.0f, 0.3f, 0.7f, 0.8f, 0.99f}) {
+    float prob = -1;
+    uint32_t i = ls.pick(u, prob);
+    ASSERT_LT(i, 2u) << u;
+    EXPECT_TRUE(std::isfinite(prob) && prob > 0) << u;
+    EXPECT_EQ(prob, ls.probability(i)) << u;
+  }
 }
 
 }  // namespace
