@@ -120,6 +120,8 @@ Transform Transform::look_at(Vec3 eye, Vec3 target, Vec3 up) {
   if (f[0] == 0 && f[1] == 0 && f[2] == 0) throw std::domain_error("look_at: eye and target coincide");
   f = norm(f);
   std::array<double, 3> u{up.x, up.y, up.z};
+  if (u[0] == 0 && u[1] == 0 && u[2] == 0) throw std::domain_error("look_at: up has zero length");
+  u = norm(u);  // a short up vector is as good as a long one
   auto r = crs(f, u);  // right = forward x up in a right-handed world
   double rl = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
   if (!(rl > 1e-9)) throw std::domain_error("look_at: up is parallel to the viewing direction");

@@ -354,10 +354,11 @@ ObjMesh load_obj(const std::string& path) {
 
   // tinyobjloader leaves out, without a word, triangles of polygons it cannot triangulate (with
   // every corner on a line, or crossing themselves): they count as degenerate.
-  size_t dropped = checker.triangles() > out.mesh.triangle_count() ? checker.triangles() - out.mesh.triangle_count() : 0;
-  dropped += remove_degenerate_triangles(out.mesh);
-  if (dropped > 0) warn(path, 0, fmt::format("{} degenerate triangles skipped", dropped));
-  if (out.mesh.triangle_count() == 0) fail(path, 0, "the mesh has no triangles (after removing degenerate ones)");
+  size_t untriangulated = checker.triangles() > out.mesh.triangle_count() ? checker.triangles() - out.mesh.triangle_count() : 0;
+  DroppedTriangles dropped = remove_degenerate_triangles(out.mesh);
+  dropped.degenerate += untriangulated;
+  if (dropped.total() > 0) warn(path, 0, fmt::format("{} skipped", dropped.describe()));
+  if (out.mesh.triangle_count() == 0) fail(path, 0, "the mesh has no triangles (after removing those that cannot be rendered)");
   return out;
 }
 

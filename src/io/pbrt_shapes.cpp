@@ -161,18 +161,21 @@ void PbrtBuilder::add_mesh(TriangleMesh m, std::vector<float> power_area, const 
   for (Vec3 p : m.positions) box.expand(p);
   if (!m.positions.empty() && !within_coordinate_limit(box))
     pbrt_error(loc, fmt::format("{}: the mesh reaches beyond the coordinate limit of 1e30", what));
-  // Drop degenerate triangles, keeping power_area in step.
+  // Drop the triangles that cannot be rendered, keeping power_area in step.
   size_t kept = 0, n = m.triangle_count();
+  DroppedTriangles dropped;
   for (size_t f = 0; f < n; ++f) {
-    float a = triangle_area(m, f);
-    if (!(a > 0) || !std::isfinite(a)) continue;
+    const uint32_t* i = &m.indices[3 * f];
+    TriangleFault fault = triangle_fault(m.positions[i[0]], m.positions[i[1]], m.positions[i[2]]);
+    dropped.add(fault);
+    if (fault != TriangleFault::kNone) continue;
     for (int k = 0; k < 3; ++k) m.indices[3 * kept + size_t(k)] = m.indices[3 * f + size_t(k)];
     if (!power_area.empty()) power_area[kept] = power_area[f];
     ++kept;
   }
   m.indices.resize(3 * kept);
   if (!power_area.empty()) power_area.resize(kept);
-  if (kept < n) m_diag.warn(loc, fmt::format("{}: {} degenerate triangles were skipped", what, n - kept));
+  if (kept < n) m_diag.warn(loc, fmt::format("{}: {} skipped", what, dropped.describe()));
   if (kept == 0) return;
   count_primitives(kept, loc);
 
@@ -395,8 +398,9 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
           std::swap(t.n[1], t.n[2]);
           std::swap(t.t[1], t.t[2]);
         }
-        if (!(t.area() > 0) || !std::isfinite(t.area())) {
-          m_diag.warn(d.loc, fmt::format("{}: the triangle is degenerate and was skipped", what));
+        if (TriangleFault fault = triangle_fault(t.p[0], t.p[1], t.p[2]); fault != TriangleFault::kNone) {
+          m_diag.warn(d.loc, fmt::format("{}: the triangle is {} and was skipped", what,
+                                         fault == TriangleFault::kDegenerate ? "degenerate" : "too large for single precision (edges beyond about 4e9)"));
         } else {
           add_geometry(t, t.area(), target, d.loc);
         }

@@ -487,9 +487,9 @@ TriangleMesh parse_ply(std::string_view bytes, const std::string& file) {
   if (h.format == Format::ascii) read_data(AsciiCursor(bytes, h, file), h, mesh, has_normals, has_uvs);
   else read_data(BinaryCursor(bytes, h, file), h, mesh, has_normals, has_uvs);
 
-  size_t dropped = remove_degenerate_triangles(mesh);
-  if (dropped > 0) warn(file, 0, fmt::format("{} degenerate triangles skipped", dropped));
-  if (mesh.triangle_count() == 0) fail_at_line(file, 0, "the mesh has no triangles (after removing degenerate ones)");
+  DroppedTriangles dropped = remove_degenerate_triangles(mesh);
+  if (dropped.total() > 0) warn(file, 0, fmt::format("{} skipped", dropped.describe()));
+  if (mesh.triangle_count() == 0) fail_at_line(file, 0, "the mesh has no triangles (after removing those that cannot be rendered)");
   return mesh;
 }
 

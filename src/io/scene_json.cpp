@@ -341,7 +341,11 @@ struct Loader {
       Vec3 u = o.vec3("edge_u", Vec3(2, 0, 0));
       Vec3 v = o.vec3("edge_v", Vec3(0, 2, 0));
       Quad q(t.point(p), t.vector(u), t.vector(v));
-      if (!(q.area() > 0) || !std::isfinite(q.area())) o.path().fail("the quad's edges are parallel (zero area)");
+      switch (triangle_fault(Vec3(0.0f), q.eu, q.ev)) {
+        case TriangleFault::kNone: break;
+        case TriangleFault::kDegenerate: o.path().fail("the quad's edges are parallel (zero area)");
+        case TriangleFault::kTooLarge: o.path().fail("the quad is too large for single precision (edges beyond about 4e9)");
+      }
       return q;
     }
     if (type == "triangle") {
@@ -368,7 +372,11 @@ struct Loader {
           tri.t[i] = Vec2(float(v[0]), float(v[1]));
         }
       }
-      if (!(tri.area() > 0) || !std::isfinite(tri.area())) vp.fail("the triangle is degenerate (zero area)");
+      switch (triangle_fault(tri.p[0], tri.p[1], tri.p[2])) {
+        case TriangleFault::kNone: break;
+        case TriangleFault::kDegenerate: vp.fail("the triangle is degenerate (zero area)");
+        case TriangleFault::kTooLarge: vp.fail("the triangle is too large for single precision (edges beyond about 4e9)");
+      }
       return tri;
     }
     o.at("type").fail(fmt::format("unknown shape type \"{}\" (expected sphere, disc, quad, triangle or mesh)", type));
@@ -426,8 +434,9 @@ struct Loader {
     }
     if (t.swaps_handedness() != flip)
       for (size_t i = 0; i + 2 < m.geom.indices.size(); i += 3) std::swap(m.geom.indices[i + 1], m.geom.indices[i + 2]);
-    size_t dropped = remove_degenerate_triangles(m.geom);
-    if (dropped) warn(file_path, 0, fmt::format("{}: {} triangles became degenerate in world space and were skipped", at.path, dropped));
+    DroppedTriangles dropped = remove_degenerate_triangles(m.geom);
+    if (dropped.total())
+      warn(file_path, 0, fmt::format("{}: in world space, {} skipped", at.path, dropped.describe()));
     if (m.geom.triangle_count() == 0) at.fail("the mesh has no triangles");
     count_primitives(m.geom.triangle_count(), at);
 

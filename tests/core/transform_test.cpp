@@ -51,5 +51,22 @@ TEST(Transform, SingularAndNonFiniteMatricesAreRefused) {
     for (int j = 0; j < 4; ++j) EXPECT_NEAR(id.m[i][j], i == j ? 1 : 0, 1e-12);
 }
 
+TEST(Transform, LookAtTakesTheDirectionOfUpWhateverItsLength) {
+  // A short up vector is a direction like any other; only a zero one, or one along the view,
+  // has none.
+  Transform unit = Transform::look_at(Vec3(1, 2, 3), Vec3(0, 0, 0), Vec3(0, 1, 0));
+  for (float s : {1e-20f, 1e-6f, 1e20f}) {
+    Transform t = Transform::look_at(Vec3(1, 2, 3), Vec3(0, 0, 0), Vec3(0, s, 0));
+    for (Vec3 v : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}) {
+      Vec3 a = t.vector(v), b = unit.vector(v);
+      EXPECT_NEAR(a.x, b.x, 1e-6f) << s;
+      EXPECT_NEAR(a.y, b.y, 1e-6f) << s;
+      EXPECT_NEAR(a.z, b.z, 1e-6f) << s;
+    }
+  }
+  EXPECT_THROW(Transform::look_at(Vec3(1, 2, 3), Vec3(0.0f), Vec3(0.0f)), std::domain_error);
+  EXPECT_THROW(Transform::look_at(Vec3(1, 2, 3), Vec3(0.0f), Vec3(1e-20f, 2e-20f, 3e-20f)), std::domain_error);
+}
+
 }  // namespace
 }  // namespace tray

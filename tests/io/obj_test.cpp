@@ -164,7 +164,7 @@ TEST_F(ObjFiles, DegenerateTrianglesAreSkippedWithAWarning) {
   TriangleMesh m = load_obj(path).mesh;
   std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(m.triangle_count(), 1u);
-  EXPECT_NE(err.find(path + ": warning: 1 degenerate triangles skipped"), std::string::npos) << err;
+  EXPECT_NE(err.find(path + ": warning: 1 degenerate triangle skipped"), std::string::npos) << err;
 }
 
 TEST_F(ObjFiles, TrianglesOfPolygonsThatCannotBeTriangulatedCountAsSkipped) {

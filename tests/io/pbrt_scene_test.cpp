@@ -312,7 +312,7 @@ TEST_F(PbrtScene, MeshErrorsAndWarnings) {
   PbrtLoad l = load("WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0 2 2 2] \"integer indices\" [0 1 2 0 1 1]\n"
                     "  \"normal N\" [0 0 1]\nShape \"sphere\" \"float alpha\" 0\n");
   EXPECT_NE(warning(l, "scene.pbrt:3: warning: Shape \"trianglemesh\": the number of normals"), "");
-  EXPECT_NE(warning(l, "1 degenerate triangles were skipped"), "");
+  EXPECT_NE(warning(l, "1 degenerate triangle skipped"), "");
   EXPECT_NE(warning(l, "alpha 0 makes the shape invisible"), "");
   EXPECT_EQ(l.scene.shapes.size(), 0u);
   ASSERT_EQ(l.scene.meshes.size(), 1u);

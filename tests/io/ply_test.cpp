@@ -228,7 +228,7 @@ TEST_F(PlyFiles, DegenerateTrianglesAreSkippedWithAWarning) {
   TriangleMesh m = load_ply(write("degenerate.ply", text));
   std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(m.indices, (std::vector<uint32_t>{0, 1, 2}));
-  EXPECT_NE(err.find("1 degenerate triangles skipped"), std::string::npos) << err;
+  EXPECT_NE(err.find("1 degenerate triangle skipped"), std::string::npos) << err;
 }
 
 // ---- Malformed files ----
