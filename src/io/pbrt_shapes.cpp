@@ -411,8 +411,6 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
   } else if (type == "plymesh") {
     std::string file = p.get_string("filename", "");
     if (file.empty()) pbrt_error(d.loc, fmt::format("{}: \"string filename\" is required", what));
-    if (file.size() > 3 && file.compare(file.size() - 3, 3, ".gz") == 0)
-      pbrt_error(p.find("filename")->loc, fmt::format("{}: compressed PLY files are not supported; decompress \"{}\" first (gunzip)", what, file));
     TriangleMesh m = load_ply(resolve_path(file, p.find("filename")->loc));
     m.face_material.clear();
     add_triangles(std::move(m), {});

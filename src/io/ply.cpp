@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/gzip.h"
 #include "io/scene_json.h"
 
 namespace tray {
@@ -497,6 +498,7 @@ TriangleMesh load_ply(const std::string& path) {
   // A device or a FIFO would block or never end: only regular files are read.
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) fail_at_line(path, 0, "not a regular file");
+  if (has_gzip_extension(path)) return parse_ply(read_gzip_file(path, kMaxFileBytes), path);
   return parse_ply(read_text_file(path, kMaxFileBytes), path);
 }
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "io/gzip.h"
 #include "core/math.h"
 #include "io/image_io.h"
 #include "io/material_json.h"
@@ -409,8 +410,9 @@ struct Loader {
     bool flip = o.boolean("flip_normals", false);
     Mesh m;
     std::vector<ObjMaterial> file_materials;
-    std::string ext = fs::path(path).extension().string();
+    std::string ext = fs::path(has_gzip_extension(path) ? path.substr(0, path.size() - 3) : path).extension().string();
     for (auto& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    if (has_gzip_extension(path) && ext != ".ply") ext += " (compressed)";
     if (ext == ".ply") {
       m.geom = load_ply(path);
     } else if (ext == ".obj") {
@@ -418,7 +420,7 @@ struct Loader {
       m.geom = std::move(om.mesh);
       file_materials = std::move(om.materials);
     } else {
-      o.at("file").fail(fmt::format("unsupported mesh format \"{}\" (expected .obj or .ply)", ext));
+      o.at("file").fail(fmt::format("unsupported mesh format \"{}\" (expected .obj, .ply or .ply.gz)", ext));
     }
     // To world space; a mirroring transform would turn the triangles inside out, so their
     // winding is reversed to keep the front side.

@@ -1,6 +1,7 @@
 // What pbrt directives become in the Scene: transforms, attributes, instancing, camera and
 // settings, shapes, materials, textures and lights, with the warnings for what is approximated.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cmath>
 
@@ -326,6 +327,16 @@ TEST_F(PbrtScene, PlyMeshes) {
   ASSERT_EQ(l.scene.meshes.size(), 1u);
   EXPECT_EQ(l.scene.meshes[0].geom.positions[1], Vec3(1, 0, 5));
   EXPECT_NE(error("WorldBegin\nShape \"plymesh\" \"string filename\" \"none.ply\""), "");
+  // pbrt scenes often ship their meshes gzip-compressed.
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n2 0 0\n0 1 0\n3 0 1 2\n";
+  gzFile gz = gzopen(path("tri2.ply.gz").c_str(), "wb");
+  ASSERT_NE(gz, nullptr);
+  ASSERT_EQ(gzwrite(gz, ply.data(), unsigned(ply.size())), int(ply.size()));
+  ASSERT_EQ(gzclose(gz), Z_OK);
+  PbrtLoad lz = load("WorldBegin\nShape \"plymesh\" \"string filename\" \"tri2.ply.gz\"");
+  ASSERT_EQ(lz.scene.meshes.size(), 1u);
+  EXPECT_EQ(lz.scene.meshes[0].geom.positions[1], Vec3(2, 0, 0));
 }
 
 TEST_F(PbrtScene, Materials) {
