@@ -24,6 +24,16 @@ struct Frame {
     Vec3 t(b, sign + n.y * n.y * a, -n.y);
     return {s, t, n};
   }
+  // A frame around unit normal n whose first axis follows tangent direction `tangent` (projected
+  // onto the plane of n): the frame that anisotropic BRDFs are oriented by. Falls back to
+  // from_normal when the tangent has no component in that plane.
+  static Frame from_normal_tangent(Vec3 n, Vec3 tangent) {
+    Vec3 s = tangent - n * dot(n, tangent);
+    float l2 = dot(s, s);
+    if (!(l2 > 1e-12f * dot(tangent, tangent)) || !std::isfinite(l2)) return from_normal(n);
+    s = s / std::sqrt(l2);
+    return {s, cross(n, s), n};
+  }
   Vec3 to_local(Vec3 v) const { return {dot(v, s), dot(v, t), dot(v, n)}; }
   Vec3 to_world(Vec3 v) const { return s * v.x + t * v.y + n * v.z; }
 };

@@ -51,6 +51,12 @@ struct Disc {
     return s;
   }
 
+  // u = distance from the centre / r: dp/du points outward along the radius.
+  Vec3 dpdu(const Hit& h) const {
+    float phi = 2 * kPi * h.uv.y;
+    return (frame.s * std::cos(phi) + frame.t * std::sin(phi)) * r;
+  }
+
   AreaSample sample_area(Vec2 u) const {
     Vec2 d = square_to_disc_concentric(u);
     return {c + frame.s * (d.x * r) + frame.t * (d.y * r), frame.n, 1.0f / area()};

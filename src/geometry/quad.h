@@ -54,6 +54,8 @@ struct Quad {
     return s;
   }
 
+  Vec3 dpdu(const Hit&) const { return eu; }
+
   AreaSample sample_area(Vec2 u) const { return {p + eu * u.x + ev * u.y, n, 1.0f / area_}; }
 };
 

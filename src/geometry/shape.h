@@ -19,6 +19,7 @@ concept ShapeLike = requires(const S& s, const Ray& r, float& t, Vec2& uv, const
   { s.area() } -> std::convertible_to<float>;
   { s.intersect(r, t, uv) } -> std::same_as<bool>;
   { s.surface(r, h) } -> std::same_as<SurfacePoint>;
+  { s.dpdu(h) } -> std::same_as<Vec3>;
   { s.sample_area(u) } -> std::same_as<AreaSample>;
 };
 static_assert(ShapeLike<Sphere> && ShapeLike<Disc> && ShapeLike<Quad> && ShapeLike<Triangle>);
@@ -41,6 +42,10 @@ struct Shape {
   }
   AreaSample sample_area(Vec2 u) const {
     return std::visit([&](const auto& g) { return g.sample_area(u); }, geometry);
+  }
+  // The direction in which the surface parameter u grows at a hit (not normalised).
+  Vec3 dpdu(const Hit& h) const {
+    return std::visit([&](const auto& g) { return g.dpdu(h); }, geometry);
   }
 };
 

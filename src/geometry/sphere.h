@@ -58,6 +58,12 @@ struct Sphere {
     return s;
   }
 
+  // u = phi / 2 pi around z: dp/du is tangent to the circle of latitude (zero at the poles).
+  Vec3 dpdu(const Hit& h) const {
+    float phi = 2 * kPi * h.uv.x;
+    return Vec3(-std::sin(phi), std::cos(phi), 0) * (2 * kPi * r);
+  }
+
   AreaSample sample_area(Vec2 u) const {
     Vec3 n = square_to_uniform_sphere(u);
     return {c + n * r, flip ? -n : n, 1.0f / area()};

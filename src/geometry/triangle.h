@@ -9,6 +9,16 @@
 
 namespace tray {
 
+// dp/du of the triangle (p0, p1, p2) with texture coordinates (t0, t1, t2): the direction in
+// which u grows on its plane. When the coordinates do not span a plane, the first edge.
+inline Vec3 triangle_dpdu(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 t0, Vec2 t1, Vec2 t2) {
+  Vec2 d02 = t0 - t2, d12 = t1 - t2;
+  float det = d02.x * d12.y - d02.y * d12.x;
+  Vec3 dpdu = ((p0 - p2) * d12.y - (p1 - p2) * d02.y) / det;
+  if (det == 0 || !is_finite(dpdu) || length_squared(dpdu) == 0) return p1 - p0;
+  return dpdu;
+}
+
 struct Triangle {
   Vec3 p[3];
   Vec3 n[3];  // shading normals, used when has_normals
@@ -42,6 +52,8 @@ struct Triangle {
     s.uv = t[0] * b0 + t[1] * b1 + t[2] * b2;
     return s;
   }
+
+  Vec3 dpdu(const Hit&) const { return triangle_dpdu(p[0], p[1], p[2], t[0], t[1], t[2]); }
 
   AreaSample sample_area(Vec2 u) const {
     Vec2 b = square_to_triangle(u);

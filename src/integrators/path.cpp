@@ -202,7 +202,9 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     const Material& mat = stored.textured() ? *new (textured) Material(stored.at(sp.uv, scene.textures)) : stored;
     if (aovs && depth == 0) aovs->albedo = mat.albedo_estimate();
     if (mat.is_black()) break;
-    Frame frame = Frame::from_normal(sp.ns);
+    // Isotropic BRDFs look the same in any frame around the normal; anisotropic ones are
+    // oriented by the surface's dp/du.
+    Frame frame = mat.is_anisotropic() ? Frame::from_normal_tangent(sp.ns, scene.tangent(hit)) : Frame::from_normal(sp.ns);
     Vec3 wo_local = frame.to_local(wo);
     // The BRDF is sampled before the light: the two do not depend on each other, and the
     // sampling arithmetic then overlaps the light sampling.

@@ -33,6 +33,17 @@ void Material::update_selection() {
   for (int i = 0; i < m_count; ++i) m_select[i] /= total;
   m_all_delta = all_delta;
   m_all_diffuse = all_diffuse;
+  m_anisotropic = false;
+  for (int i = 0; i < m_count; ++i) {
+    const TrowbridgeReitz* d = std::visit(
+        [](const auto& m) -> const TrowbridgeReitz* {
+          if constexpr (requires { m.distribution(); }) return &m.distribution();
+          else if constexpr (requires { m.distribution; }) return &m.distribution;
+          else return nullptr;
+        },
+        m_components[i].brdf);
+    if (d && d->alpha_x != d->alpha_y) m_anisotropic = true;
+  }
 }
 
 Rgb Material::albedo_estimate() const {

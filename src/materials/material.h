@@ -43,6 +43,10 @@ class Material {
   bool is_delta() const { return m_all_delta; }
   // True when every component is a diffuse lobe (for the diffuse-bounce account).
   bool is_diffuse() const { return m_all_diffuse; }
+  // True when some component's microfacets have different widths along the two tangent axes:
+  // its BRDF then depends on the frame's orientation around the normal, which follows the
+  // surface's dp/du (Scene::tangent).
+  bool is_anisotropic() const { return m_anisotropic; }
   // Directional albedo estimate of the whole material, sum_i w_i a_i.
   Rgb albedo_estimate() const;
   // True when the material reflects nothing (a pure emitter, say).
@@ -69,6 +73,7 @@ class Material {
   int m_count = 0;
   bool m_all_delta = false;
   bool m_all_diffuse = false;
+  bool m_anisotropic = false;
   // Fixed-size, so that resolving textures per hit copies and never allocates.
   std::array<TextureBinding, kMaxBindings> m_bindings{};
   int m_binding_count = 0;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "geometry/surface.h"
+#include "geometry/triangle.h"
 #include "geometry/triangle_mesh.h"
 
 namespace tray {
@@ -43,6 +44,13 @@ struct Mesh {
     }
     s.uv = geom.uvs.empty() ? b : geom.uvs[i[0]] * b0 + geom.uvs[i[1]] * b.x + geom.uvs[i[2]] * b.y;
     return s;
+  }
+  // dp/du of triangle tri from the texture coordinates (the barycentrics when there are none).
+  Vec3 dpdu(uint32_t tri) const {
+    const uint32_t* i = &geom.indices[3 * size_t(tri)];
+    const Vec3 p0 = geom.positions[i[0]], p1 = geom.positions[i[1]], p2 = geom.positions[i[2]];
+    if (geom.uvs.empty()) return p1 - p0;
+    return triangle_dpdu(p0, p1, p2, geom.uvs[i[0]], geom.uvs[i[1]], geom.uvs[i[2]]);
   }
 };
 

@@ -72,6 +72,12 @@ struct Scene {
     int32_t light;
     uint32_t tri;  // the mesh triangle, for mesh lights
   };
+  // The direction of growing u at a hit (dp/du, not normalised), which orients anisotropic BRDFs.
+  Vec3 tangent(const Hit& hit) const {
+    if (hit.prim < shapes.size()) return shapes[hit.prim].dpdu(hit);
+    auto [m, tri] = geometry.mesh_triangle(hit.prim);
+    return meshes[m].dpdu(tri);
+  }
   HitInfo resolve(const Ray& ray, const Hit& hit) const {
     if (hit.prim < shapes.size()) {
       const Shape& s = shapes[hit.prim];

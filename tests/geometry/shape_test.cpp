@@ -1,0 +1,56 @@
+// dp/du of every shape: the direction in which the surface parameter u grows, checked against a
+// finite difference of the shape's own parametrisation.
+#include <gtest/gtest.h>
+
+#include "geometry/shape.h"
+#include "scene/mesh.h"
+
+namespace tray {
+namespace {
+
+void expect_parallel(Vec3 a, Vec3 b, const char* what) {
+  ASSERT_GT(length(a), 0) << what;
+  ASSERT_GT(length(b), 0) << what;
+  EXPECT_GT(dot(normalize(a), normalize(b)), 0.999f) << what;
+}
+
+TEST(Shape, DpduFollowsTheParametrisation) {
+  // Quad: u runs along edge_u.
+  Quad q(Vec3(1, 2, 3), Vec3(0, 2, 0), Vec3(0, 0, -1));
+  expect_parallel(q.dpdu(Hit{1, 0, Vec2(0.3f, 0.6f)}), Vec3(0, 1, 0), "quad");
+  // Triangle: texture coordinates turned by 90 degrees turn dp/du with them.
+  Triangle t;
+  t.p[0] = Vec3(0, 0, 0), t.p[1] = Vec3(1, 0, 0), t.p[2] = Vec3(0, 1, 0);
+  t.t[0] = Vec2(0, 0), t.t[1] = Vec2(1, 0), t.t[2] = Vec2(0, 1);
+  expect_parallel(t.dpdu(Hit{}), Vec3(1, 0, 0), "triangle");
+  t.t[1] = Vec2(0, 1), t.t[2] = Vec2(-1, 0);  // u = -b2: it grows away from p2, along -y
+  expect_parallel(t.dpdu(Hit{}), Vec3(0, -1, 0), "turned triangle");
+  t.t[1] = t.t[2] = Vec2(0, 0);  // no parametrisation: the first edge
+  expect_parallel(t.dpdu(Hit{}), Vec3(1, 0, 0), "unparametrised triangle");
+  // Sphere: u = phi / 2 pi, so dp/du is the finite difference of the point along u.
+  Sphere s{Vec3(1, 1, 1), 2};
+  for (Vec3 d : {Vec3(1, 0, 0), normalize(Vec3(-1, 2, 0.5f)), normalize(Vec3(0.3f, -0.2f, -0.9f))}) {
+    Vec3 p = s.c + d * s.r;
+    Vec2 uv = s.param(p);
+    float phi = 2 * kPi * (uv.x + 1e-3f), theta = kPi * uv.y;
+    Vec3 p2 = s.c + Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)) * s.r;
+    expect_parallel(s.dpdu(Hit{1, 0, uv}), p2 - p, "sphere");
+  }
+  // Disc: u = distance from the centre / r.
+  Disc disc(Vec3(0, 0, 1), Vec3(0, 0, 1), 2);
+  Ray r{Vec3(0.5f, 0.7f, 3), Vec3(0, 0, -1), kInfinity};
+  float th;
+  Vec2 uv;
+  ASSERT_TRUE(disc.intersect(r, th, uv));
+  expect_parallel(disc.dpdu(Hit{th, 0, uv}), Vec3(0.5f, 0.7f, 0), "disc");
+  // Mesh: from its uvs, or its barycentrics (the first edge) without them.
+  Mesh m;
+  m.geom.positions = {Vec3(0, 0, 0), Vec3(0, 0, 2), Vec3(0, 3, 0)};
+  m.geom.indices = {0, 1, 2};
+  expect_parallel(m.dpdu(0), Vec3(0, 0, 1), "mesh without uvs");
+  m.geom.uvs = {Vec2(0, 0), Vec2(0, 1), Vec2(1, 0)};
+  expect_parallel(m.dpdu(0), Vec3(0, 1, 0), "mesh with uvs");
+}
+
+}  // namespace
+}  // namespace tray
