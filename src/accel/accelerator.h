@@ -37,15 +37,12 @@ class Accelerator {
   }
   // The closest hit of `ray` and the occlusion of `shadow`, as intersect and occluded give
   // them; in one traversal where the implementation has one (the bvh).
-  struct PairResult {
-    bool hit, occluded;
-  };
+  using PairResult = Bvh::PairResult;
   PairResult intersect_and_occluded(const Ray& ray, Hit& hit, const Ray& shadow) const {
     return std::visit(
         [&](const auto& a) -> PairResult {
           if constexpr (requires { a.intersect_and_occluded(ray, hit, shadow); }) {
-            auto r = a.intersect_and_occluded(ray, hit, shadow);
-            return {r.hit, r.occluded};
+            return a.intersect_and_occluded(ray, hit, shadow);
           } else {
             bool h = a.intersect(ray, hit);
             return {h, a.occluded(shadow)};

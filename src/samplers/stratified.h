@@ -74,8 +74,10 @@ class StratifiedSampler {
   Pattern pattern() const { return m_pattern; }
 
  private:
-  // The k-th hash of the current dimension: a splitmix64 stream from the pixel's hash.
-  uint64_t dim_hash(uint32_t k) const { return mix64(m_pixel_hash + (uint64_t(m_dim) * 4 + k) * 0x9e3779b97f4a7c15ull); }
+  // The k-th hash of a dimension (the current one by default): a splitmix64 stream from the
+  // pixel's hash.
+  uint64_t dim_hash(uint32_t k) const { return dim_hash(m_dim, k); }
+  uint64_t dim_hash(uint32_t dim, uint32_t k) const { return mix64(m_pixel_hash + (uint64_t(dim) * 4 + k) * 0x9e3779b97f4a7c15ull); }
   float jitter(uint32_t k) const { return hash_to_float(mix64(dim_hash(k) ^ m_index)); }
   float get_1d_strata();
   Vec2 get_2d_strata();
@@ -90,10 +92,7 @@ class StratifiedSampler {
   static constexpr int kCachedDims = 64;
   void cache_seeds(uint32_t dims) {
     for (; m_cached < int(dims); ++m_cached) {
-      uint32_t saved = m_dim;
-      m_dim = uint32_t(m_cached);
-      uint64_t shuffle = dim_hash(0), scramble = dim_hash(1);
-      m_dim = saved;
+      uint64_t shuffle = dim_hash(uint32_t(m_cached), 0), scramble = dim_hash(uint32_t(m_cached), 1);
       m_shuffle_lo[m_cached] = uint32_t(shuffle);
       m_shuffle_hi[m_cached] = uint32_t(shuffle >> 32);
       m_scramble_lo[m_cached] = uint32_t(scramble);

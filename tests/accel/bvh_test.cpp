@@ -180,6 +180,14 @@ TEST(Bvh, EmptySceneHasNoHits) {
   EXPECT_FALSE(bvh.occluded(Ray{Vec3(0.0f), Vec3(0, 0, 1), kInfinity}));
 }
 
+// The same primitive, distance and barycentrics, bit for bit.
+void expect_same_bits(const Hit& a, const Hit& b, int ray) {
+  EXPECT_EQ(a.prim, b.prim) << "ray " << ray;
+  EXPECT_EQ(std::bit_cast<uint32_t>(a.t), std::bit_cast<uint32_t>(b.t)) << "ray " << ray;
+  EXPECT_EQ(std::bit_cast<uint32_t>(a.uv.x), std::bit_cast<uint32_t>(b.uv.x)) << "ray " << ray;
+  EXPECT_EQ(std::bit_cast<uint32_t>(a.uv.y), std::bit_cast<uint32_t>(b.uv.y)) << "ray " << ray;
+}
+
 TEST(Bvh, SimdAndScalarKernelsGiveTheSameBits) {
   // Both kernels test a leaf's four triangles against the same t_max and keep the lowest lane
   // of the nearest hit; the SSE one does the scalar arithmetic in the same order. Rays aimed at
@@ -208,10 +216,7 @@ TEST(Bvh, SimdAndScalarKernelsGiveTheSameBits) {
     EXPECT_EQ(simd.occluded(r), scalar.occluded(r)) << "ray " << i;
     if (!fs) continue;
     ++hits;
-    EXPECT_EQ(hs.prim, hc.prim) << "ray " << i;
-    EXPECT_EQ(std::bit_cast<uint32_t>(hs.t), std::bit_cast<uint32_t>(hc.t)) << "ray " << i;
-    EXPECT_EQ(std::bit_cast<uint32_t>(hs.uv.x), std::bit_cast<uint32_t>(hc.uv.x)) << "ray " << i;
-    EXPECT_EQ(std::bit_cast<uint32_t>(hs.uv.y), std::bit_cast<uint32_t>(hc.uv.y)) << "ray " << i;
+    expect_same_bits(hs, hc, i);
   }
   EXPECT_GT(hits, 4000);
 }
@@ -244,10 +249,7 @@ TEST(Bvh, PairTraversalAnswersAsTheSingleQueries) {
       (occ ? blocked : open) += 1;
       if (!h) continue;
       ++hits;
-      EXPECT_EQ(paired.prim, single.prim) << "ray " << i;
-      EXPECT_EQ(std::bit_cast<uint32_t>(paired.t), std::bit_cast<uint32_t>(single.t)) << "ray " << i;
-      EXPECT_EQ(std::bit_cast<uint32_t>(paired.uv.x), std::bit_cast<uint32_t>(single.uv.x)) << "ray " << i;
-      EXPECT_EQ(std::bit_cast<uint32_t>(paired.uv.y), std::bit_cast<uint32_t>(single.uv.y)) << "ray " << i;
+      expect_same_bits(paired, single, i);
     }
   }
   // Both answers of both queries occur often.
