@@ -5,11 +5,9 @@
 
 #include <algorithm>
 #include <cctype>
-#include <filesystem>
-#include <fstream>
-#include <vector>
 
 #include "core/error.h"
+#include "io/scene_json.h"
 
 namespace tray {
 
@@ -20,13 +18,9 @@ bool has_gzip_extension(const std::string& path) {
   return ext == ".gz";
 }
 
-std::string read_gzip_file(const std::string& path, size_t max_bytes) {
-  auto fail = [&](const std::string& what) { throw InputError(located(path, 0, what)); };
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) fail("not a regular file");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) fail("cannot open the file");
-
+std::string gunzip(std::string_view bytes, size_t max_bytes, const std::string& file) {
+  auto fail = [&](const std::string& what) { throw InputError(located(file, 0, what)); };
+  if (bytes.empty()) fail("the file is empty: no gzip data");
   z_stream z{};
   // 15 + 16: a gzip wrapper (not zlib's or raw deflate), with the largest window.
   if (inflateInit2(&z, 15 + 16) != Z_OK) fail("cannot start decompressing (zlib)");
@@ -35,23 +29,21 @@ std::string read_gzip_file(const std::string& path, size_t max_bytes) {
     ~End() { inflateEnd(&z); }
   } end{z};
 
+  // The input in pieces that fit zlib's 32-bit counts.
   constexpr size_t kChunk = size_t(1) << 20;
-  std::vector<unsigned char> in(kChunk);
+  size_t consumed = 0;
   std::string out;
-  int members = 0;         // complete members read
-  bool in_member = false;  // inside a member: started and not yet ended
+  int members = 0;          // complete members read
+  bool in_member = false;   // inside a member: started and not yet ended
   size_t member_begin = 0;  // where the current member's output begins
   auto zlib_says = [&] { return std::string(z.msg ? z.msg : "zlib error"); };
   for (;;) {
     if (z.avail_in == 0) {
-      f.read(reinterpret_cast<char*>(in.data()), std::streamsize(in.size()));
-      std::streamsize got = f.gcount();
-      if (got <= 0) {
-        if (f.bad()) fail("cannot read the file");
-        break;  // the end of the file
-      }
-      z.next_in = in.data();
-      z.avail_in = uInt(got);
+      if (consumed == bytes.size()) break;
+      size_t n = std::min(kChunk, bytes.size() - consumed);
+      z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data() + consumed));
+      z.avail_in = uInt(n);
+      consumed += n;
     }
     if (!in_member) {
       // Bytes after a complete member: another member follows (as `cat a.gz b.gz` makes one).
@@ -59,12 +51,12 @@ std::string read_gzip_file(const std::string& path, size_t max_bytes) {
       in_member = true;
       member_begin = out.size();
     }
-    // Output in steps of at most a chunk, so that the buffer grows with the data only. When it
-    // is full, one byte of room more shows whether the data would go on.
+    // Output in steps that double from 4 KiB to a chunk, so that the buffer grows with the data
+    // only. When it is full, one byte of room more shows whether the data would go on.
     const size_t before = out.size();
     unsigned char probe;
     if (before < max_bytes) {
-      size_t room = std::min(kChunk, max_bytes - before);
+      size_t room = std::min({std::clamp(before, size_t(4096), kChunk), max_bytes - before});
       out.resize(before + room);
       z.next_out = reinterpret_cast<unsigned char*>(out.data() + before);
       z.avail_out = uInt(room);
@@ -89,9 +81,13 @@ std::string read_gzip_file(const std::string& path, size_t max_bytes) {
       fail(fmt::format("the gzip data is damaged ({})", zlib_says()));
     }
   }
-  if (members == 0 && !in_member) fail("the file is empty: no gzip data");
   if (in_member) fail("the gzip data ends early: the file is truncated");
   return out;
+}
+
+std::string read_gzip_file(const std::string& path, size_t max_bytes) {
+  constexpr size_t kMaxCompressedBytes = size_t(4) << 30;  // as for the files tray reads as they are
+  return gunzip(read_text_file(path, kMaxCompressedBytes), max_bytes, path);
 }
 
 }  // namespace tray

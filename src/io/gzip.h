@@ -2,6 +2,7 @@
 // (mesh.ply.gz).
 #pragma once
 #include <string>
+#include <string_view>
 
 namespace tray {
 
@@ -13,5 +14,8 @@ bool has_gzip_extension(const std::string& path);
 // truncated, or when it decompresses to more than max_bytes (the buffer grows with the data
 // and never beyond that, whatever the file's trailer claims).
 std::string read_gzip_file(const std::string& path, size_t max_bytes);
+
+// The same for gzip data in memory; `file` is the name errors give.
+std::string gunzip(std::string_view bytes, size_t max_bytes, const std::string& file);
 
 }  // namespace tray
