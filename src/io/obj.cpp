@@ -246,6 +246,23 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
   check(out.ks, "Ks");
   check(out.ke, "Ke");
   if (!std::isfinite(out.ns) || out.ns < 0) fail(mtl_file, 0, fmt::format("material '{}': Ns {} must be finite and not negative", m.name, out.ns));
+  out.illum = m.illum;
+  out.ior = m.ior;
+  out.dissolve = m.dissolve;
+  out.tf = rgb_of(m.transmittance);
+  out.roughness = m.roughness;
+  out.metallic = m.metallic;
+  out.map_kd = m.diffuse_texname;
+  out.mtl_file = mtl_file;
+  // Values above 1 are clamped where the material is made (io/mtl_material.h).
+  auto unit = [&](float v, const char* key) {
+    if (!std::isfinite(v) || v < 0) fail(mtl_file, 0, fmt::format("material '{}': {} {} must be finite and not negative", m.name, key, v));
+  };
+  unit(out.roughness, "Pr");
+  unit(out.metallic, "Pm");
+  unit(out.dissolve, "d (or 1 - Tr)");
+  check(out.tf, "Tf");
+  if (!std::isfinite(out.ior) || out.ior <= 0) fail(mtl_file, 0, fmt::format("material '{}': Ni {} must be finite and positive", m.name, out.ior));
   return out;
 }
 

@@ -15,13 +15,22 @@
 
 namespace tray {
 
-// One MTL material, with the parameters of the classic illumination models.
+// One MTL material, with the parameters of the classic illumination models and of the common
+// PBR extension (Pr, Pm). io/mtl_material.h turns it into a tray material.
 struct ObjMaterial {
   std::string name;
   Rgb kd{0.5f};  // diffuse reflectance (Kd)
   Rgb ks{0};     // specular reflectance (Ks)
   float ns = 0;  // Phong exponent (Ns)
   Rgb ke{0};     // emitted radiance (Ke)
+  int illum = 0;         // illumination model (illum)
+  float ior = 1;         // index of refraction (Ni)
+  float dissolve = 1;    // opacity (d, or 1 - Tr)
+  Rgb tf{0};             // transmission filter (Tf)
+  float roughness = 0;   // PBR roughness (Pr), in [0, 1]
+  float metallic = 0;    // PBR metalness (Pm), in [0, 1]
+  std::string map_kd;    // diffuse texture (map_Kd), a path relative to the MTL file's folder
+  std::string mtl_file;  // the library that defined the material
 };
 
 // A loaded OBJ: the triangles, with mesh.face_material indexing `materials` (-1: none).

@@ -12,20 +12,6 @@
 
 namespace tray {
 
-namespace {
-
-// pbrt's conductor given by its normal-incidence reflectance r instead of eta and k: eta = 1
-// and k = 2 sqrt(r) / sqrt(1 - r), whose Fresnel reflectance at normal incidence is r.
-Rgb conductor_k_of_reflectance(Rgb r) {
-  auto k = [](float v) {
-    v = std::clamp(v, 0.0f, 0.9999f);
-    return 2 * std::sqrt(v) / std::sqrt(1 - v);
-  };
-  return Rgb(k(r.r), k(r.g), k(r.b));
-}
-
-}  // namespace
-
 uint32_t PbrtBuilder::material_index(PbrtMaterialRef& ref) {
   if (ref.index >= 0) return uint32_t(ref.index);
   if (m_default_material == UINT32_MAX) {

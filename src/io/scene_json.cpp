@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/error.h"
@@ -15,6 +16,7 @@
 #include "core/math.h"
 #include "io/image_io.h"
 #include "io/material_json.h"
+#include "io/mtl_material.h"
 #include "io/obj.h"
 #include "io/ply.h"
 #include "io/transform_json.h"
@@ -189,19 +191,7 @@ struct Loader {
     if (type == "image") {
       std::string path = resolve_path(o.string("file"));
       bool srgb = o.boolean("srgb", true);
-      Image img = image(path, srgb, o.at("file"));
-      // Textures give albedos, reflectances and weights, all within [0, 1]; HDR and EXR texels
-      // outside it would make a material create or take negative energy.
-      size_t clamped = 0;
-      for (float& v : img.rgb)
-        if (v < 0 || v > 1) {
-          v = std::clamp(v, 0.0f, 1.0f);
-          ++clamped;
-        }
-      if (clamped) warn(file_path, 0, fmt::format("{}: {} texel values of {} outside [0, 1] were clamped", at.path, clamped, path));
-      auto texels = std::make_shared<std::vector<Rgb>>(size_t(img.width) * img.height);
-      for (size_t i = 0; i < texels->size(); ++i) (*texels)[i] = Rgb(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
-      t = ImageTexture{img.width, img.height, texels, uv};
+      t = image_texture(path, srgb, uv, o.at("file"), at.path);
     } else if (type == "checkerboard") {
       CheckerboardTexture c;
       if (const Json* cs = o.optional("colors")) {
@@ -220,6 +210,24 @@ struct Loader {
     o.finish();
     scene.textures.push_back(std::move(t));
     return uint32_t(scene.textures.size() - 1);
+  }
+
+  // An image texture of the file at `path`, named by `file_at` in errors; `where` starts the
+  // warning about clamped texels.
+  ImageTexture image_texture(const std::string& path, bool srgb, UvTransform uv, const JsonPath& file_at, const std::string& where) {
+    Image img = image(path, srgb, file_at);
+    // Textures give albedos, reflectances and weights, all within [0, 1]; HDR and EXR texels
+    // outside it would make a material create or take negative energy.
+    size_t clamped = 0;
+    for (float& v : img.rgb)
+      if (v < 0 || v > 1) {
+        v = std::clamp(v, 0.0f, 1.0f);
+        ++clamped;
+      }
+    if (clamped) warn(file_path, 0, fmt::format("{}: {} texel values of {} outside [0, 1] were clamped", where, clamped, path));
+    auto texels = std::make_shared<std::vector<Rgb>>(size_t(img.width) * img.height);
+    for (size_t i = 0; i < texels->size(); ++i) (*texels)[i] = Rgb(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
+    return ImageTexture{img.width, img.height, texels, uv};
   }
 
   // The largest value of each channel anywhere on the texture.
@@ -452,14 +460,17 @@ struct Loader {
     } else if (em) {
       m.material = black_material();
     } else if (!file_materials.empty() && !m.geom.face_material.empty()) {
-      // The OBJ's own materials: Kd as a Lambertian albedo, Ke as emission.
+      // The OBJ's own materials (io/mtl_material.h), Ke as emission.
       std::vector<uint32_t> ids;
       for (const ObjMaterial& fm : file_materials) {
-        Rgb kd(std::clamp(fm.kd.r, 0.0f, 1.0f), std::clamp(fm.kd.g, 0.0f, 1.0f), std::clamp(fm.kd.b, 0.0f, 1.0f));
-        if (!fm.ks.is_black())
-          warn(path, 0, fmt::format("material \"{}\": Ks/Ns (a glossy lobe) is not supported yet; only Kd is used", fm.name));
+        std::optional<uint32_t> texture;
+        if (!fm.map_kd.empty()) texture = mtl_texture(fm, !m.geom.uvs.empty(), o.at("file"));
+        MtlMaterial mm = mtl_material(fm, texture.has_value());
+        for (const std::string& n : mm.notes) warn(fm.mtl_file, 0, n);
+        if (texture && mm.diffuse >= 0)
+          mm.material.bind({uint8_t(mm.diffuse), TextureBinding::kAlbedo, *texture});
         ids.push_back(uint32_t(scene.materials.size()));
-        scene.materials.push_back(Material(Lambertian{kd}));
+        scene.materials.push_back(mm.material);
       }
       uint32_t fallback = default_material();
       m.face_material.resize(m.geom.triangle_count());
@@ -503,6 +514,24 @@ struct Loader {
     }
     o.finish();
     scene.meshes.push_back(std::move(m));
+  }
+
+  // The texture of an MTL material's map_Kd, shared by the materials that name the same file;
+  // none (with a warning) when the file is missing or the mesh has no texture coordinates.
+  std::map<std::string, uint32_t> mtl_textures;
+  std::optional<uint32_t> mtl_texture(const ObjMaterial& fm, bool mesh_has_uvs, const JsonPath& at) {
+    fs::path tex(fm.map_kd);
+    std::string path = (tex.is_absolute() ? tex : fs::path(fm.mtl_file).parent_path() / tex).lexically_normal().string();
+    auto note = [&](const std::string& why) {
+      warn(fm.mtl_file, 0, fmt::format("material \"{}\": map_Kd {} {}; Kd is used", fm.name, fm.map_kd, why));
+      return std::nullopt;
+    };
+    if (!mesh_has_uvs) return note("needs texture coordinates, which the mesh has not");
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) return note(fmt::format("({}) is not a file", path));
+    if (auto it = mtl_textures.find(path); it != mtl_textures.end()) return it->second;
+    scene.textures.push_back(image_texture(path, true, UvTransform{}, at, fmt::format("{}: material \"{}\": map_Kd", at.path, fm.name)));
+    return mtl_textures[path] = uint32_t(scene.textures.size() - 1);
   }
 
   uint32_t material_id(const Json& j, const JsonPath& at) {

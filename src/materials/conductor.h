@@ -20,6 +20,8 @@
 // Parameters: eta, k (RGB, >= 0; default copper), widths alpha_x, alpha_y (default 0, smooth);
 // scene files give roughness in [0, 1] with alpha = sqrt(roughness).
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "core/frame.h"
@@ -31,6 +33,17 @@
 namespace tray {
 
 static_assert(kMetals[3].name == "Cu");
+
+// A conductor given by its normal-incidence reflectance r instead of eta and k (as pbrt-v4's
+// "reflectance" parameter): eta = 1 and k = 2 sqrt(r) / sqrt(1 - r), whose Fresnel reflectance
+// at normal incidence is r ((1 - eta)^2 + k^2) / ((1 + eta)^2 + k^2) = k^2 / (4 + k^2).
+inline Rgb conductor_k_of_reflectance(Rgb r) {
+  auto k = [](float v) {
+    v = std::clamp(v, 0.0f, 0.9999f);
+    return 2 * std::sqrt(v) / std::sqrt(1 - v);
+  };
+  return Rgb(k(r.r), k(r.g), k(r.b));
+}
 
 struct Conductor {
   Rgb eta = kMetals[3].eta, k = kMetals[3].k;  // copper

@@ -1,0 +1,87 @@
+#include "io/mtl_material.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+
+namespace tray {
+
+namespace {
+
+Rgb clamp01(Rgb c) { return {std::clamp(c.r, 0.0f, 1.0f), std::clamp(c.g, 0.0f, 1.0f), std::clamp(c.b, 0.0f, 1.0f)}; }
+
+bool is_glass(int illum) { return illum == 4 || illum == 6 || illum == 7 || illum == 9; }
+bool is_mirror(int illum) { return illum == 3 || illum == 5 || illum == 8; }
+
+}  // namespace
+
+MtlMaterial mtl_material(const ObjMaterial& m, bool textured) {
+  MtlMaterial out;
+  const Rgb kd = clamp01(m.kd), ks = clamp01(m.ks);
+  const float rough = std::clamp(m.roughness, 0.0f, 1.0f), metal = std::clamp(m.metallic, 0.0f, 1.0f);
+  const float alpha = TrowbridgeReitz::roughness_to_alpha(rough);
+  const TrowbridgeReitz dist{alpha, alpha};
+  auto note = [&](std::string s) { out.notes.push_back(fmt::format("material \"{}\": {}", m.name, s)); };
+
+  if (is_glass(m.illum)) {
+    float eta = m.ior > 1 ? m.ior : 1.5f;
+    if (m.ior <= 1) note(fmt::format("illum {} is glass, but Ni {} is not above 1; an index of 1.5 is used", m.illum, m.ior));
+    if (!m.tf.is_black() && m.tf != Rgb(1.0f)) note("Tf (a tint of the transmitted light) is not supported; the glass is clear");
+    if (rough > 0)
+      out.material = Material(RoughDielectric{eta, dist});
+    else
+      out.material = Material(Dielectric{eta});
+    if (textured) note("map_Kd does not apply to glass");
+    return out;
+  }
+  if (m.dissolve < 1) note(fmt::format("d {} (partial transparency) is not supported; the surface is opaque", m.dissolve));
+
+  // The non-metallic part: diffuse and specular, scaled together to conserve energy.
+  const bool mirror = is_mirror(m.illum);
+  bool specular = !ks.is_black() && m.illum != 0 && m.illum != 1;
+  if (specular && !mirror && m.ns <= 0) {
+    note("Ks without a positive Ns exponent has no Phong lobe; only Kd is used");
+    specular = false;
+  }
+  // The exponent's range in JSON scenes: narrower lobes than 1e6 are mirrors for all purposes.
+  float ns = m.ns;
+  if (specular && !mirror && ns > 1e6f) {
+    note(fmt::format("Ns {} is above 1e6; 1e6 is used", ns));
+    ns = 1e6f;
+  }
+  float scale = 1;
+  if (specular) {
+    float peak = std::max({kd.r + ks.r, kd.g + ks.g, kd.b + ks.b});
+    if (peak > 1) {
+      scale = 1 / peak;
+      note(fmt::format("Kd + Ks reaches {:.3g}, more light than arrives; both are scaled by {:.3g}", peak, scale));
+    }
+  }
+  const float base = 1 - metal;
+  Material& mat = out.material;
+  if (base > 0) {
+    if (!specular && metal == 0 && !textured) {
+      mat = Material(Lambertian{kd});
+      out.diffuse = 0;
+    } else if (!kd.is_black() || textured) {
+      out.diffuse = mat.size();
+      mat.add(kd * (scale * base), Lambertian{Rgb(1.0f)});
+    }
+    if (specular) {
+      if (!mirror)
+        mat.add(Rgb(scale * base), Phong{ks, ns});
+      else if (rough > 0)
+        mat.add(Rgb(scale * base), Conductor{Rgb(1.0f), conductor_k_of_reflectance(ks), dist});
+      else
+        mat.add(Rgb(scale * base), Mirror{ks});
+    }
+  }
+  if (metal > 0) {
+    Rgb r = ks.is_black() ? kd : ks;
+    mat.add(Rgb(metal), Conductor{Rgb(1.0f), conductor_k_of_reflectance(r), dist});
+  }
+  if (rough > 0 && metal == 0 && !mirror) note("Pr applies to metals (Pm), mirrors (illum 3, 5, 8) and glass; here it is not used");
+  return out;
+}
+
+}  // namespace tray

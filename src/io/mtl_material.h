@@ -1,0 +1,38 @@
+// The materials of OBJ files: how an MTL material (Kd, Ks, Ns, illum, Ni, Pr, Pm) becomes a
+// tray material, a linear combination of BRDFs. docs/scene-format.md gives the table:
+//
+//   illum 4, 6, 7, 9 (refraction)   glass of index Ni (1.5 when Ni is 1 or less); rough glass
+//                                   (RoughDielectric) of roughness Pr when Pr > 0
+//   illum 3, 5, 8 (mirror)          Kd Lambertian + a Ks mirror, or with Pr > 0 a rough
+//                                   conductor of normal-incidence reflectance Ks
+//   illum 0, 1                      Kd Lambertian (these models have no highlight)
+//   any other illum                 Kd Lambertian + Ks normalised Phong of exponent Ns
+//   Pm > 0 (metalness)              that material with weight 1 - Pm, plus with weight Pm a
+//                                   rough conductor of reflectance Ks (Kd when Ks is black) and
+//                                   roughness Pr
+//
+// Roughness follows tray's convention (alpha = sqrt(roughness), as pbrt-v4's remapped
+// roughness). Where Kd + Ks exceeds 1 in a channel (common in MTL files), both are scaled by
+// the same factor so that the material reflects at most the light it receives; that is a note.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "io/obj.h"
+#include "materials/material.h"
+
+namespace tray {
+
+struct MtlMaterial {
+  Material material;
+  // The component whose Lambertian albedo a map_Kd texture sets (its weight carries Kd, which
+  // the texture multiplies), or -1 when the material has none.
+  int diffuse = -1;
+  // What could not be carried over, one sentence each, for warnings.
+  std::vector<std::string> notes;
+};
+
+// `textured` says that map_Kd will be bound to the diffuse component.
+MtlMaterial mtl_material(const ObjMaterial& m, bool textured = false);
+
+}  // namespace tray
