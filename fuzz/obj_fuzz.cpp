@@ -1,7 +1,9 @@
-// OBJ bytes -> load_obj. The input up to its first NUL byte is the OBJ file; whatever follows
-// is written beside it as fuzz.mtl, which the OBJ may name with "mtllib fuzz.mtl".
+// OBJ bytes -> load_obj, then each material -> mtl_material. The input up to its first NUL byte
+// is the OBJ file; whatever follows is written beside it as fuzz.mtl, which the OBJ may name
+// with "mtllib fuzz.mtl".
 #include "core/error.h"
 #include "fuzz_input.h"
+#include "io/mtl_material.h"
 #include "io/obj.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -11,7 +13,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   tray::fuzz::write_file("fuzz.mtl", mtl);
   std::string obj = tray::fuzz::write_file("fuzz.obj", in.substr(0, nul));
   try {
-    tray::load_obj(obj);
+    tray::ObjMesh mesh = tray::load_obj(obj);
+    for (const tray::ObjMaterial& m : mesh.materials) {
+      tray::MtlMaterial mm = tray::mtl_material(m, !m.map_kd.empty());
+      // A material never reflects more than it receives.
+      tray::Rgb a = mm.material.albedo_estimate();
+      if (!(a.max() <= 1.0001f)) __builtin_trap();
+    }
   } catch (const tray::InputError&) {
   }
   return 0;

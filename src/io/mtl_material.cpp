@@ -23,6 +23,12 @@ MtlMaterial mtl_material(const ObjMaterial& m, bool textured) {
   const TrowbridgeReitz dist{alpha, alpha};
   auto note = [&](std::string s) { out.notes.push_back(fmt::format("material \"{}\": {}", m.name, s)); };
 
+  if (!m.unused_maps.empty()) {
+    std::string keys;
+    for (const std::string& k : m.unused_maps) keys += (keys.empty() ? "" : ", ") + k;
+    note(fmt::format("{} {} not supported; the material is made without {}", keys, m.unused_maps.size() == 1 ? "is" : "are",
+                     m.unused_maps.size() == 1 ? "it" : "them"));
+  }
   if (is_glass(m.illum)) {
     float eta = m.ior > 1 ? m.ior : 1.5f;
     if (m.ior <= 1) note(fmt::format("illum {} is glass, but Ni {} is not above 1; an index of 1.5 is used", m.illum, m.ior));

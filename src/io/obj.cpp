@@ -237,7 +237,12 @@ void forward_warnings(const std::string& text, const std::string& file, const Ob
 Rgb rgb_of(const float* c) { return {c[0], c[1], c[2]}; }
 
 ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mtl_file) {
-  ObjMaterial out{m.name, rgb_of(m.diffuse), rgb_of(m.specular), m.shininess, rgb_of(m.emission)};
+  ObjMaterial out;
+  out.name = m.name;
+  out.kd = rgb_of(m.diffuse);
+  out.ks = rgb_of(m.specular);
+  out.ns = m.shininess;
+  out.ke = rgb_of(m.emission);
   auto check = [&](Rgb c, const char* key) {
     if (!c.is_finite() || c.r < 0 || c.g < 0 || c.b < 0)
       fail(mtl_file, 0, fmt::format("material '{}': {} ({}, {}, {}) must be finite and not negative", m.name, key, c.r, c.g, c.b));
@@ -254,6 +259,13 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
   out.metallic = m.metallic;
   out.map_kd = m.diffuse_texname;
   out.mtl_file = mtl_file;
+  const std::pair<const std::string*, const char*> maps[] = {
+      {&m.specular_texname, "map_Ks"}, {&m.specular_highlight_texname, "map_Ns"}, {&m.bump_texname, "bump"},
+      {&m.displacement_texname, "disp"}, {&m.alpha_texname, "map_d"}, {&m.reflection_texname, "refl"},
+      {&m.roughness_texname, "map_Pr"}, {&m.metallic_texname, "map_Pm"}, {&m.sheen_texname, "map_Ps"},
+      {&m.emissive_texname, "map_Ke"}, {&m.normal_texname, "norm"}};
+  for (const auto& [name, key] : maps)
+    if (!name->empty()) out.unused_maps.push_back(key);
   // Values above 1 are clamped where the material is made (io/mtl_material.h).
   auto unit = [&](float v, const char* key) {
     if (!std::isfinite(v) || v < 0) fail(mtl_file, 0, fmt::format("material '{}': {} {} must be finite and not negative", m.name, key, v));

@@ -31,6 +31,9 @@ struct ObjMaterial {
   float metallic = 0;    // PBR metalness (Pm), in [0, 1]
   std::string map_kd;    // diffuse texture (map_Kd), a path relative to the MTL file's folder
   std::string mtl_file;  // the library that defined the material
+  // The other texture maps the material names (map_Ks, map_d, bump, ...), which tray does not
+  // use; map_Ka is left out, as tray has no ambient term to miss.
+  std::vector<std::string> unused_maps;
 };
 
 // A loaded OBJ: the triangles, with mesh.face_material indexing `materials` (-1: none).

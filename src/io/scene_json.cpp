@@ -732,7 +732,7 @@ std::string read_text_file(const std::string& path, size_t max_bytes, size_t max
 
 Scene parse_scene_json(const std::string& text, const std::string& file) {
   Json doc = parse_json(text, file);
-  Loader loader{file, file, {}, {}, 0, 0, {}};
+  Loader loader{file, file, {}, {}, 0, 0, {}, {}};
   loader.load(doc);
   loader.scene.source = file;
   return std::move(loader.scene);

@@ -147,6 +147,11 @@ TEST(MtlMaterial, WhatCannotBeCarriedOverIsANote) {
   tinted.ior = 1.5f;
   tinted.tf = Rgb(0.5f, 1, 1);
   EXPECT_EQ(mtl_material(tinted).notes.size(), 1u);
+  ObjMaterial cutout = mtl(2, Rgb(0.5f));
+  cutout.unused_maps = {"map_d", "bump"};
+  MtlMaterial c = mtl_material(cutout);
+  ASSERT_EQ(c.notes.size(), 1u);
+  EXPECT_NE(c.notes[0].find("map_d, bump are not supported"), std::string::npos) << c.notes[0];
 }
 
 TEST(MtlMaterial, ATexturedDiffuseKeepsKdInItsWeight) {
