@@ -258,6 +258,13 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
   out.roughness = m.roughness;
   out.metallic = m.metallic;
   out.map_kd = m.diffuse_texname;
+  const tinyobj::texture_option_t& opt = m.diffuse_texopt;
+  out.map_kd_scale = Vec2(opt.scale[0], opt.scale[1]);
+  out.map_kd_offset = Vec2(opt.origin_offset[0], opt.origin_offset[1]);
+  out.map_kd_linear = opt.colorspace == "linear";
+  for (float v : {opt.scale[0], opt.scale[1], opt.origin_offset[0], opt.origin_offset[1]})
+    if (!std::isfinite(v) || std::fabs(v) > 1e30f)
+      fail(mtl_file, 0, fmt::format("material '{}': the -s and -o options of map_Kd must be finite numbers", m.name));
   out.mtl_file = mtl_file;
   const std::pair<const std::string*, const char*> maps[] = {
       {&m.specular_texname, "map_Ks"}, {&m.specular_highlight_texname, "map_Ns"}, {&m.bump_texname, "bump"},

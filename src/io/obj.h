@@ -30,6 +30,8 @@ struct ObjMaterial {
   float roughness = 0;   // PBR roughness (Pr), in [0, 1]
   float metallic = 0;    // PBR metalness (Pm), in [0, 1]
   std::string map_kd;    // diffuse texture (map_Kd), a path relative to the MTL file's folder
+  Vec2 map_kd_scale{1, 1}, map_kd_offset{0, 0};  // its -s and -o options: uv * scale + offset
+  bool map_kd_linear = false;                    // its -colorspace linear option (else sRGB)
   std::string mtl_file;  // the library that defined the material
   // The other texture maps the material names (map_Ks, map_d, bump, ...), which tray does not
   // use; map_Ka is left out, as tray has no ambient term to miss.

@@ -529,9 +529,11 @@ struct Loader {
     if (!mesh_has_uvs) return note("needs texture coordinates, which the mesh has not");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return note(fmt::format("({}) is not a file", path));
-    if (auto it = mtl_textures.find(path); it != mtl_textures.end()) return it->second;
-    scene.textures.push_back(image_texture(path, true, UvTransform{}, at, fmt::format("{}: material \"{}\": map_Kd", at.path, fm.name)));
-    return mtl_textures[path] = uint32_t(scene.textures.size() - 1);
+    const std::string key = fmt::format("{} {} {} {} {} {}", path, fm.map_kd_scale.x, fm.map_kd_scale.y, fm.map_kd_offset.x,
+                                        fm.map_kd_offset.y, fm.map_kd_linear);
+    if (auto it = mtl_textures.find(key); it != mtl_textures.end()) return it->second;
+    scene.textures.push_back(image_texture(path, !fm.map_kd_linear, UvTransform{fm.map_kd_scale, fm.map_kd_offset}, at, fmt::format("{}: material \"{}\": map_Kd", at.path, fm.name)));
+    return mtl_textures[key] = uint32_t(scene.textures.size() - 1);
   }
 
   uint32_t material_id(const Json& j, const JsonPath& at) {

@@ -104,28 +104,34 @@ TEST_F(SceneMesh, MtlModelsAndDiffuseTexturesBecomeMaterials) {
         "newmtl shiny\nillum 2\nKd 0.5 0.5 0.5\nKs 0.25 0.25 0.25\nNs 50\n"
         "newmtl painted\nKd 1 1 1\nmap_Kd maps/rb.png\n"
         "newmtl painted_too\nKd 0.5 0.5 0.5\nmap_Kd maps/rb.png\n"
-        "newmtl lost\nKd 0.3 0.3 0.3\nmap_Kd maps/none.png\n");
+        "newmtl lost\nKd 0.3 0.3 0.3\nmap_Kd maps/none.png\n"
+        "newmtl tiled\nKd 1 1 1\nmap_Kd -s 2 1 1 maps/rb.png\n");
   write("quads.obj",
         "mtllib looks.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
         "usemtl glass\nf 1/1 2/2 3/3\nusemtl shiny\nf 1/1 3/3 4/4\n"
-        "usemtl painted\nf 1/1 2/2 3/3\nusemtl painted_too\nf 1/1 2/2 3/3\nusemtl lost\nf 1/1 3/3 4/4\n");
+        "usemtl painted\nf 1/1 2/2 3/3\nusemtl painted_too\nf 1/1 2/2 3/3\nusemtl lost\nf 1/1 3/3 4/4\n"
+        "usemtl tiled\nf 1/1 2/2 3/3\n");
   Scene s = load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
     "shapes": [{"type": "mesh", "file": "quads.obj"}]})");
   const Mesh& m = s.meshes[0];
-  ASSERT_EQ(m.face_material.size(), 5u);
+  ASSERT_EQ(m.face_material.size(), 6u);
   auto mat = [&](int f) -> const Material& { return s.materials[m.face_material[size_t(f)]]; };
   EXPECT_TRUE(std::holds_alternative<Dielectric>(mat(0).component(0).brdf));
   EXPECT_EQ(std::get<Dielectric>(mat(0).component(0).brdf).eta, 1.4f);
   ASSERT_EQ(mat(1).size(), 2);
   EXPECT_TRUE(std::holds_alternative<Phong>(mat(1).component(1).brdf));
-  // Both painted materials share one texture, which the file's Kd multiplies.
-  ASSERT_EQ(s.textures.size(), 1u);
+  // Both painted materials share one texture, which the file's Kd multiplies; the tiled one
+  // has a texture of its own, its u scaled by 2 (-s), so that u = 3/8 falls on the blue texel.
+  ASSERT_EQ(s.textures.size(), 2u);
   ASSERT_TRUE(mat(2).textured());
   ASSERT_TRUE(mat(3).textured());
   Material left = mat(3).at(Vec2(0.25f, 0.5f), s.textures), right = mat(3).at(Vec2(0.75f, 0.5f), s.textures);
   EXPECT_NEAR(left.albedo_estimate().r, 0.5f, 1e-6f);
   EXPECT_NEAR(left.albedo_estimate().b, 0.0f, 1e-6f);
   EXPECT_NEAR(right.albedo_estimate().b, 0.5f, 1e-6f);
+  Material tiled = mat(5).at(Vec2(0.375f, 0.5f), s.textures);
+  EXPECT_NEAR(tiled.albedo_estimate().b, 1.0f, 1e-6f);
+  EXPECT_NEAR(tiled.albedo_estimate().r, 0.0f, 1e-6f);
   // A missing texture file is a warning: the material keeps its Kd.
   EXPECT_FALSE(mat(4).textured());
   EXPECT_NEAR(mat(4).albedo_estimate().g, 0.3f, 1e-6f);
