@@ -182,6 +182,38 @@ long line_in(std::string_view msg) {
   return 0;
 }
 
+// Where one MTL material is written: its newmtl line and the last line of each of its keys,
+// for messages that name the line.
+struct MtlLines {
+  long newmtl = 0;
+  std::map<std::string, long, std::less<>> keys;
+  long of(std::string_view key) const {
+    auto it = keys.find(key);
+    return it != keys.end() ? it->second : newmtl;
+  }
+};
+
+// The materials of an MTL text, in the order tinyobjloader reads them.
+std::vector<MtlLines> scan_mtl_lines(const std::string& text) {
+  std::vector<MtlLines> out;
+  long n = 0;
+  for (size_t pos = 0; pos < text.size();) {
+    size_t end = std::min(text.find('\n', pos), text.size());
+    ++n;
+    std::string_view line(text.data() + pos, end - pos);
+    pos = end + 1;
+    size_t b = line.find_first_not_of(" \t\r");
+    if (b == std::string_view::npos) continue;
+    line.remove_prefix(b);
+    std::string_view key = line.substr(0, line.find_first_of(" \t\r"));
+    if (key == "newmtl")
+      out.push_back({n, {}});
+    else if (!out.empty())
+      out.back().keys[std::string(key)] = n;
+  }
+  return out;
+}
+
 // Reads material libraries from the OBJ's folder and remembers which file each material came from.
 class MtlReader : public tinyobj::MaterialReader {
  public:
@@ -196,9 +228,15 @@ class MtlReader : public tinyobj::MaterialReader {
       warn(m_obj, m_lines.mtllib_line(name), fmt::format("cannot open the material library '{}'; its materials are replaced by the default", path));
       return false;
     }
-    std::istringstream in(read_text_file(path, kMaxFileBytes, kMaxLineBytes));
+    std::string text = read_text_file(path, kMaxFileBytes, kMaxLineBytes);
+    std::vector<MtlLines> where = scan_mtl_lines(text);
+    const size_t before = materials->size();
+    std::istringstream in(std::move(text));
     std::string mtl_warnings;
     tinyobj::LoadMtl(names, materials, &in, &mtl_warnings, err);
+    // Should tinyobjloader have skipped a newmtl, the lines are not known.
+    if (materials->size() - before != where.size()) where.assign(materials->size() - before, MtlLines{});
+    m_where.insert(m_where.end(), where.begin(), where.end());
     std::istringstream lines(mtl_warnings);
     for (std::string l; std::getline(lines, l);)
       if (!l.empty()) warn(path, line_in(l), l);
@@ -212,12 +250,14 @@ class MtlReader : public tinyobj::MaterialReader {
       if (i < end) return path;
     return "?";
   }
+  MtlLines lines_of(size_t i) const { return i < m_where.size() ? m_where[i] : MtlLines{}; }
 
  private:
   std::string m_dir;
   const std::string& m_obj;
   const ObjChecker& m_lines;
   std::vector<std::pair<size_t, std::string>> m_sources;  // (one past its last material, path)
+  std::vector<MtlLines> m_where;                          // of every material read
 };
 
 // Sends each of tinyobjloader's warning lines through warn(), with its line number when it has one.
@@ -236,7 +276,7 @@ void forward_warnings(const std::string& text, const std::string& file, const Ob
 
 Rgb rgb_of(const float* c) { return {c[0], c[1], c[2]}; }
 
-ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mtl_file) {
+ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mtl_file, const MtlLines& lines) {
   ObjMaterial out;
   out.name = m.name;
   out.kd = rgb_of(m.diffuse);
@@ -245,18 +285,29 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
   out.ke = rgb_of(m.emission);
   auto check = [&](Rgb c, const char* key) {
     if (!c.is_finite() || c.r < 0 || c.g < 0 || c.b < 0)
-      fail(mtl_file, 0, fmt::format("material '{}': {} ({}, {}, {}) must be finite and not negative", m.name, key, c.r, c.g, c.b));
+      fail(mtl_file, lines.of(key), fmt::format("material '{}': {} ({}, {}, {}) must be finite and not negative", m.name, key, c.r, c.g, c.b));
   };
   check(out.kd, "Kd");
   check(out.ks, "Ks");
   check(out.ke, "Ke");
-  if (!std::isfinite(out.ns) || out.ns < 0) fail(mtl_file, 0, fmt::format("material '{}': Ns {} must be finite and not negative", m.name, out.ns));
+  if (!std::isfinite(out.ns) || out.ns < 0)
+    fail(mtl_file, lines.of("Ns"), fmt::format("material '{}': Ns {} must be finite and not negative", m.name, out.ns));
   out.illum = m.illum;
   out.ior = m.ior;
   out.dissolve = m.dissolve;
   out.tf = rgb_of(m.transmittance);
   out.roughness = m.roughness;
   out.metallic = m.metallic;
+  // Values above 1 are clamped where the material is made (io/mtl_material.h).
+  auto unit = [&](float v, const char* what, long line) {
+    if (!std::isfinite(v) || v < 0) fail(mtl_file, line, fmt::format("material '{}': {} {} must be finite and not negative", m.name, what, v));
+  };
+  unit(out.roughness, "Pr", lines.of("Pr"));
+  unit(out.metallic, "Pm", lines.of("Pm"));
+  unit(out.dissolve, "d (or 1 - Tr)", lines.keys.count("d") ? lines.of("d") : lines.of("Tr"));
+  check(out.tf, "Tf");
+  if (!std::isfinite(out.ior) || out.ior <= 0)
+    fail(mtl_file, lines.of("Ni"), fmt::format("material '{}': Ni {} must be finite and positive", m.name, out.ior));
   out.map_kd = m.diffuse_texname;
   const tinyobj::texture_option_t& opt = m.diffuse_texopt;
   out.map_kd_scale = Vec2(opt.scale[0], opt.scale[1]);
@@ -264,7 +315,8 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
   out.map_kd_linear = opt.colorspace == "linear";
   for (float v : {opt.scale[0], opt.scale[1], opt.origin_offset[0], opt.origin_offset[1]})
     if (!std::isfinite(v) || std::fabs(v) > 1e30f)
-      fail(mtl_file, 0, fmt::format("material '{}': the -s and -o options of map_Kd must be finite numbers", m.name));
+      fail(mtl_file, lines.of("map_Kd"), fmt::format("material '{}': the -s and -o options of map_Kd must be finite numbers", m.name));
+  out.line = lines.newmtl;
   out.mtl_file = mtl_file;
   const std::pair<const std::string*, const char*> maps[] = {
       {&m.specular_texname, "map_Ks"}, {&m.specular_highlight_texname, "map_Ns"}, {&m.bump_texname, "bump"},
@@ -273,15 +325,6 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
       {&m.emissive_texname, "map_Ke"}, {&m.normal_texname, "norm"}};
   for (const auto& [name, key] : maps)
     if (!name->empty()) out.unused_maps.push_back(key);
-  // Values above 1 are clamped where the material is made (io/mtl_material.h).
-  auto unit = [&](float v, const char* key) {
-    if (!std::isfinite(v) || v < 0) fail(mtl_file, 0, fmt::format("material '{}': {} {} must be finite and not negative", m.name, key, v));
-  };
-  unit(out.roughness, "Pr");
-  unit(out.metallic, "Pm");
-  unit(out.dissolve, "d (or 1 - Tr)");
-  check(out.tf, "Tf");
-  if (!std::isfinite(out.ior) || out.ior <= 0) fail(mtl_file, 0, fmt::format("material '{}': Ni {} must be finite and positive", m.name, out.ior));
   return out;
 }
 
@@ -385,7 +428,7 @@ ObjMesh load_obj(const std::string& path) {
   }
 
   ObjMesh out;
-  for (size_t i = 0; i < materials.size(); ++i) out.materials.push_back(convert_material(materials[i], mtl.source_of(i)));
+  for (size_t i = 0; i < materials.size(); ++i) out.materials.push_back(convert_material(materials[i], mtl.source_of(i), mtl.lines_of(i)));
   out.mesh = convert_mesh(attrib, shapes, materials.size(), path);
 
   // tinyobjloader leaves out, without a word, triangles of polygons it cannot triangulate (with

@@ -466,7 +466,7 @@ struct Loader {
         std::optional<uint32_t> texture;
         if (!fm.map_kd.empty()) texture = mtl_texture(fm, !m.geom.uvs.empty(), o.at("file"));
         MtlMaterial mm = mtl_material(fm, texture.has_value());
-        for (const std::string& n : mm.notes) warn(fm.mtl_file, 0, n);
+        for (const std::string& n : mm.notes) warn(fm.mtl_file, fm.line, n);
         if (texture && mm.diffuse >= 0)
           mm.material.bind({uint8_t(mm.diffuse), TextureBinding::kAlbedo, *texture});
         ids.push_back(uint32_t(scene.materials.size()));
@@ -523,7 +523,7 @@ struct Loader {
     fs::path tex(fm.map_kd);
     std::string path = (tex.is_absolute() ? tex : fs::path(fm.mtl_file).parent_path() / tex).lexically_normal().string();
     auto note = [&](const std::string& why) {
-      warn(fm.mtl_file, 0, fmt::format("material \"{}\": map_Kd {} {}; Kd is used", fm.name, fm.map_kd, why));
+      warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": map_Kd {} {}; Kd is used", fm.name, fm.map_kd, why));
       return std::nullopt;
     };
     if (!mesh_has_uvs) return note("needs texture coordinates, which the mesh has not");

@@ -250,7 +250,14 @@ TEST_F(ObjFiles, TinyobjloaderErrorsKeepTheirLine) {
 
 TEST_F(ObjFiles, BadMtlValueNamesTheMtlFile) {
   write("hot.mtl", "newmtl hot\nKe 1e999 0 0\n");
-  expect_error(std::string("mtllib hot.mtl\n") + kThreeVertices + "usemtl hot\nf 1 2 3\n", 0, "material 'hot': Ke (inf, 0, 0) must be finite", "hot.mtl");
+  expect_error(std::string("mtllib hot.mtl\n") + kThreeVertices + "usemtl hot\nf 1 2 3\n", 2, "material 'hot': Ke (inf, 0, 0) must be finite", "hot.mtl");
+  // The line of the material's key, in the second of two materials and after blank lines and
+  // comments; a repeated key is named by its last line, the one whose value is used.
+  write("two.mtl", "newmtl a\nKd 0.5 0.5 0.5\nPr 0.5\n\n# a comment\nnewmtl b\n  Kd 0.2 0.2 0.2\nPr 0.1\nPr -2\nNi 1.5\n");
+  expect_error(std::string("mtllib two.mtl\n") + kThreeVertices + "usemtl b\nf 1 2 3\n", 9, "material 'b': Pr -2 must be finite and not negative", "two.mtl");
+  // A value tinyobjloader fills in from another key (d from Tr) is named by that key's line.
+  write("tr.mtl", "newmtl glass\nillum 7\nTr 2\n");
+  expect_error(std::string("mtllib tr.mtl\n") + kThreeVertices + "usemtl glass\nf 1 2 3\n", 3, "d (or 1 - Tr) -1 must be finite", "tr.mtl");
 }
 
 TEST_F(ObjFiles, NoTrianglesIsAnError) {
