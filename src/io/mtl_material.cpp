@@ -32,6 +32,11 @@ MtlMaterial mtl_material(const ObjMaterial& m, bool textured) {
   if (is_glass(m.illum)) {
     float eta = m.ior > 1 ? m.ior : 1.5f;
     if (m.ior <= 1) note(fmt::format("illum {} is glass, but Ni {} is not above 1; an index of 1.5 is used", m.illum, m.ior));
+    if (eta > 10) {
+      // The range of JSON scenes' dielectrics; no transparent material comes near it.
+      note(fmt::format("Ni {} is above 10; 10 is used", eta));
+      eta = 10;
+    }
     if (!m.tf.is_black() && m.tf != Rgb(1.0f)) note("Tf (a tint of the transmitted light) is not supported; the glass is clear");
     if (rough > 0)
       out.material = Material(RoughDielectric{eta, dist});

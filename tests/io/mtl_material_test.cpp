@@ -94,6 +94,11 @@ TEST(MtlMaterial, RefractionModelsAreGlassOfIndexNi) {
   MtlMaterial g = mtl_material(no_ni);
   EXPECT_EQ(brdf<Dielectric>(g.material, 0).eta, 1.5f);
   EXPECT_EQ(g.notes.size(), 1u);
+  ObjMaterial dense = mtl(7, Rgb(0.0f), Rgb(1.0f));
+  dense.ior = 1e30f;
+  MtlMaterial d10 = mtl_material(dense);
+  EXPECT_EQ(brdf<Dielectric>(d10.material, 0).eta, 10.0f);
+  EXPECT_EQ(d10.notes.size(), 1u);
 }
 
 TEST(MtlMaterial, ReflectionModelsAreAMirrorOrARoughConductor) {
