@@ -26,6 +26,18 @@ inline Film render_json(const std::string& json, int threads = 0, Scene* out_sce
   return film;
 }
 
+// Prepares `scene` for size x size pixels and renders it with spp samples a pixel.
+inline Film render_square(Scene& scene, int size, uint64_t spp, RenderStats* stats = nullptr) {
+  scene.settings.width = scene.settings.height = size;
+  scene.prepare();
+  Film film(size, size);
+  RenderOptions opt;
+  opt.sample_end = spp;
+  RenderStats st = render(scene, film, opt);
+  if (stats) *stats = st;
+  return film;
+}
+
 inline double pixel_mean(const Film& f, int x, int y, int c) {
   const FilmPixel& p = f.at(x, y);
   return p.count ? p.sum[c].value() / double(p.count) : 0.0;

@@ -9,12 +9,8 @@ namespace {
 
 TEST(CornellBox, RendersCleanAndLooksRight) {
   Scene scene = load_scene_json(std::string(TRAY_SOURCE_DIR) + "/scenes/cornell-box.json");
-  scene.settings.width = scene.settings.height = 64;
-  scene.prepare();
-  Film film(64, 64);
-  RenderOptions opt;
-  opt.sample_end = 16;
-  RenderStats st = render(scene, film, opt);
+  RenderStats st;
+  Film film = test::render_square(scene, 64, 16, &st);
   EXPECT_EQ(st.rejected, 0u);
   auto mean = film.mean_rgb();
   for (float v : mean) {

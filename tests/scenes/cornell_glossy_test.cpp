@@ -26,12 +26,8 @@ TEST(CornellGlossy, TakesItsMaterialsFromTheMtlAndRendersClean) {
   EXPECT_TRUE(has_phong(scene.meshes[2])) << "the sphere is glossy";
   for (const Material& mat : scene.materials) EXPECT_LE(mat.albedo_estimate().max(), 1.0f + 1e-6f);
 
-  scene.settings.width = scene.settings.height = 48;
-  scene.prepare();
-  Film film(48, 48);
-  RenderOptions opt;
-  opt.sample_end = 8;
-  RenderStats st = render(scene, film, opt);
+  RenderStats st;
+  Film film = test::render_square(scene, 48, 8, &st);
   EXPECT_EQ(st.rejected, 0u);
   double sum = 0;
   for (float v : film.mean_rgb()) {
