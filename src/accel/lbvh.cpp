@@ -84,8 +84,10 @@ RayBoxes ray_boxes(const Ray& r) {
 // never culls a box that the ray touches.
 constexpr float kFarScale = 1.0000004f;
 
+#ifndef TRAY_LBVH_SSE
 inline float fmax_(float a, float b) { return a > b ? a : b; }  // the semantics of maxps
 inline float fmin_(float a, float b) { return a < b ? a : b; }
+#endif
 
 // Tests the four boxes of a group for t in [0, t_max]; writes their entry distances and returns
 // the hit mask. Empty boxes give an entry of +inf and an exit of -inf, so they are never hit.

@@ -38,7 +38,7 @@ float Distribution1D::pdf(float x) const {
   return m_integral > 0 ? float(double(m_f[i]) / m_integral) : 1.0f;
 }
 
-Distribution2D::Distribution2D(std::span<const float> f, int width, int height) : m_width(width), m_height(height) {
+Distribution2D::Distribution2D(std::span<const float> f, int width, int height) : m_height(height) {
   std::vector<float> row_integrals(static_cast<size_t>(height));
   m_rows.reserve(size_t(height));
   for (int y = 0; y < height; ++y) {

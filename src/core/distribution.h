@@ -42,7 +42,7 @@ class Distribution2D {
  private:
   std::vector<Distribution1D> m_rows;
   Distribution1D m_marginal;
-  int m_width = 0, m_height = 0;
+  int m_height = 0;
 };
 
 }  // namespace tray

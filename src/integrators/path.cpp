@@ -56,6 +56,7 @@ bool light_sample(const Vertex& v, const Light& l, float prob, float n_light, Ve
 // below the maximum depth draws them all, used or not (a mirror draws light numbers too), so
 // that a dimension means the same thing in every path.
 struct VertexNumbers {
+  explicit VertexNumbers(std::vector<float>& numbers) : light(numbers) {}
   std::vector<float>& light;  // what sample_lights asks for, in its order, then the others
   size_t next = 0;
   float select = 0;  // BRDF component

@@ -472,12 +472,14 @@ Image read_exr(const std::string& path) {
     if (!has_rgb && !has_y) throw InputError(fmt::format("{}: error: the image has no R, G, B or Y channels", path));
     Imf::FrameBuffer fb;
     size_t xs = 3 * sizeof(float), ys = xs * size_t(w);
-    char* base = reinterpret_cast<char*>(img.rgb.data()) - (size_t(dw.min.x) * xs + size_t(dw.min.y) * ys);
+    // Slice::Make shifts the buffer to the data window's origin in integer arithmetic: the
+    // window may start anywhere, and a pointer moved outside its array is undefined behaviour.
+    float* data = img.rgb.data();
     if (has_rgb) {
       const char* names[3] = {"R", "G", "B"};
-      for (int c = 0; c < 3; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+      for (int c = 0; c < 3; ++c) fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, data + c, dw, xs, ys));
     } else {
-      fb.insert("Y", Imf::Slice(Imf::FLOAT, base, xs, ys));
+      fb.insert("Y", Imf::Slice::Make(Imf::FLOAT, data, dw, xs, ys));
     }
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
