@@ -257,12 +257,19 @@ Image read_stb_image(const std::string& path, bool srgb8) {
   if (head_size == sizeof head && std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(head + 12, "IHDR", 4) == 0) {
     auto be32 = [](const unsigned char* b) { return int64_t(b[0]) << 24 | int64_t(b[1]) << 16 | int64_t(b[2]) << 8 | b[3]; };
     check_size(be32(head + 16), be32(head + 20));
-    // stb (2.27) copies an empty first IDAT chunk from a null pointer (undefined behaviour).
+    // stb (2.27) grows its buffer of IDAT data to what a chunk's length declares before it reads
+    // the chunk (up to 2 GiB from a few bytes), and copies an empty first IDAT chunk from a null
+    // pointer (undefined behaviour): every chunk up to IEND must fit in the file.
     unsigned char chunk[8];
-    for (int64_t at = 8; std::fseek(in.file(), long(at), SEEK_SET) == 0 && std::fread(chunk, 1, 8, in.file()) == 8; at += 12 + be32(chunk)) {
+    bool first_idat = true;
+    for (int64_t at = 8; at < int64_t(in.size()); at += 12 + be32(chunk)) {
+      if (std::fseek(in.file(), long(at), SEEK_SET) != 0 || std::fread(chunk, 1, 8, in.file()) != 8 ||
+          at + 12 + be32(chunk) > int64_t(in.size()))
+        throw InputError(fmt::format("{}: error: the PNG chunk at byte {} runs past the end of the file (it is truncated)", path, at));
+      if (std::memcmp(chunk + 4, "IEND", 4) == 0) break;
       if (std::memcmp(chunk + 4, "IDAT", 4) != 0) continue;
-      if (be32(chunk) == 0) throw InputError(fmt::format("{}: error: the PNG's first IDAT chunk is empty", path));
-      break;
+      if (first_idat && be32(chunk) == 0) throw InputError(fmt::format("{}: error: the PNG's first IDAT chunk is empty", path));
+      first_idat = false;
     }
   }
   check_pnm_header(path);
