@@ -274,8 +274,12 @@ Image read_stb_image(const std::string& path, bool srgb8) {
   }
   check_pnm_header(path);
   int w, h, comp;
-  if (!stbi_info_from_callbacks(&StbFile::kCallbacks, in.rewind(), &w, &h, &comp))
-    throw InputError(fmt::format("{}: error: not an image tray can read ({})", path, stbi_failure_reason()));
+  if (!stbi_info_from_callbacks(&StbFile::kCallbacks, in.rewind(), &w, &h, &comp)) {
+    const std::string reason = stbi_failure_reason();
+    if (reason == "unknown image type")
+      throw InputError(fmt::format("{}: error: not an image tray can read (it reads OpenEXR, Radiance HDR, PNG, JPEG, TGA, BMP, GIF and PPM/PGM)", path));
+    throw InputError(fmt::format("{}: error: not an image tray can read ({})", path, reason));
+  }
   check_size(w, h);
   if (uint64_t(w) * uint64_t(h) > max_pixels_per_byte(head, head_size) * in.size())
     throw InputError(fmt::format("{}: error: a file of {} bytes cannot hold a {}x{} image (is it truncated?)", path, in.size(), w, h));
