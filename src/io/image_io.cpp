@@ -208,20 +208,22 @@ void check_pnm_header(const std::string& path) {
   if (!f.read(magic, 2) || magic[0] != 'P' || (magic[1] != '5' && magic[1] != '6')) return;
   long value[3] = {};  // width, height, maximum sample value
   // Read as stb reads it: the character that ends a number begins what follows, so a comment
-  // may start right after a digit.
+  // may start right after a digit, and the file's last byte is never taken (stb stops at the
+  // end of its input before it looks at the byte in hand). A file that ends inside the header
+  // still has the numbers read so far checked: stb decodes such a header too.
   int c = f.get();
+  auto last = [&] { return f.peek() == EOF; };
   for (long& v : value) {
     for (;;) {
-      while (c != EOF && std::isspace(c)) c = f.get();
-      if (c != '#') break;
-      while (c != EOF && c != '\n' && c != '\r') c = f.get();
+      while (c != EOF && !last() && std::isspace(c)) c = f.get();
+      if (c != '#' || last()) break;
+      while (c != EOF && !last() && c != '\n' && c != '\r') c = f.get();
     }
     int digits = 0;
-    for (; c != EOF && std::isdigit(c); c = f.get()) {
+    for (; c != EOF && !last() && std::isdigit(c); c = f.get()) {
       if (++digits > 9) throw InputError(fmt::format("{}: error: a number in the PNM header is too large", path));
       v = 10 * v + (c - '0');
     }
-    if (c == EOF) return;
   }
   if (magic[1] == '5' && value[2] > 255)
     throw InputError(fmt::format("{}: error: 16-bit grey PNM images (P5 with a maximum value of {}) are not supported", path, value[2]));
