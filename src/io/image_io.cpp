@@ -46,15 +46,14 @@ void require_regular_file(const std::string& path) {
 
 // The most pixels a byte of the file may hold in the format its first bytes name, with room to
 // spare over the format's best compression: deflate packs 1032 bytes into one, so a 1-bit PNG
-// about 8300 pixels; an LZW code of a GIF stands for up to 4096 pixels; a JPEG block of 64
-// pixels takes a bit or more; Softimage PIC runs reach 65535 pixels. The other formats stb
-// reads hold at most 64 pixels a byte (run-length TGA, PSD and HDR; BMP, PNM and flat HDR far
-// fewer). A header that claims more describes data the file does not have, and stb would decode
-// zeros past its end for them.
+// about 8300 pixels; a JPEG block of 64 pixels takes a bit or more. The other formats tray
+// reads through stb hold at most 64 pixels a byte (run-length TGA and HDR; BMP, PNM and flat
+// HDR far fewer). A header that claims more describes data the file does not have, and stb
+// would decode zeros past its end for them.
 uint64_t max_pixels_per_byte(const unsigned char* head, size_t n) {
   auto starts = [&](const char* magic, size_t len) { return n >= len && std::memcmp(head, magic, len) == 0; };
-  if (starts("\x89PNG", 4) || starts("S\x80\xf6\x34", 4)) return 16384;
-  if (starts("GIF8", 4) || starts("\xff\xd8", 2)) return 4096;
+  if (starts("\x89PNG", 4)) return 16384;
+  if (starts("\xff\xd8", 2)) return 4096;
   return 128;
 }
 
@@ -279,7 +278,7 @@ Image read_stb_image(const std::string& path, bool srgb8) {
   if (!stbi_info_from_callbacks(&StbFile::kCallbacks, in.rewind(), &w, &h, &comp)) {
     const std::string reason = stbi_failure_reason();
     if (reason == "unknown image type")
-      throw InputError(fmt::format("{}: error: not an image tray can read (it reads OpenEXR, Radiance HDR, PNG, JPEG, TGA, BMP, GIF and PPM/PGM)", path));
+      throw InputError(fmt::format("{}: error: not an image tray can read (it reads OpenEXR, Radiance HDR, PNG, JPEG, TGA, BMP and PPM/PGM)", path));
     throw InputError(fmt::format("{}: error: not an image tray can read ({})", path, reason));
   }
   check_size(w, h);
