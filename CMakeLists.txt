@@ -20,6 +20,8 @@ find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(ZLIB REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 
 # Open MPI for distributed rendering (docs/distributed.md): used when found.
 option(TRAY_WITH_MPI "Build distributed rendering when MPI is found" ON)

@@ -10,6 +10,7 @@
 
 #include <stb_image.h>
 #include <stb_image_write.h>
+#include <turbojpeg.h>
 
 #include <algorithm>
 #include <cctype>
@@ -18,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <system_error>
 #include <type_traits>
@@ -44,6 +46,8 @@ void require_regular_file(const std::string& path) {
   if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) throw InputError(fmt::format("{}: error: not a regular file", path));
 }
 
+bool is_jpeg(const unsigned char* head, size_t n) { return n >= 3 && head[0] == 0xff && head[1] == 0xd8 && head[2] == 0xff; }
+
 // The most pixels a byte of the file may hold in the format its first bytes name, with room to
 // spare over the format's best compression: deflate packs 1032 bytes into one, so a 1-bit PNG
 // about 8300 pixels; a JPEG block of 64 pixels takes a bit or more. The other formats tray
@@ -53,7 +57,7 @@ void require_regular_file(const std::string& path) {
 uint64_t max_pixels_per_byte(const unsigned char* head, size_t n) {
   auto starts = [&](const char* magic, size_t len) { return n >= len && std::memcmp(head, magic, len) == 0; };
   if (starts("\x89PNG", 4)) return 16384;
-  if (starts("\xff\xd8", 2)) return 4096;
+  if (is_jpeg(head, n)) return 4096;
   return 128;
 }
 
@@ -242,19 +246,69 @@ float srgb_to_linear(float v) {
 
 namespace {
 
-// PNG, JPEG, Radiance HDR, TGA, BMP, ... through stb_image.
+void check_image_size(const std::string& path, int64_t w, int64_t h) {
+  if (w <= 0 || h <= 0 || w > 65536 || h > 65536 || w * h > (1l << 28))
+    throw InputError(fmt::format("{}: error: the image's size {}x{} is out of range (at most 65536 a side, 2^28 pixels)", path, w, h));
+}
+
+// 8-bit samples as linear values: decoded from sRGB for colour, divided by 255 for data.
+void bytes_to_linear(const unsigned char* px, size_t n, bool srgb8, std::vector<float>& out) {
+  float table[256];
+  for (int v = 0; v < 256; ++v) table[v] = srgb8 ? srgb_to_linear(float(v) / 255.0f) : float(v) / 255.0f;
+  out.resize(n);
+  for (size_t i = 0; i < n; ++i) out[i] = table[px[i]];
+}
+
+// JPEG through libjpeg-turbo's TurboJPEG interface. Corrupt or missing data, which libjpeg
+// would only warn about (and fill with grey), is an error, as is a progressive file of
+// unreasonably many scans (a way to make decoding take minutes from a small file). CMYK and
+// YCCK files are converted as Adobe writes them (inverted: R = C K / 255).
+Image read_jpeg(const std::string& path, bool srgb8, uint64_t size) {
+  if (size > (uint64_t(1) << 30)) throw InputError(fmt::format("{}: error: the JPEG file is larger than 1 GiB", path));
+  std::vector<unsigned char> bytes(size);
+  std::ifstream f(path, std::ios::binary);
+  if (!f.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
+    throw InputError(fmt::format("{}: error: cannot read the file", path));
+  std::unique_ptr<void, int (*)(tjhandle)> tj(tjInitDecompress(), tjDestroy);
+  if (!tj) throw std::runtime_error(fmt::format("{}: error: cannot start the JPEG decoder", path));
+  auto fail = [&](const char* what) {
+    throw InputError(fmt::format("{}: error: cannot {} the JPEG image ({})", path, what, tjGetErrorStr2(tj.get())));
+  };
+  int w = 0, h = 0, subsampling = 0, colourspace = 0;
+  if (tjDecompressHeader3(tj.get(), bytes.data(), static_cast<unsigned long>(size), &w, &h, &subsampling, &colourspace) != 0) fail("read");
+  if (w == 0 || h == 0) throw InputError(fmt::format("{}: error: the JPEG file has no image (it is truncated, or holds tables only)", path));
+  check_image_size(path, w, h);
+  if (uint64_t(w) * uint64_t(h) > max_pixels_per_byte(bytes.data(), bytes.size()) * size)
+    throw InputError(fmt::format("{}: error: a file of {} bytes cannot hold a {}x{} image (is it truncated?)", path, size, w, h));
+  const bool cmyk = colourspace == TJCS_CMYK || colourspace == TJCS_YCCK;
+  const size_t pixels = size_t(w) * size_t(h);
+  std::vector<unsigned char> px(pixels * (cmyk ? 4 : 3));
+  if (tjDecompress2(tj.get(), bytes.data(), static_cast<unsigned long>(size), px.data(), w, 0, h, cmyk ? TJPF_CMYK : TJPF_RGB,
+                    TJFLAG_ACCURATEDCT | TJFLAG_STOPONWARNING | TJFLAG_LIMITSCANS) != 0)
+    fail("decode");
+  if (cmyk) {
+    for (size_t i = 0; i < pixels; ++i)
+      for (int c = 0; c < 3; ++c) px[3 * i + c] = (unsigned char)((unsigned(px[4 * i + c]) * px[4 * i + 3] + 127) / 255);
+    px.resize(pixels * 3);
+  }
+  Image img;
+  img.width = w;
+  img.height = h;
+  bytes_to_linear(px.data(), px.size(), srgb8, img.rgb);
+  return img;
+}
+
+// PNG, Radiance HDR, TGA, BMP and PNM through stb_image; JPEG through read_jpeg.
 Image read_stb_image(const std::string& path, bool srgb8) {
   StbFile in(path);
   if (in.size() == 0) throw InputError(fmt::format("{}: error: the image file is empty", path));
-  auto check_size = [&](int64_t w, int64_t h) {
-    if (w <= 0 || h <= 0 || w > 65536 || h > 65536 || w * h > (1l << 28))
-      throw InputError(fmt::format("{}: error: the image's size {}x{} is out of range (at most 65536 a side, 2^28 pixels)", path, w, h));
-  };
+  auto check_size = [&](int64_t w, int64_t h) { check_image_size(path, w, h); };
   // stb refuses a PNG of too many pixels, or of none, as an "unknown image type": the size in
   // its header is checked here first, to say what is wrong.
   unsigned char head[24];
   in.rewind();
   const size_t head_size = std::fread(head, 1, sizeof head, in.file());
+  if (is_jpeg(head, head_size)) return read_jpeg(path, srgb8, in.size());
   if (head_size == sizeof head && std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(head + 12, "IHDR", 4) == 0) {
     auto be32 = [](const unsigned char* b) { return int64_t(b[0]) << 24 | int64_t(b[1]) << 16 | int64_t(b[2]) << 8 | b[3]; };
     check_size(be32(head + 16), be32(head + 20));
@@ -300,10 +354,7 @@ Image read_stb_image(const std::string& path, bool srgb8) {
   } else {
     unsigned char* px = stbi_load_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 3);
     if (!px) throw InputError(fmt::format("{}: error: cannot decode the image ({})", path, stbi_failure_reason()));
-    if (lw == w && lh == h) {
-      img.rgb.resize(n);
-      for (size_t i = 0; i < n; ++i) img.rgb[i] = srgb8 ? srgb_to_linear(float(px[i]) / 255.0f) : float(px[i]) / 255.0f;
-    }
+    if (lw == w && lh == h) bytes_to_linear(px, n, srgb8, img.rgb);
     stbi_image_free(px);
   }
   if (lw != w || lh != h)

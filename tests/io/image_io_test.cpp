@@ -1,5 +1,6 @@
-// OpenEXR images read back: the data window may start anywhere (negative, or far from the
-// origin), and a Y-only image becomes grey RGB.
+// Images read back. OpenEXR: the data window may start anywhere (negative, or far from the
+// origin), and a Y-only image becomes grey RGB. JPEG: baseline, progressive, grey and CMYK
+// files decode to the colours written, and damaged files are errors.
 #include "io/image_io.h"
 
 #include <gtest/gtest.h>
@@ -9,9 +10,14 @@
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
 
+#include <turbojpeg.h>
+
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <vector>
 
+#include "core/error.h"
 #include "test_util.h"
 
 namespace tray {
@@ -55,6 +61,119 @@ TEST(ImageIo, ExrDataWindowsAwayFromTheOriginAreReadFromTheirCorner) {
             EXPECT_EQ(img.rgb[(size_t(y) * 4 + x) * 3 + c], float(100 * y + 10 * x + (grey ? 0 : c)));
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+// A 16x16 JPEG of four flat 8x8 quadrants (the colours of kQuadrants, top-left, top-right,
+// bottom-left, bottom-right) at quality 100, 4:4:4, or grey; `flags` as TurboJPEG takes them.
+const unsigned char kQuadrants[4][3] = {{200, 40, 40}, {40, 200, 40}, {40, 40, 200}, {230, 230, 230}};
+std::vector<unsigned char> encode_quadrants(bool grey, int flags) {
+  std::vector<unsigned char> px(16 * 16 * 3);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x)
+      for (int c = 0; c < 3; ++c) px[(y * 16 + x) * 3 + c] = kQuadrants[(y / 8) * 2 + x / 8][grey ? 0 : c];
+  std::unique_ptr<void, int (*)(tjhandle)> tj(tjInitCompress(), tjDestroy);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  EXPECT_EQ(tjCompress2(tj.get(), px.data(), 16, 0, 16, TJPF_RGB, &out, &size, grey ? TJSAMP_GRAY : TJSAMP_444, 100, flags), 0);
+  std::vector<unsigned char> bytes(out, out + size);
+  tjFree(out);
+  return bytes;
+}
+
+void write_bytes(const std::string& path, const std::vector<unsigned char>& bytes) {
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+TEST(ImageIo, JpegFilesDecodeToTheirColours) {
+  auto dir = test::temp_dir("image-io-jpeg");
+  const std::string path = (dir / "q.jpg").string();
+  for (bool grey : {false, true}) {
+    for (int flags : {0, TJFLAG_PROGRESSIVE}) {
+      SCOPED_TRACE(testing::Message() << (grey ? "grey" : "colour") << (flags ? " progressive" : " baseline"));
+      write_bytes(path, encode_quadrants(grey, flags));
+      for (bool srgb : {false, true}) {
+        Image img = read_image(path, srgb);
+        ASSERT_EQ(img.width, 16);
+        ASSERT_EQ(img.height, 16);
+        for (int y = 0; y < 16; ++y)
+          for (int x = 0; x < 16; ++x)
+            for (int c = 0; c < 3; ++c) {
+              // Quality 100 without subsampling keeps flat blocks within a level or two.
+              float want = kQuadrants[(y / 8) * 2 + x / 8][grey ? 0 : c] / 255.0f;
+              float got = img.rgb[size_t(y * 16 + x) * 3 + c];
+              if (srgb) got = linear_to_srgb(got);
+              EXPECT_NEAR(got, want, 2.5f / 255.0f) << "pixel (" << x << ", " << y << ") channel " << c;
+            }
+      }
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ImageIo, CmykJpegFilesAreConvertedAsAdobeWritesThem) {
+  // Adobe stores CMYK inverted (0 is full ink), so that R = C K / 255; TurboJPEG writes YCCK.
+  std::vector<unsigned char> px(16 * 16 * 4);
+  for (int i = 0; i < 16 * 16; ++i) {
+    for (int c = 0; c < 3; ++c) px[size_t(i) * 4 + c] = kQuadrants[((i / 16) / 8) * 2 + (i % 16) / 8][c];
+    px[size_t(i) * 4 + 3] = 200;
+  }
+  std::unique_ptr<void, int (*)(tjhandle)> tj(tjInitCompress(), tjDestroy);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  ASSERT_EQ(tjCompress2(tj.get(), px.data(), 16, 0, 16, TJPF_CMYK, &out, &size, TJSAMP_444, 100, 0), 0);
+  auto dir = test::temp_dir("image-io-cmyk");
+  const std::string path = (dir / "cmyk.jpg").string();
+  write_bytes(path, std::vector<unsigned char>(out, out + size));
+  tjFree(out);
+  Image img = read_image(path, false);
+  ASSERT_EQ(img.width, 16);
+  for (int i = 0; i < 16 * 16; ++i)
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(img.rgb[size_t(i) * 3 + c] * 255.0f, kQuadrants[((i / 16) / 8) * 2 + (i % 16) / 8][c] * 200.0f / 255.0f, 2.5f) << "pixel " << i;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ImageIo, DamagedJpegFilesAreErrors) {
+  auto dir = test::temp_dir("image-io-bad-jpeg");
+  const std::string path = (dir / "bad.jpg").string();
+  auto error_of = [&](const std::vector<unsigned char>& bytes) -> std::string {
+    write_bytes(path, bytes);
+    try {
+      read_image(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::vector<unsigned char> good = encode_quadrants(false, 0);
+  EXPECT_EQ(error_of(good), "");
+  EXPECT_EQ(error_of(encode_quadrants(false, TJFLAG_PROGRESSIVE)), "");
+  auto refused = [&](const std::vector<unsigned char>& bytes, const std::string& message) {
+    std::string e = error_of(bytes);
+    EXPECT_EQ(e.rfind(path + ": error: " + message, 0), 0u) << e;
+  };
+  // Cut inside the entropy-coded data of a busy 64x64 image, which libjpeg would decode with
+  // grey for the rest and a warning.
+  std::vector<unsigned char> busy(64 * 64 * 3);
+  for (size_t i = 0; i < busy.size(); ++i) busy[i] = (unsigned char)((i * 2654435761u) >> 24);
+  std::unique_ptr<void, int (*)(tjhandle)> tj(tjInitCompress(), tjDestroy);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  ASSERT_EQ(tjCompress2(tj.get(), busy.data(), 64, 0, 64, TJPF_RGB, &out, &size, TJSAMP_444, 90, 0), 0);
+  std::vector<unsigned char> big(out, out + size);
+  tjFree(out);
+  EXPECT_EQ(error_of(big), "");
+  ASSERT_GT(big.size(), 4000u);  // the headers take about 600 bytes
+  refused(std::vector<unsigned char>(big.begin(), big.end() - 2000), "cannot decode the JPEG image (");
+  // Cut inside the headers.
+  refused(std::vector<unsigned char>(good.begin(), good.begin() + long(good.size()) / 2), "cannot read the JPEG image (");
+  refused(std::vector<unsigned char>(good.begin(), good.begin() + 20), "the JPEG file has no image (it is truncated, or holds tables only)");
+  // A Huffman table of more than 256 codes.
+  std::vector<unsigned char> huff = {0xff, 0xd8, 0xff, 0xc4, 0x00, 0x14, 0x00};
+  for (int i = 0; i < 16; ++i) huff.push_back(0xff);
+  huff.insert(huff.end(), 64, 0);
+  refused(huff, "cannot read the JPEG image (");
   std::filesystem::remove_all(dir);
 }
 
