@@ -1,6 +1,6 @@
 // Image bytes -> read_image, as textures and environment maps are read. Bytes that begin with
-// the OpenEXR magic number go to a .exr file (read by OpenEXR), all others to a file that stb
-// recognises by its content (PNG, JPEG, HDR, TGA, BMP, ...). Odd-sized inputs are read as data
+// the OpenEXR magic number go to a .exr file (read by OpenEXR), all others to a file that tray
+// recognises by its content (JPEG through libjpeg-turbo; PNG, HDR, TGA, BMP, PNM through stb). Odd-sized inputs are read as data
 // (srgb8 off), even-sized ones as colour.
 #include <cstring>
 

@@ -232,6 +232,19 @@ void check_pnm_header(const std::string& path) {
     throw InputError(fmt::format("{}: error: 16-bit grey PNM images (P5 with a maximum value of {}) are not supported", path, value[2]));
 }
 
+// stb reads the rows of an uncompressed true-colour or grey TGA image without checking that
+// the file has them, leaving what is missing of the last row uninitialised. stb takes a file
+// for a TGA when no other format's signature matches (TGA has none).
+void check_tga_size(const std::string& path, const unsigned char* head, size_t n, uint64_t size) {
+  auto starts = [&](const char* magic, size_t len) { return n >= len && std::memcmp(head, magic, len) == 0; };
+  if (n < 18 || starts("\x89PNG", 4) || starts("BM", 2) || starts("P5", 2) || starts("P6", 2) || starts("#?", 2)) return;
+  const unsigned id_length = head[0], colour_map = head[1], type = head[2], bits = head[16];
+  if (colour_map != 0 || (type != 2 && type != 3) || (bits != 8 && bits != 24 && bits != 32)) return;
+  const uint64_t w = head[12] | unsigned(head[13]) << 8, h = head[14] | unsigned(head[15]) << 8;
+  if (18 + id_length + w * h * (bits / 8) > size)
+    throw InputError(fmt::format("{}: error: the file ends before the image does (it is truncated)", path));
+}
+
 }  // namespace
 
 float linear_to_srgb(float v) {
@@ -328,6 +341,7 @@ Image read_stb_image(const std::string& path, bool srgb8) {
     }
   }
   check_pnm_header(path);
+  check_tga_size(path, head, head_size, in.size());
   int w, h, comp;
   if (!stbi_info_from_callbacks(&StbFile::kCallbacks, in.rewind(), &w, &h, &comp)) {
     const std::string reason = stbi_failure_reason();
