@@ -242,7 +242,7 @@ void check_tga_size(const std::string& path, const unsigned char* head, size_t n
   if (colour_map != 0 || (type != 2 && type != 3) || (bits != 8 && bits != 24 && bits != 32)) return;
   const uint64_t w = head[12] | unsigned(head[13]) << 8, h = head[14] | unsigned(head[15]) << 8;
   if (18 + id_length + w * h * (bits / 8) > size)
-    throw InputError(fmt::format("{}: error: the file ends before the image does (it is truncated)", path));
+    throw InputError(fmt::format("{}: error: a file of {} bytes cannot hold a {}x{} image (is it truncated?)", path, size, w, h));
 }
 
 }  // namespace
