@@ -315,7 +315,6 @@ Image read_jpeg(const std::string& path, bool srgb8, uint64_t size) {
 Image read_stb_image(const std::string& path, bool srgb8) {
   StbFile in(path);
   if (in.size() == 0) throw InputError(fmt::format("{}: error: the image file is empty", path));
-  auto check_size = [&](int64_t w, int64_t h) { check_image_size(path, w, h); };
   // stb refuses a PNG of too many pixels, or of none, as an "unknown image type": the size in
   // its header is checked here first, to say what is wrong.
   unsigned char head[24];
@@ -324,7 +323,7 @@ Image read_stb_image(const std::string& path, bool srgb8) {
   if (is_jpeg(head, head_size)) return read_jpeg(path, srgb8, in.size());
   if (head_size == sizeof head && std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(head + 12, "IHDR", 4) == 0) {
     auto be32 = [](const unsigned char* b) { return int64_t(b[0]) << 24 | int64_t(b[1]) << 16 | int64_t(b[2]) << 8 | b[3]; };
-    check_size(be32(head + 16), be32(head + 20));
+    check_image_size(path, be32(head + 16), be32(head + 20));
     // stb (2.27) grows its buffer of IDAT data to what a chunk's length declares before it reads
     // the chunk (up to 2 GiB from a few bytes), and copies an empty first IDAT chunk from a null
     // pointer (undefined behaviour): every chunk up to IEND must fit in the file.
@@ -349,7 +348,7 @@ Image read_stb_image(const std::string& path, bool srgb8) {
       throw InputError(fmt::format("{}: error: not an image tray can read (it reads OpenEXR, Radiance HDR, PNG, JPEG, TGA, BMP and PPM/PGM)", path));
     throw InputError(fmt::format("{}: error: not an image tray can read ({})", path, reason));
   }
-  check_size(w, h);
+  check_image_size(path, w, h);
   if (uint64_t(w) * uint64_t(h) > max_pixels_per_byte(head, head_size) * in.size())
     throw InputError(fmt::format("{}: error: a file of {} bytes cannot hold a {}x{} image (is it truncated?)", path, in.size(), w, h));
   bool hdr = stbi_is_hdr_from_callbacks(&StbFile::kCallbacks, in.rewind());
