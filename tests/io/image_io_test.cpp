@@ -169,6 +169,15 @@ TEST(ImageIo, DamagedJpegFilesAreErrors) {
   // Cut inside the headers.
   refused(std::vector<unsigned char>(good.begin(), good.begin() + long(good.size()) / 2), "cannot read the JPEG image (");
   refused(std::vector<unsigned char>(good.begin(), good.begin() + 20), "the JPEG file has no image (it is truncated, or holds tables only)");
+  // Past the size limit (a sparse file: nothing is written but its first bytes).
+  write_bytes(path, good);
+  std::filesystem::resize_file(path, (uint64_t(1) << 30) + 1);
+  try {
+    read_image(path);
+    ADD_FAILURE() << "a JPEG file over 1 GiB was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": error: the JPEG file is larger than 1 GiB");
+  }
   // A Huffman table of more than 256 codes.
   std::vector<unsigned char> huff = {0xff, 0xd8, 0xff, 0xc4, 0x00, 0x14, 0x00};
   for (int i = 0; i < 16; ++i) huff.push_back(0xff);
