@@ -245,6 +245,42 @@ void check_tga_size(const std::string& path, const unsigned char* head, size_t n
     throw InputError(fmt::format("{}: error: a file of {} bytes cannot hold a {}x{} image (is it truncated?)", path, size, w, h));
 }
 
+// stb takes the colours of a 1-, 4- or 8-bit BMP's pixels from a palette array it does not
+// clear, so an index past the palette's colours would give a colour of uninitialised memory.
+// The palette's size and the rows are found as stb finds them: the palette fills the space
+// between the header and the pixel data, and each row is padded to 4 bytes.
+void check_bmp_palette(const std::string& path, int width, int height) {
+  std::ifstream f(path, std::ios::binary);
+  unsigned char h[30] = {};
+  if (!f.read(reinterpret_cast<char*>(h), sizeof h)) return;  // stb refuses it
+  auto le = [&](int at, int bytes) {
+    uint32_t v = 0;
+    for (int k = bytes - 1; k >= 0; --k) v = v << 8 | h[at + k];
+    return v;
+  };
+  const int64_t offset = int32_t(le(10, 4)), header = le(14, 4);
+  const unsigned bits = header == 12 ? le(24, 2) : le(28, 2);
+  if (bits != 1 && bits != 4 && bits != 8) return;
+  const int64_t colours = header == 12 ? (offset - 14 - 24) / 3 : (offset - 14 - header) >> 2;
+  // stb counts 4 colours too few in an OS/2 header (12 bytes), and takes a negative count as
+  // no colours at all; it refuses a count of 0.
+  if (colours == 0 || colours > 256 || colours >= (int64_t(1) << bits)) return;  // refused, or every index is in it
+  const size_t row_bytes = bits == 8 ? size_t(width) : bits == 4 ? (size_t(width) + 1) / 2 : (size_t(width) + 7) / 8;
+  std::vector<unsigned char> row(row_bytes + ((4 - row_bytes % 4) % 4));
+  f.seekg(offset);
+  for (int y = 0; y < height && f; ++y) {
+    // stb decodes zeros past the end of the file (which is then refused as truncated).
+    std::fill(row.begin(), row.end(), 0);
+    f.read(reinterpret_cast<char*>(row.data()), std::streamsize(row.size()));
+    for (int x = 0; x < width; ++x) {
+      const unsigned byte = row[size_t(x) * bits / 8];
+      const unsigned index = bits == 8 ? byte : bits == 4 ? (x % 2 ? byte & 15 : byte >> 4) : (byte >> (7 - x % 8)) & 1;
+      if (index >= colours)
+        throw InputError(fmt::format("{}: error: a pixel of row {} takes colour {} of a palette of {}", path, y, index, std::max<int64_t>(colours, 0)));
+    }
+  }
+}
+
 }  // namespace
 
 float linear_to_srgb(float v) {
@@ -348,9 +384,13 @@ Image read_stb_image(const std::string& path, bool srgb8) {
       throw InputError(fmt::format("{}: error: not an image tray can read (it reads OpenEXR, Radiance HDR, PNG, JPEG, TGA, BMP and PPM/PGM)", path));
     throw InputError(fmt::format("{}: error: not an image tray can read ({})", path, reason));
   }
+  // stb gives a BMP stored top row first the negative height of its header.
+  const bool bmp = head_size >= 2 && head[0] == 'B' && head[1] == 'M';
+  if (bmp && h < 0 && h > -65537) h = -h;
   check_image_size(path, w, h);
   if (uint64_t(w) * uint64_t(h) > max_pixels_per_byte(head, head_size) * in.size())
     throw InputError(fmt::format("{}: error: a file of {} bytes cannot hold a {}x{} image (is it truncated?)", path, in.size(), w, h));
+  if (bmp) check_bmp_palette(path, w, h);
   bool hdr = stbi_is_hdr_from_callbacks(&StbFile::kCallbacks, in.rewind());
   if (hdr) check_hdr_runs(path, w, h);
   Image img;

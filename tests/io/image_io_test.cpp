@@ -64,6 +64,44 @@ TEST(ImageIo, ExrDataWindowsAwayFromTheOriginAreReadFromTheirCorner) {
   std::filesystem::remove_all(dir);
 }
 
+// A 24-bit BMP of 2x2 pixels stored bottom row first (the usual order) or, with a negative
+// height, top row first; pixel (x, y) from the top has the colour (10 + x, 20 + y, 30).
+std::vector<unsigned char> bmp_2x2(bool top_down) {
+  std::vector<unsigned char> b = {'B', 'M', 70, 0, 0, 0, 0, 0, 0, 0, 54, 0, 0, 0, 40, 0, 0, 0, 2, 0, 0, 0};
+  const int32_t height = top_down ? -2 : 2;
+  for (int k = 0; k < 4; ++k) b.push_back((unsigned char)(uint32_t(height) >> (8 * k)));
+  const unsigned char rest[] = {1, 0, 24, 0, 0, 0, 0, 0, 16, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  b.insert(b.end(), rest, rest + sizeof rest);
+  for (int row = 0; row < 2; ++row) {
+    const int y = top_down ? row : 1 - row;
+    for (int x = 0; x < 2; ++x) b.insert(b.end(), {30, (unsigned char)(20 + y), (unsigned char)(10 + x)});  // BGR
+    b.insert(b.end(), {0, 0});  // rows are padded to 4 bytes
+  }
+  return b;
+}
+
+void write_bytes(const std::string& path, const std::vector<unsigned char>& bytes);
+
+TEST(ImageIo, BmpFilesStoredEitherWayUpReadFromTheTop) {
+  auto dir = test::temp_dir("image-io-bmp");
+  const std::string path = (dir / "b.bmp").string();
+  for (bool top_down : {false, true}) {
+    SCOPED_TRACE(top_down ? "top row first" : "bottom row first");
+    write_bytes(path, bmp_2x2(top_down));
+    Image img = read_image(path, false);
+    ASSERT_EQ(img.width, 2);
+    ASSERT_EQ(img.height, 2);
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 2; ++x) {
+        const float* p = &img.rgb[size_t(y * 2 + x) * 3];
+        EXPECT_FLOAT_EQ(p[0] * 255.0f, float(10 + x));
+        EXPECT_FLOAT_EQ(p[1] * 255.0f, float(20 + y));
+        EXPECT_FLOAT_EQ(p[2] * 255.0f, 30.0f);
+      }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // A 16x16 JPEG of four flat 8x8 quadrants (the colours of kQuadrants, top-left, top-right,
 // bottom-left, bottom-right) at quality 100, 4:4:4, or grey; `flags` as TurboJPEG takes them.
 const unsigned char kQuadrants[4][3] = {{200, 40, 40}, {40, 200, 40}, {40, 40, 200}, {230, 230, 230}};
