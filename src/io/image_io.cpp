@@ -46,7 +46,12 @@ void require_regular_file(const std::string& path) {
   if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) throw InputError(fmt::format("{}: error: not a regular file", path));
 }
 
-bool is_jpeg(const unsigned char* head, size_t n) { return n >= 3 && head[0] == 0xff && head[1] == 0xd8 && head[2] == 0xff; }
+// Whether the first n bytes of a file begin with `magic`.
+bool has_magic(const unsigned char* head, size_t n, const char* magic) {
+  const size_t len = std::strlen(magic);
+  return n >= len && std::memcmp(head, magic, len) == 0;
+}
+bool is_jpeg(const unsigned char* head, size_t n) { return has_magic(head, n, "\xff\xd8\xff"); }
 
 // The most pixels a byte of the file may hold in the format its first bytes name, with room to
 // spare over the format's best compression: deflate packs 1032 bytes into one, so a 1-bit PNG
@@ -55,8 +60,7 @@ bool is_jpeg(const unsigned char* head, size_t n) { return n >= 3 && head[0] == 
 // HDR far fewer). A header that claims more describes data the file does not have, and stb
 // would decode zeros past its end for them.
 uint64_t max_pixels_per_byte(const unsigned char* head, size_t n) {
-  auto starts = [&](const char* magic, size_t len) { return n >= len && std::memcmp(head, magic, len) == 0; };
-  if (starts("\x89PNG", 4)) return 16384;
+  if (has_magic(head, n, "\x89PNG")) return 16384;
   if (is_jpeg(head, n)) return 4096;
   return 128;
 }
@@ -236,8 +240,9 @@ void check_pnm_header(const std::string& path) {
 // the file has them, leaving what is missing of the last row uninitialised. stb takes a file
 // for a TGA when no other format's signature matches (TGA has none).
 void check_tga_size(const std::string& path, const unsigned char* head, size_t n, uint64_t size) {
-  auto starts = [&](const char* magic, size_t len) { return n >= len && std::memcmp(head, magic, len) == 0; };
-  if (n < 18 || starts("\x89PNG", 4) || starts("BM", 2) || starts("P5", 2) || starts("P6", 2) || starts("#?", 2)) return;
+  for (const char* other : {"\x89PNG", "BM", "P5", "P6", "#?"})
+    if (has_magic(head, n, other)) return;
+  if (n < 18) return;
   const unsigned id_length = head[0], colour_map = head[1], type = head[2], bits = head[16];
   if (colour_map != 0 || (type != 2 && type != 3) || (bits != 8 && bits != 24 && bits != 32)) return;
   const uint64_t w = head[12] | unsigned(head[13]) << 8, h = head[14] | unsigned(head[15]) << 8;
@@ -357,7 +362,7 @@ Image read_stb_image(const std::string& path, bool srgb8) {
   in.rewind();
   const size_t head_size = std::fread(head, 1, sizeof head, in.file());
   if (is_jpeg(head, head_size)) return read_jpeg(path, srgb8, in.size());
-  if (head_size == sizeof head && std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(head + 12, "IHDR", 4) == 0) {
+  if (head_size == sizeof head && has_magic(head, head_size, "\x89PNG\r\n\x1a\n") && std::memcmp(head + 12, "IHDR", 4) == 0) {
     auto be32 = [](const unsigned char* b) { return int64_t(b[0]) << 24 | int64_t(b[1]) << 16 | int64_t(b[2]) << 8 | b[3]; };
     check_image_size(path, be32(head + 16), be32(head + 20));
     // stb (2.27) grows its buffer of IDAT data to what a chunk's length declares before it reads
@@ -385,7 +390,7 @@ Image read_stb_image(const std::string& path, bool srgb8) {
     throw InputError(fmt::format("{}: error: not an image tray can read ({})", path, reason));
   }
   // stb gives a BMP stored top row first the negative height of its header.
-  const bool bmp = head_size >= 2 && head[0] == 'B' && head[1] == 'M';
+  const bool bmp = has_magic(head, head_size, "BM");
   if (bmp && h < 0 && h > -65537) h = -h;
   check_image_size(path, w, h);
   if (uint64_t(w) * uint64_t(h) > max_pixels_per_byte(head, head_size) * in.size())

@@ -23,6 +23,22 @@
 namespace tray {
 namespace {
 
+void write_bytes(const std::string& path, const std::vector<unsigned char>& bytes) {
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+// A w x h image of the given TurboJPEG pixel format as a JPEG file's bytes.
+std::vector<unsigned char> encode_jpeg(const std::vector<unsigned char>& px, int w, int h, int pixel_format, int subsampling,
+                                       int quality, int flags) {
+  std::unique_ptr<void, int (*)(tjhandle)> tj(tjInitCompress(), tjDestroy);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  EXPECT_EQ(tjCompress2(tj.get(), px.data(), w, 0, h, pixel_format, &out, &size, subsampling, quality, flags), 0);
+  std::vector<unsigned char> bytes(out, out + size);
+  tjFree(out);
+  return bytes;
+}
+
 // Writes a w x h image whose data window starts at (x0, y0); channel c of pixel (x, y) (counted
 // from the window's corner) holds 100 y + 10 x + c. Only the R channel (as Y) when `grey`.
 void write_windowed_exr(const std::string& path, int x0, int y0, int w, int h, bool grey) {
@@ -80,8 +96,6 @@ std::vector<unsigned char> bmp_2x2(bool top_down) {
   return b;
 }
 
-void write_bytes(const std::string& path, const std::vector<unsigned char>& bytes);
-
 TEST(ImageIo, BmpFilesStoredEitherWayUpReadFromTheTop) {
   auto dir = test::temp_dir("image-io-bmp");
   const std::string path = (dir / "b.bmp").string();
@@ -110,17 +124,7 @@ std::vector<unsigned char> encode_quadrants(bool grey, int flags) {
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 16; ++x)
       for (int c = 0; c < 3; ++c) px[(y * 16 + x) * 3 + c] = kQuadrants[(y / 8) * 2 + x / 8][grey ? 0 : c];
-  std::unique_ptr<void, int (*)(tjhandle)> tj(tjInitCompress(), tjDestroy);
-  unsigned char* out = nullptr;
-  unsigned long size = 0;
-  EXPECT_EQ(tjCompress2(tj.get(), px.data(), 16, 0, 16, TJPF_RGB, &out, &size, grey ? TJSAMP_GRAY : TJSAMP_444, 100, flags), 0);
-  std::vector<unsigned char> bytes(out, out + size);
-  tjFree(out);
-  return bytes;
-}
-
-void write_bytes(const std::string& path, const std::vector<unsigned char>& bytes) {
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  return encode_jpeg(px, 16, 16, TJPF_RGB, grey ? TJSAMP_GRAY : TJSAMP_444, 100, flags);
 }
 
 TEST(ImageIo, JpegFilesDecodeToTheirColours) {
@@ -156,14 +160,9 @@ TEST(ImageIo, CmykJpegFilesAreConvertedAsAdobeWritesThem) {
     for (int c = 0; c < 3; ++c) px[size_t(i) * 4 + c] = kQuadrants[((i / 16) / 8) * 2 + (i % 16) / 8][c];
     px[size_t(i) * 4 + 3] = 200;
   }
-  std::unique_ptr<void, int (*)(tjhandle)> tj(tjInitCompress(), tjDestroy);
-  unsigned char* out = nullptr;
-  unsigned long size = 0;
-  ASSERT_EQ(tjCompress2(tj.get(), px.data(), 16, 0, 16, TJPF_CMYK, &out, &size, TJSAMP_444, 100, 0), 0);
   auto dir = test::temp_dir("image-io-cmyk");
   const std::string path = (dir / "cmyk.jpg").string();
-  write_bytes(path, std::vector<unsigned char>(out, out + size));
-  tjFree(out);
+  write_bytes(path, encode_jpeg(px, 16, 16, TJPF_CMYK, TJSAMP_444, 100, 0));
   Image img = read_image(path, false);
   ASSERT_EQ(img.width, 16);
   for (int i = 0; i < 16 * 16; ++i)
@@ -195,12 +194,7 @@ TEST(ImageIo, DamagedJpegFilesAreErrors) {
   // grey for the rest and a warning.
   std::vector<unsigned char> busy(64 * 64 * 3);
   for (size_t i = 0; i < busy.size(); ++i) busy[i] = (unsigned char)((i * 2654435761u) >> 24);
-  std::unique_ptr<void, int (*)(tjhandle)> tj(tjInitCompress(), tjDestroy);
-  unsigned char* out = nullptr;
-  unsigned long size = 0;
-  ASSERT_EQ(tjCompress2(tj.get(), busy.data(), 64, 0, 64, TJPF_RGB, &out, &size, TJSAMP_444, 90, 0), 0);
-  std::vector<unsigned char> big(out, out + size);
-  tjFree(out);
+  std::vector<unsigned char> big = encode_jpeg(busy, 64, 64, TJPF_RGB, TJSAMP_444, 90, 0);
   EXPECT_EQ(error_of(big), "");
   ASSERT_GT(big.size(), 4000u);  // the headers take about 600 bytes
   refused(std::vector<unsigned char>(big.begin(), big.end() - 2000), "cannot decode the JPEG image (");
