@@ -79,11 +79,26 @@ RayBoxes ray_boxes(const Ray& r) {
   rb.o = r.o;
   // A zero direction component would give (0 * inf) = NaN for boxes touching the origin's
   // plane; a huge finite reciprocal keeps the test exact in its sign.
+#ifdef TRAY_BVH_AVX2
+  // The three reciprocals in one division, without branches (the same bits).
+  const __m128 d = _mm_setr_ps(r.d.x, r.d.y, r.d.z, 1.0f);
+  const __m128 sign = _mm_and_ps(d, _mm_set1_ps(-0.0f));
+  const __m128 tiny = _mm_cmplt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), d), _mm_set1_ps(1e-30f));
+  const __m128 inv = _mm_blendv_ps(_mm_div_ps(_mm_set1_ps(1.0f), d), _mm_or_ps(sign, _mm_set1_ps(1e30f)), tiny);
+  alignas(16) float v[4];
+  _mm_store_ps(v, inv);
+  rb.inv = Vec3(v[0], v[1], v[2]);
+  const int negative = ~_mm_movemask_ps(_mm_cmpge_ps(inv, _mm_setzero_ps()));
+  rb.near_x = (negative & 1) * Bvh::kWidth;
+  rb.near_y = ((negative >> 1) & 1) * Bvh::kWidth;
+  rb.near_z = ((negative >> 2) & 1) * Bvh::kWidth;
+#else
   auto rcp = [](float d) { return std::fabs(d) < 1e-30f ? std::copysign(1e30f, d) : 1.0f / d; };
   rb.inv = Vec3(rcp(r.d.x), rcp(r.d.y), rcp(r.d.z));
   rb.near_x = rb.inv.x >= 0 ? 0 : Bvh::kWidth;
   rb.near_y = rb.inv.y >= 0 ? 0 : Bvh::kWidth;
   rb.near_z = rb.inv.z >= 0 ? 0 : Bvh::kWidth;
+#endif
   return rb;
 }
 

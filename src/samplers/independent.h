@@ -18,10 +18,11 @@ class IndependentSampler {
     return {a, m_rng.next_float()};
   }
   // get_1d (width 1) and get_2d (width 2) for n dimensions, in order (see StratifiedSampler).
-  void get_dims(const uint8_t* widths, int n, float* out, bool = true) {
+  void get_dims(const uint8_t* widths, int n, float* out) {
     for (int i = 0; i < n; ++i)
       for (int k = 0; k < widths[i]; ++k) *out++ = m_rng.next_float();
   }
+  void use_simd(bool) {}  // one PCG32 stream: nothing to compute side by side
 
  private:
   uint64_t m_seed;

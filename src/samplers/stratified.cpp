@@ -89,60 +89,69 @@ inline __m256 scramble_to_float8(__m256i v, __m256i seed) {
   v = _mm256_srli_epi32(reverse_bits8(v), 8);
   return _mm256_mul_ps(_mm256_cvtepi32_ps(v), _mm256_set1_ps(0x1p-24f));
 }
-// sobol_dim1_reversed on eight lanes, by table gathers: one table while the indices are below
-// pow2 <= 256, four otherwise.
+// sobol_dim1_reversed on eight lanes, without tables: bit i of the result is the parity of the
+// index bits k with k & i == i (Lucas's theorem: C(k, i) is odd exactly then), a transform of
+// five shift-and-xor steps, of which indices below 256 need three. Gathers from the tables
+// would be fewer instructions but take longer.
 inline __m256i sobol_dim1_reversed8(__m256i j, uint32_t pow2) {
-  const int* t = reinterpret_cast<const int*>(kSobolDim1.t);
-  const __m256i byte = _mm256_set1_epi32(255);
-  __m256i r = _mm256_i32gather_epi32(t, _mm256_and_si256(j, byte), 4);
-  if (pow2 <= 256) return r;
-  for (int b = 1; b < 4; ++b)
-    r = _mm256_xor_si256(r, _mm256_i32gather_epi32(t + 256 * b, _mm256_and_si256(_mm256_srli_epi32(j, 8 * b), byte), 4));
-  return r;
+  auto step = [](__m256i r, int shift, uint32_t mask) {
+    return _mm256_xor_si256(r, _mm256_and_si256(_mm256_srli_epi32(r, shift), _mm256_set1_epi32(int(mask))));
+  };
+  j = step(j, 1, 0x55555555u);
+  j = step(j, 2, 0x33333333u);
+  j = step(j, 4, 0x0f0f0f0fu);
+  if (pow2 <= 256) return j;
+  j = step(j, 8, 0x00ff00ffu);
+  return step(j, 16, 0x0000ffffu);
 }
 #endif
 
 }  // namespace
 
-void StratifiedSampler::get_dims(const uint8_t* widths, int n, float* out, bool simd) {
-  if (m_pattern != Pattern::kSobol || !simd) {
+bool StratifiedSampler::fill_block() {
+#ifdef TRAY_SAMPLER_AVX2
+  if (!m_simd || m_dim >= uint32_t(kCachedDims)) return false;
+  // Lanes past the cached seeds read the arrays' zero padding and are never handed out.
+  const uint32_t end = std::min(m_dim + 8, uint32_t(kCachedDims));
+  cache_seeds(end);
+  auto load = [&](const uint32_t* a) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + m_dim)); };
+  const __m256i j = permute_pow2_8(m_index & (m_pow2 - 1), m_log2, load(m_shuffle_lo), _mm256_or_si256(load(m_shuffle_hi), _mm256_set1_epi32(1)));
+  _mm256_store_ps(m_block_first, scramble_to_float8(j, load(m_scramble_lo)));
+  _mm256_store_ps(m_block_second, scramble_to_float8(sobol_dim1_reversed8(j, m_pow2), load(m_scramble_hi)));
+  m_block_begin = m_dim;
+  m_block_end = end;
+  return true;
+#else
+  return false;
+#endif
+}
+
+void StratifiedSampler::get_dims(const uint8_t* widths, int n, float* out) {
+  if (m_pattern != Pattern::kSobol) {
     for (int i = 0; i < n; ++i) {
       if (widths[i] == 1) {
-        *out++ = get_1d();
+        *out++ = get_1d_strata();
       } else {
-        Vec2 v = get_2d();
+        Vec2 v = get_2d_strata();
         *out++ = v.x;
         *out++ = v.y;
       }
     }
     return;
   }
-#ifdef TRAY_SAMPLER_AVX2
-  const uint32_t index = m_index & (m_pow2 - 1);
-  while (n > 0) {
-    const int m = std::min(n, 8);
-    if (m_dim + uint32_t(m) > uint32_t(kCachedDims)) {
-      get_dims(widths, n, out, false);  // past the cached dimensions: one by one
-      return;
+  for (int i = 0; i < n; ++i) {
+    if (m_dim < m_block_end || fill_block()) {
+      const uint32_t lane = m_dim++ - m_block_begin;
+      *out++ = m_block_first[lane];
+      if (widths[i] == 2) *out++ = m_block_second[lane];
+    } else if (widths[i] == 1) {
+      *out++ = get_1d_sobol();
+    } else {
+      Vec2 v = get_2d_sobol();
+      *out++ = v.x;
+      *out++ = v.y;
     }
-    cache_seeds(m_dim + uint32_t(m));
-    auto load = [&](const uint32_t* a) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + m_dim)); };
-    const __m256i j = permute_pow2_8(index, m_log2, load(m_shuffle_lo), _mm256_or_si256(load(m_shuffle_hi), _mm256_set1_epi32(1)));
-    // Every lane's first number, and its Sobol second dimension for the pairs.
-    alignas(32) float first[8], second[8];
-    _mm256_store_ps(first, scramble_to_float8(j, load(m_scramble_lo)));
-    _mm256_store_ps(second, scramble_to_float8(sobol_dim1_reversed8(j, m_pow2), load(m_scramble_hi)));
-    for (int i = 0; i < m; ++i) {
-      *out++ = first[i];
-      if (widths[i] == 2) *out++ = second[i];
-    }
-    m_dim += uint32_t(m);
-    widths += m;
-    n -= m;
   }
-#else
-  get_dims(widths, n, out, false);
-#endif
 }
 
 }  // namespace tray

@@ -45,31 +45,39 @@ class StratifiedSampler {
     }
     m_index = uint32_t(index);
     m_dim = 0;
+    m_block_end = 0;
   }
 
   // Sobol: the sample index shuffled per dimension, then the radical inverse (and for 2D
-  // also Sobol's second dimension) Owen-scrambled per dimension.
+  // also Sobol's second dimension) Owen-scrambled per dimension. With AVX2 the numbers come
+  // from a block of eight dimensions computed side by side (fill_block): the camera's two
+  // dimensions and the first path vertex's share one, and so on along the path.
   float get_1d() {
     if (m_pattern != Pattern::kSobol) return get_1d_strata();
-    const DimSeeds d = seeds();
-    uint32_t j = permute_pow2(m_index & (m_pow2 - 1), m_log2, d.shuffle);
-    ++m_dim;
-    return u32_to_float(owen_scramble_reversed(j, uint32_t(d.scramble)));
+    if (m_dim < m_block_end || fill_block()) return m_block_first[m_dim++ - m_block_begin];
+    return get_1d_sobol();
   }
   Vec2 get_2d() {
     if (m_pattern != Pattern::kSobol) return get_2d_strata();
-    const DimSeeds d = seeds();
-    uint32_t j = permute_pow2(m_index & (m_pow2 - 1), m_log2, d.shuffle);
-    ++m_dim;
-    return {u32_to_float(owen_scramble_reversed(j, uint32_t(d.scramble))),
-            u32_to_float(owen_scramble_reversed(sobol_dim1_reversed(j), uint32_t(d.scramble >> 32)))};
+    if (m_dim < m_block_end || fill_block()) {
+      const uint32_t lane = m_dim++ - m_block_begin;
+      return {m_block_first[lane], m_block_second[lane]};
+    }
+    return get_2d_sobol();
   }
 
   // The numbers of the next n dimensions at once, as get_1d (width 1) and get_2d (width 2)
   // would give them one after the other: widths[i] numbers for dimension i, written to out in
-  // order. The Sobol pattern computes up to eight dimensions side by side in AVX2 lanes (the
-  // same integer arithmetic, so the same bits); `simd` false forces the scalar code.
-  void get_dims(const uint8_t* widths, int n, float* out, bool simd = true);
+  // order.
+  void get_dims(const uint8_t* widths, int n, float* out);
+
+  // Whether Sobol numbers are computed eight dimensions at a time in AVX2 lanes (the default
+  // when built for x86-64-v3) or one by one; the integer arithmetic, and so every bit, is the
+  // same.
+  void use_simd(bool on) {
+    m_simd = on;
+    m_block_end = 0;
+  }
 
   Pattern pattern() const { return m_pattern; }
 
@@ -81,6 +89,23 @@ class StratifiedSampler {
   float jitter(uint32_t k) const { return hash_to_float(mix64(dim_hash(k) ^ m_index)); }
   float get_1d_strata();
   Vec2 get_2d_strata();
+  float get_1d_sobol() {
+    const DimSeeds d = seeds();
+    uint32_t j = permute_pow2(m_index & (m_pow2 - 1), m_log2, d.shuffle);
+    ++m_dim;
+    return u32_to_float(owen_scramble_reversed(j, uint32_t(d.scramble)));
+  }
+  Vec2 get_2d_sobol() {
+    const DimSeeds d = seeds();
+    uint32_t j = permute_pow2(m_index & (m_pow2 - 1), m_log2, d.shuffle);
+    ++m_dim;
+    return {u32_to_float(owen_scramble_reversed(j, uint32_t(d.scramble))),
+            u32_to_float(owen_scramble_reversed(sobol_dim1_reversed(j), uint32_t(d.scramble >> 32)))};
+  }
+  // Computes the numbers of dimensions m_dim to m_dim + 7 (fewer past the cached seeds) of the
+  // current sample into the block; false when there is no SIMD code, it is off, or m_dim is
+  // past the cached seeds.
+  bool fill_block();
 
   // A dimension's seeds depend on the pixel, not on the sample: the samples of a pixel, which
   // are taken one after the other, share them. They are cached as four arrays of 32-bit
@@ -112,6 +137,11 @@ class StratifiedSampler {
   uint64_t m_pixel = 0, m_pixel_hash = 0;
   uint32_t m_index = 0, m_dim = 0;
   int m_cached = -1;  // dimensions of m_pixel whose seeds are cached; -1 before any pixel
+  bool m_simd = true;
+  // The block: dimensions [m_block_begin, m_block_end) of the current sample, each dimension's
+  // first number and, for pairs, its second.
+  uint32_t m_block_begin = 0, m_block_end = 0;
+  alignas(32) float m_block_first[8] = {}, m_block_second[8] = {};
   alignas(32) uint32_t m_shuffle_lo[kCachedDims + 8] = {}, m_shuffle_hi[kCachedDims + 8] = {};
   alignas(32) uint32_t m_scramble_lo[kCachedDims + 8] = {}, m_scramble_hi[kCachedDims + 8] = {};
 };

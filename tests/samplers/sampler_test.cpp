@@ -97,7 +97,8 @@ TEST(Sampler, ValuesArePureFunctionsOfSeedPixelIndexAndDimension) {
 }
 
 TEST(Sampler, BatchedDimensionsEqualOneByOneDraws) {
-  // get_dims gives the bits of get_1d / get_2d called in turn, for the SIMD and the scalar code,
+  // get_dims, mixed with single get_1d / get_2d draws, gives the bits of the scalar get_1d /
+  // get_2d called in turn, for the SIMD code (blocks of eight dimensions) and the scalar code,
   // with spp of one (no shuffle), below and above 256 (one and four tables), and dimensions
   // well past the cached ones.
   std::vector<uint8_t> widths;
@@ -109,6 +110,8 @@ TEST(Sampler, BatchedDimensionsEqualOneByOneDraws) {
         std::visit(
             [&](auto& a) {
               auto& b = std::get<std::decay_t<decltype(a)>>(batch);
+              a.use_simd(false);
+              b.use_simd(simd);
               for (uint32_t i : {0u, 1u, spp / 2, spp - 1}) {
                 for (uint32_t px : {2u, 3u}) {
                   a.start_pixel_sample(px, 7, i);
@@ -123,11 +126,23 @@ TEST(Sampler, BatchedDimensionsEqualOneByOneDraws) {
                       expected.push_back(v.y);
                     }
                   }
-                  // In uneven pieces, as a path draws them vertex by vertex.
+                  // In uneven pieces, as a path draws them vertex by vertex, every third piece
+                  // one dimension at a time, as the camera draws its own.
                   float* out = got.data();
-                  for (size_t at = 0, piece = 1; at < widths.size(); at += piece, piece = piece % 11 + 2) {
+                  for (size_t at = 0, piece = 1, turn = 0; at < widths.size(); at += piece, piece = piece % 11 + 2, ++turn) {
                     size_t n = std::min(piece, widths.size() - at);
-                    b.get_dims(widths.data() + at, int(n), out, simd);
+                    if (turn % 3 == 2) {
+                      for (size_t d = at; d < at + n; ++d)
+                        if (widths[d] == 1) {
+                          *out++ = b.get_1d();
+                        } else {
+                          Vec2 v = b.get_2d();
+                          *out++ = v.x;
+                          *out++ = v.y;
+                        }
+                      continue;
+                    }
+                    b.get_dims(widths.data() + at, int(n), out);
                     for (size_t d = at; d < at + n; ++d) out += widths[d];
                   }
                   got.resize(expected.size());
