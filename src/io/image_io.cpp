@@ -206,13 +206,13 @@ void check_hdr_runs(const std::string& path, int width, int height) {
 }
 
 // stb_image (2.27) reads the numbers of a binary PNM header (P5, P6) into an int without a
-// bound, which overflows (undefined behaviour) on a long run of digits, and converts a 16-bit
-// grey image (P5 with a maximum value above 255) to RGB reading past the end of its buffer.
-// Such headers are refused first.
-void check_pnm_header(const std::string& path) {
+// bound, which overflows (undefined behaviour) on a long run of digits: such headers are
+// refused first. Returns the header's maximum sample value, or 0 when the file is not a
+// binary PNM.
+long check_pnm_header(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   char magic[2] = {};
-  if (!f.read(magic, 2) || magic[0] != 'P' || (magic[1] != '5' && magic[1] != '6')) return;
+  if (!f.read(magic, 2) || magic[0] != 'P' || (magic[1] != '5' && magic[1] != '6')) return 0;
   long value[3] = {};  // width, height, maximum sample value
   // Read as stb reads it: the character that ends a number begins what follows, so a comment
   // may start right after a digit, and the file's last byte is never taken (stb stops at the
@@ -232,8 +232,39 @@ void check_pnm_header(const std::string& path) {
       v = 10 * v + (c - '0');
     }
   }
-  if (magic[1] == '5' && value[2] > 255)
-    throw InputError(fmt::format("{}: error: 16-bit grey PNM images (P5 with a maximum value of {}) are not supported", path, value[2]));
+  if (value[2] == 0) throw InputError(fmt::format("{}: error: the PNM header's maximum sample value is 0", path));
+  return value[2];
+}
+
+// Whether stb hands out two-byte PNM samples in the file's byte order (most significant byte
+// first) rather than as numbers, as stb 2.27 does: found out once, from a one-pixel image.
+bool stb_pnm16_needs_swap() {
+  static const bool swap = [] {
+    const unsigned char pgm[] = {'P', '5', ' ', '1', ' ', '1', ' ', '6', '5', '5', '3', '5', '\n', 0x01, 0x02};
+    int w = 0, h = 0, comp = 0;
+    stbi_us* px = stbi_load_16_from_memory(pgm, int(sizeof pgm), &w, &h, &comp, 0);
+    const bool swapped = px && px[0] == 0x0201;
+    stbi_image_free(px);
+    return swapped;
+  }();
+  return swap;
+}
+
+// PNM samples run from 0 to the header's maximum (1 to 65535), which stb neither divides by
+// nor checks: they are converted here, from the one (grey) or three samples a pixel that the
+// file holds. (stb's own conversion of two-byte grey samples to RGB reads past its buffer.)
+template <typename T>
+void pnm_to_linear(const std::string& path, const T* px, size_t pixels, int comp, long max, bool srgb, std::vector<float>& out) {
+  std::vector<float> table(size_t(max) + 1);
+  for (long v = 0; v <= max; ++v) table[size_t(v)] = srgb ? srgb_to_linear(float(v) / float(max)) : float(v) / float(max);
+  out.resize(pixels * 3);
+  const bool swap = sizeof(T) == 2 && stb_pnm16_needs_swap();
+  for (size_t i = 0; i < pixels * 3; ++i) {
+    T v = px[comp == 3 ? i : i / 3];
+    if (swap) v = T((v >> 8) | (v << 8));
+    if (long(v) > max) throw InputError(fmt::format("{}: error: pixel {} has a sample of {}, above the header's maximum of {}", path, i / 3, long(v), max));
+    out[i] = table[v];
+  }
 }
 
 // stb reads the rows of an uncompressed true-colour or grey TGA image without checking that
@@ -313,6 +344,14 @@ void bytes_to_linear(const unsigned char* px, size_t n, bool srgb8, std::vector<
   for (size_t i = 0; i < n; ++i) out[i] = table[px[i]];
 }
 
+// 16-bit PNG samples in the same way, divided by 65535.
+void words_to_linear(const unsigned short* px, size_t n, bool srgb, std::vector<float>& out) {
+  std::vector<float> table(65536);
+  for (int v = 0; v < 65536; ++v) table[size_t(v)] = srgb ? srgb_to_linear(float(v) / 65535.0f) : float(v) / 65535.0f;
+  out.resize(n);
+  for (size_t i = 0; i < n; ++i) out[i] = table[px[i]];
+}
+
 // JPEG through libjpeg-turbo's TurboJPEG interface. Corrupt or missing data, which libjpeg
 // would only warn about (and fill with grey), is an error, as is a progressive file of
 // unreasonably many scans (a way to make decoding take minutes from a small file). CMYK and
@@ -380,7 +419,7 @@ Image read_stb_image(const std::string& path, bool srgb8) {
       first_idat = false;
     }
   }
-  check_pnm_header(path);
+  const long pnm_max = check_pnm_header(path);
   check_tga_size(path, head, head_size, in.size());
   int w, h, comp;
   if (!stbi_info_from_callbacks(&StbFile::kCallbacks, in.rewind(), &w, &h, &comp)) {
@@ -408,6 +447,23 @@ Image read_stb_image(const std::string& path, bool srgb8) {
     float* px = stbi_loadf_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 3);
     if (!px) throw InputError(fmt::format("{}: error: cannot decode the image ({})", path, stbi_failure_reason()));
     if (lw == w && lh == h) img.rgb.assign(px, px + n);
+    stbi_image_free(px);
+  } else if (pnm_max > 0) {
+    std::unique_ptr<void, void (*)(void*)> px(pnm_max > 255 ? static_cast<void*>(stbi_load_16_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 0))
+                                                            : static_cast<void*>(stbi_load_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 0)),
+                                              stbi_image_free);
+    if (!px) throw InputError(fmt::format("{}: error: cannot decode the image ({})", path, stbi_failure_reason()));
+    if (in.read_past_end()) throw InputError(fmt::format("{}: error: the file ends before the image does (it is truncated)", path));
+    if (lw == w && lh == h) {
+      if (comp != 1 && comp != 3) throw InputError(fmt::format("{}: error: the PNM image has {} samples a pixel", path, comp));
+      if (pnm_max > 255) pnm_to_linear(path, static_cast<const uint16_t*>(px.get()), size_t(w) * size_t(h), comp, pnm_max, srgb8, img.rgb);
+      else pnm_to_linear(path, static_cast<const uint8_t*>(px.get()), size_t(w) * size_t(h), comp, pnm_max, srgb8, img.rgb);
+    }
+  } else if (stbi_is_16_bit_from_callbacks(&StbFile::kCallbacks, in.rewind())) {
+    // Read at full precision: stb would otherwise keep only the high byte of each sample.
+    unsigned short* px = stbi_load_16_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 3);
+    if (!px) throw InputError(fmt::format("{}: error: cannot decode the image ({})", path, stbi_failure_reason()));
+    if (lw == w && lh == h) words_to_linear(px, n, srgb8, img.rgb);
     stbi_image_free(px);
   } else {
     unsigned char* px = stbi_load_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 3);

@@ -30,9 +30,10 @@ Image read_exr(const std::string& path);
 // most max_pixels_per_byte pixels for each byte of the file. Throws InputError naming the file.
 void check_exr_header(const std::string& path, long max_side, long max_pixels, long max_pixels_per_byte);
 
-// Reads an image as linear RGB: OpenEXR and Radiance .hdr as they are; 8-bit PNG, JPEG, TGA
-// and BMP decoded from sRGB when `srgb8` (colour images) or divided by 255 otherwise (data such
-// as roughness). The size is checked before any pixel is decoded: at most 2^28 pixels and
+// Reads an image as linear RGB: OpenEXR and Radiance .hdr as they are; PNG, JPEG, TGA, BMP
+// and PPM/PGM decoded from sRGB when `srgb8` (colour images) or divided by their largest value
+// (255, or 65535 for 16-bit PNG and PPM/PGM, read at full precision) otherwise (data such as
+// roughness). The size is checked before any pixel is decoded: at most 2^28 pixels and
 // 65536 a side. Throws InputError naming the file.
 Image read_image(const std::string& path, bool srgb8 = true);
 

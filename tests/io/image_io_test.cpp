@@ -1,6 +1,7 @@
 // Images read back. OpenEXR: the data window may start anywhere (negative, or far from the
 // origin), and a Y-only image becomes grey RGB. JPEG: baseline, progressive, grey and CMYK
-// files decode to the colours written, and damaged files are errors.
+// files decode to the colours written, and damaged files are errors. 16-bit PNG and PGM keep
+// every bit of their samples.
 #include "io/image_io.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <ImfOutputFile.h>
 
 #include <turbojpeg.h>
+#include <zlib.h>
 
 #include <filesystem>
 #include <fstream>
@@ -215,6 +217,94 @@ TEST(ImageIo, DamagedJpegFilesAreErrors) {
   for (int i = 0; i < 16; ++i) huff.push_back(0xff);
   huff.insert(huff.end(), 64, 0);
   refused(huff, "cannot read the JPEG image (");
+  std::filesystem::remove_all(dir);
+}
+
+// A 16-bit RGB PNG of one row: each pixel's three samples as given.
+std::vector<unsigned char> png16_row(const std::vector<uint16_t>& samples) {
+  std::vector<unsigned char> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  auto be32 = [](std::vector<unsigned char>& v, uint32_t x) {
+    for (int s = 24; s >= 0; s -= 8) v.push_back((unsigned char)(x >> s));
+  };
+  auto chunk = [&](const char* type, const std::vector<unsigned char>& data) {
+    be32(out, uint32_t(data.size()));
+    std::vector<unsigned char> body(type, type + 4);
+    body.insert(body.end(), data.begin(), data.end());
+    out.insert(out.end(), body.begin(), body.end());
+    be32(out, uint32_t(crc32(0, body.data(), uInt(body.size()))));
+  };
+  std::vector<unsigned char> ihdr;
+  be32(ihdr, uint32_t(samples.size() / 3));
+  be32(ihdr, 1);
+  ihdr.insert(ihdr.end(), {16, 2, 0, 0, 0});  // 16 bits, RGB, deflate, no filter, no interlace
+  chunk("IHDR", ihdr);
+  std::vector<unsigned char> raw = {0};  // the row's filter: none
+  for (uint16_t v : samples) raw.insert(raw.end(), {(unsigned char)(v >> 8), (unsigned char)(v & 255)});
+  uLongf size = compressBound(uLong(raw.size()));
+  std::vector<unsigned char> z(size);
+  EXPECT_EQ(compress(z.data(), &size, raw.data(), uLong(raw.size())), Z_OK);
+  z.resize(size);
+  chunk("IDAT", z);
+  chunk("IEND", {});
+  return out;
+}
+
+TEST(ImageIo, SixteenBitSamplesKeepTheirLowByte) {
+  auto dir = test::temp_dir("image-io-16-bit");
+  // Samples that share their high byte, which an 8-bit reading would make equal.
+  const std::vector<uint16_t> samples = {0x1200, 0x1201, 0x12ff, 0xfffe, 0xffff, 0, 0x8000, 0x80a0, 1};
+  const std::string png = (dir / "sixteen.png").string(), pgm = (dir / "sixteen.pgm").string();
+  write_bytes(png, png16_row(samples));
+  // The same samples as a 16-bit PGM (big-endian), one grey pixel each.
+  std::vector<unsigned char> pgm_bytes;
+  const std::string header = "P5\n9 1\n65535\n";
+  pgm_bytes.assign(header.begin(), header.end());
+  for (uint16_t v : samples) pgm_bytes.insert(pgm_bytes.end(), {(unsigned char)(v >> 8), (unsigned char)(v & 255)});
+  write_bytes(pgm, pgm_bytes);
+  for (bool srgb : {false, true}) {
+    Image a = read_image(png, srgb), g = read_image(pgm, srgb);
+    ASSERT_EQ(a.width, 3);
+    ASSERT_EQ(g.width, 9);
+    ASSERT_EQ(a.rgb.size(), 9u);
+    ASSERT_EQ(g.rgb.size(), 27u);
+    for (size_t i = 0; i < samples.size(); ++i) {
+      float v = float(samples[i]) / 65535.0f, expected = srgb ? srgb_to_linear(v) : v;
+      EXPECT_EQ(a.rgb[i], expected) << "PNG sample " << i << " srgb " << srgb;
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(g.rgb[3 * i + size_t(c)], expected) << "PGM sample " << i << " srgb " << srgb;
+    }
+    EXPECT_LT(a.rgb[0], a.rgb[1]);
+    EXPECT_LT(a.rgb[1], a.rgb[2]);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ImageIo, PnmSamplesAreDividedByTheHeadersMaximum) {
+  auto dir = test::temp_dir("image-io-pnm-maximum");
+  const std::string path = (dir / "m.pnm").string();
+  auto pnm = [&](const std::string& header, const std::vector<unsigned char>& data) {
+    std::vector<unsigned char> bytes(header.begin(), header.end());
+    bytes.insert(bytes.end(), data.begin(), data.end());
+    write_bytes(path, bytes);
+  };
+  // One-byte samples of maximum 15 (RGB), two-byte samples of maximum 1023 (grey).
+  pnm("P6\n2 1\n15\n", {0, 5, 15, 15, 10, 1});
+  Image a = read_image(path, false);
+  const float want_a[6] = {0, 5 / 15.0f, 1, 1, 10 / 15.0f, 1 / 15.0f};
+  ASSERT_EQ(a.rgb.size(), 6u);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(a.rgb[size_t(i)], want_a[i]) << i;
+  pnm("P5\n3 1\n1023\n", {0x03, 0xff, 0x02, 0x00, 0x00, 0x01});
+  Image b = read_image(path, false);
+  const float want_b[3] = {1, 512 / 1023.0f, 1 / 1023.0f};
+  ASSERT_EQ(b.rgb.size(), 9u);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(b.rgb[size_t(i)], want_b[i / 3]) << i;
+  // A sample above the maximum is an error naming the pixel.
+  pnm("P5\n3 1\n1023\n", {0x03, 0xff, 0x04, 0x00, 0x00, 0x01});
+  try {
+    read_image(path, false);
+    ADD_FAILURE() << "a sample above the maximum was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": error: pixel 1 has a sample of 1024, above the header's maximum of 1023");
+  }
   std::filesystem::remove_all(dir);
 }
 
