@@ -110,7 +110,7 @@ inline __m256i sobol_dim1_reversed8(__m256i j, uint32_t pow2) {
 
 bool StratifiedSampler::fill_block() {
 #ifdef TRAY_SAMPLER_AVX2
-  if (!m_simd || m_dim >= uint32_t(kCachedDims)) return false;
+  if (m_dim >= uint32_t(kCachedDims)) return false;
   // Lanes past the cached seeds read the arrays' zero padding and are never handed out.
   const uint32_t end = std::min(m_dim + 8, uint32_t(kCachedDims));
   cache_seeds(end);
@@ -140,7 +140,7 @@ void StratifiedSampler::get_dims(const uint8_t* widths, int n, float* out) {
     return;
   }
   for (int i = 0; i < n; ++i) {
-    if (m_dim < m_block_end || fill_block()) {
+    if (m_dim < m_block_end || (m_simd && fill_block())) {
       const uint32_t lane = m_dim++ - m_block_begin;
       *out++ = m_block_first[lane];
       if (widths[i] == 2) *out++ = m_block_second[lane];

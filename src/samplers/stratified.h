@@ -54,12 +54,12 @@ class StratifiedSampler {
   // dimensions and the first path vertex's share one, and so on along the path.
   float get_1d() {
     if (m_pattern != Pattern::kSobol) return get_1d_strata();
-    if (m_dim < m_block_end || fill_block()) return m_block_first[m_dim++ - m_block_begin];
+    if (m_dim < m_block_end || (m_simd && fill_block())) return m_block_first[m_dim++ - m_block_begin];
     return get_1d_sobol();
   }
   Vec2 get_2d() {
     if (m_pattern != Pattern::kSobol) return get_2d_strata();
-    if (m_dim < m_block_end || fill_block()) {
+    if (m_dim < m_block_end || (m_simd && fill_block())) {
       const uint32_t lane = m_dim++ - m_block_begin;
       return {m_block_first[lane], m_block_second[lane]};
     }
@@ -75,7 +75,7 @@ class StratifiedSampler {
   // when built for x86-64-v3) or one by one; the integer arithmetic, and so every bit, is the
   // same.
   void use_simd(bool on) {
-    m_simd = on;
+    m_simd = on && kSimd;
     m_block_end = 0;
   }
 
@@ -103,8 +103,8 @@ class StratifiedSampler {
             u32_to_float(owen_scramble_reversed(sobol_dim1_reversed(j), uint32_t(d.scramble >> 32)))};
   }
   // Computes the numbers of dimensions m_dim to m_dim + 7 (fewer past the cached seeds) of the
-  // current sample into the block; false when there is no SIMD code, it is off, or m_dim is
-  // past the cached seeds.
+  // current sample into the block (with m_simd only); false when m_dim is past the cached
+  // seeds.
   bool fill_block();
 
   // A dimension's seeds depend on the pixel, not on the sample: the samples of a pixel, which
@@ -137,7 +137,12 @@ class StratifiedSampler {
   uint64_t m_pixel = 0, m_pixel_hash = 0;
   uint32_t m_index = 0, m_dim = 0;
   int m_cached = -1;  // dimensions of m_pixel whose seeds are cached; -1 before any pixel
-  bool m_simd = true;
+#if defined(TRAY_SIMD_AVX2) && defined(__AVX2__)
+  static constexpr bool kSimd = true;
+#else
+  static constexpr bool kSimd = false;
+#endif
+  bool m_simd = kSimd;
   // The block: dimensions [m_block_begin, m_block_end) of the current sample, each dimension's
   // first number and, for pairs, its second.
   uint32_t m_block_begin = 0, m_block_end = 0;
