@@ -173,8 +173,11 @@ int leaf_triangles_scalar(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, fl
 // so the results are bit for bit those of intersect_triangle. Lanes whose edge functions have
 // an exact zero are redone by the scalar test, which resolves them in double precision.
 int leaf_triangles_sse(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float t_max, float& t_out, Vec2& uv_out) {
+  // The origin's coordinates picked through an array: Vec3's operator[] branches on the index,
+  // and the ray's dominant axis, which kz is, is not predictable.
   const int kx = sh.kx, ky = sh.ky, kz = sh.kz;
-  const __m128 okx = _mm_set1_ps(o[kx]), oky = _mm_set1_ps(o[ky]), okz = _mm_set1_ps(o[kz]);
+  const float oa[3] = {o.x, o.y, o.z};
+  const __m128 okx = _mm_set1_ps(oa[kx]), oky = _mm_set1_ps(oa[ky]), okz = _mm_set1_ps(oa[kz]);
   const __m128 sx = _mm_set1_ps(sh.sx), sy = _mm_set1_ps(sh.sy), sz = _mm_set1_ps(sh.sz);
   auto load = [&](int vertex, int axis) { return _mm_load_ps(leaf.v[3 * vertex + axis]); };
   __m128 x[3], y[3], z[3];

@@ -47,7 +47,12 @@ constexpr Vec3 min(Vec3 a, Vec3 b) { return {std::min(a.x, b.x), std::min(a.y, b
 constexpr Vec3 max(Vec3 a, Vec3 b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
 constexpr float max_component(Vec3 a) { return std::max(a.x, std::max(a.y, a.z)); }
 inline Vec3 abs(Vec3 a) { return {std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)}; }
-inline int max_dimension(Vec3 a) { return a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2); }
+// The axis of the largest component (the later one of equal components), computed without
+// branches: rays ask it of their direction, whose dominant axis no predictor can guess.
+inline int max_dimension(Vec3 a) {
+  const int xy = a.x > a.y, xz = a.x > a.z, yz = a.y > a.z;
+  return xy * (2 - 2 * xz) + (1 - xy) * (2 - yz);
+}
 inline bool is_finite(Vec3 a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 
 // Linear RGB radiance, irradiance or reflectance.

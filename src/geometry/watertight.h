@@ -3,8 +3,6 @@
 // functions are evaluated in 2D; an edge shared by two triangles gives both the same value with
 // opposite sign, so no ray slips between them. Exact zeros are recomputed in double precision.
 #pragma once
-#include <utility>
-
 #include "core/ray.h"
 
 namespace tray {
@@ -14,13 +12,21 @@ struct RayShear {
   int kx, ky, kz;
   float sx, sy, sz;
   explicit RayShear(Vec3 d) {
+    // Components picked through arrays, not Vec3's operator[], which branches on the index:
+    // the dominant axis of a ray's direction is not predictable.
+    const float da[3] = {d.x, d.y, d.z};
+    constexpr int kNext[3] = {1, 2, 0};
     kz = max_dimension(abs(d));
-    kx = kz == 2 ? 0 : kz + 1;
-    ky = kx == 2 ? 0 : kx + 1;
-    if (d[kz] < 0) std::swap(kx, ky);  // keeps the winding, so the sign of det means a side
-    sx = d[kx] / d[kz];
-    sy = d[ky] / d[kz];
-    sz = 1.0f / d[kz];
+    kx = kNext[kz];
+    ky = kNext[kx];
+    // Swapped when the ray runs toward -kz, which keeps the winding, so that the sign of det
+    // means a side (by xor, without a branch on the sign).
+    const int swap = (kx ^ ky) & -int(da[kz] < 0);
+    kx ^= swap;
+    ky ^= swap;
+    sx = da[kx] / da[kz];
+    sy = da[ky] / da[kz];
+    sz = 1.0f / da[kz];
   }
 };
 
@@ -28,7 +34,8 @@ struct RayShear {
 // writes t and the barycentrics (b1, b2) of p1 and p2.
 inline bool intersect_triangle(Vec3 o, const RayShear& sh, float t_max, Vec3 p0, Vec3 p1, Vec3 p2,
                                float& t_out, Vec2& b_out) {
-  Vec3 a = p0 - o, b = p1 - o, c = p2 - o;
+  const Vec3 pa = p0 - o, pb = p1 - o, pc = p2 - o;
+  const float a[3] = {pa.x, pa.y, pa.z}, b[3] = {pb.x, pb.y, pb.z}, c[3] = {pc.x, pc.y, pc.z};  // as in RayShear
   float ax = a[sh.kx] - sh.sx * a[sh.kz], ay = a[sh.ky] - sh.sy * a[sh.kz];
   float bx = b[sh.kx] - sh.sx * b[sh.kz], by = b[sh.ky] - sh.sy * b[sh.kz];
   float cx = c[sh.kx] - sh.sx * c[sh.kz], cy = c[sh.ky] - sh.sy * c[sh.kz];
