@@ -19,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <system_error>
@@ -236,6 +237,22 @@ long check_pnm_header(const std::string& path) {
   return value[2];
 }
 
+// Integer samples of 0 to max as linear values: decoded from sRGB for colour, divided by max
+// for data (such as roughness). One entry per sample value.
+std::vector<float> linear_table(long max, bool srgb) {
+  std::vector<float> table(size_t(max) + 1);
+  for (long v = 0; v <= max; ++v) table[size_t(v)] = srgb ? srgb_to_linear(float(v) / float(max)) : float(v) / float(max);
+  return table;
+}
+
+// 8-bit samples (max 255) or 16-bit ones (max 65535) through linear_table.
+template <typename T>
+void samples_to_linear(const T* px, size_t n, bool srgb, std::vector<float>& out) {
+  const std::vector<float> table = linear_table(long(std::numeric_limits<T>::max()), srgb);
+  out.resize(n);
+  for (size_t i = 0; i < n; ++i) out[i] = table[px[i]];
+}
+
 // Whether stb hands out two-byte PNM samples in the file's byte order (most significant byte
 // first) rather than as numbers, as stb 2.27 does: found out once, from a one-pixel image.
 bool stb_pnm16_needs_swap() {
@@ -255,8 +272,7 @@ bool stb_pnm16_needs_swap() {
 // file holds. (stb's own conversion of two-byte grey samples to RGB reads past its buffer.)
 template <typename T>
 void pnm_to_linear(const std::string& path, const T* px, size_t pixels, int comp, long max, bool srgb, std::vector<float>& out) {
-  std::vector<float> table(size_t(max) + 1);
-  for (long v = 0; v <= max; ++v) table[size_t(v)] = srgb ? srgb_to_linear(float(v) / float(max)) : float(v) / float(max);
+  const std::vector<float> table = linear_table(max, srgb);
   out.resize(pixels * 3);
   const bool swap = sizeof(T) == 2 && stb_pnm16_needs_swap();
   for (size_t i = 0; i < pixels * 3; ++i) {
@@ -336,22 +352,6 @@ void check_image_size(const std::string& path, int64_t w, int64_t h) {
     throw InputError(fmt::format("{}: error: the image's size {}x{} is out of range (at most 65536 a side, 2^28 pixels)", path, w, h));
 }
 
-// 8-bit samples as linear values: decoded from sRGB for colour, divided by 255 for data.
-void bytes_to_linear(const unsigned char* px, size_t n, bool srgb8, std::vector<float>& out) {
-  float table[256];
-  for (int v = 0; v < 256; ++v) table[v] = srgb8 ? srgb_to_linear(float(v) / 255.0f) : float(v) / 255.0f;
-  out.resize(n);
-  for (size_t i = 0; i < n; ++i) out[i] = table[px[i]];
-}
-
-// 16-bit PNG samples in the same way, divided by 65535.
-void words_to_linear(const unsigned short* px, size_t n, bool srgb, std::vector<float>& out) {
-  std::vector<float> table(65536);
-  for (int v = 0; v < 65536; ++v) table[size_t(v)] = srgb ? srgb_to_linear(float(v) / 65535.0f) : float(v) / 65535.0f;
-  out.resize(n);
-  for (size_t i = 0; i < n; ++i) out[i] = table[px[i]];
-}
-
 // JPEG through libjpeg-turbo's TurboJPEG interface. Corrupt or missing data, which libjpeg
 // would only warn about (and fill with grey), is an error, as is a progressive file of
 // unreasonably many scans (a way to make decoding take minutes from a small file). CMYK and
@@ -387,7 +387,7 @@ Image read_jpeg(const std::string& path, bool srgb8, uint64_t size) {
   Image img;
   img.width = w;
   img.height = h;
-  bytes_to_linear(px.data(), px.size(), srgb8, img.rgb);
+  samples_to_linear(px.data(), px.size(), srgb8, img.rgb);
   return img;
 }
 
@@ -463,12 +463,12 @@ Image read_stb_image(const std::string& path, bool srgb8) {
     // Read at full precision: stb would otherwise keep only the high byte of each sample.
     unsigned short* px = stbi_load_16_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 3);
     if (!px) throw InputError(fmt::format("{}: error: cannot decode the image ({})", path, stbi_failure_reason()));
-    if (lw == w && lh == h) words_to_linear(px, n, srgb8, img.rgb);
+    if (lw == w && lh == h) samples_to_linear(px, n, srgb8, img.rgb);
     stbi_image_free(px);
   } else {
     unsigned char* px = stbi_load_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 3);
     if (!px) throw InputError(fmt::format("{}: error: cannot decode the image ({})", path, stbi_failure_reason()));
-    if (lw == w && lh == h) bytes_to_linear(px, n, srgb8, img.rgb);
+    if (lw == w && lh == h) samples_to_linear(px, n, srgb8, img.rgb);
     stbi_image_free(px);
   }
   if (lw != w || lh != h)
