@@ -127,27 +127,11 @@ bool StratifiedSampler::fill_block() {
 }
 
 void StratifiedSampler::get_dims(const uint8_t* widths, int n, float* out) {
-  if (m_pattern != Pattern::kSobol) {
-    for (int i = 0; i < n; ++i) {
-      if (widths[i] == 1) {
-        *out++ = get_1d_strata();
-      } else {
-        Vec2 v = get_2d_strata();
-        *out++ = v.x;
-        *out++ = v.y;
-      }
-    }
-    return;
-  }
   for (int i = 0; i < n; ++i) {
-    if (m_dim < m_block_end || (m_simd && fill_block())) {
-      const uint32_t lane = m_dim++ - m_block_begin;
-      *out++ = m_block_first[lane];
-      if (widths[i] == 2) *out++ = m_block_second[lane];
-    } else if (widths[i] == 1) {
-      *out++ = get_1d_sobol();
+    if (widths[i] == 1) {
+      *out++ = get_1d();
     } else {
-      Vec2 v = get_2d_sobol();
+      Vec2 v = get_2d();
       *out++ = v.x;
       *out++ = v.y;
     }
