@@ -169,7 +169,9 @@ void EmbreeAccel::Impl::add_triangles() {
   size_t vertices = 0, triangles = 0;
   for (uint32_t i = 0; i < shapes; ++i)
     if (geometry.is_triangle(i)) vertices += 3, triangles += 1;
-  for (const Mesh& mesh : geometry.meshes()) vertices += mesh.geom.positions.size(), triangles += mesh.geom.triangle_count();
+  for (const Mesh& mesh : geometry.meshes()) vertices += mesh.geom.positions.size();
+  // Cut-out triangles are user primitives (add_user_shapes), which apply the alpha test.
+  for (uint32_t i = shapes; i < geometry.count(); ++i) triangles += geometry.is_triangle(i);
   if (triangles == 0) return;
   if (vertices >= (size_t(1) << 32)) throw std::length_error("embree: more than 2^32 - 1 vertices");
 
@@ -200,9 +202,10 @@ void EmbreeAccel::Impl::add_triangles() {
   for (const Mesh& mesh : geometry.meshes()) {
     const TriangleMesh& m = mesh.geom;
     if (!m.positions.empty()) std::memcpy(vb + v, m.positions.data(), m.positions.size() * sizeof(Vec3));
-    for (size_t t = 0; t < m.triangle_count(); ++t) {
+    for (size_t t = 0; t < m.triangle_count(); ++t, ++prim) {
+      if (!geometry.is_triangle(prim)) continue;
       const uint32_t* i = &m.indices[3 * t];
-      add(prim++, m.positions[i[0]], m.positions[i[1]], m.positions[i[2]]);
+      add(prim, m.positions[i[0]], m.positions[i[1]], m.positions[i[2]]);
       for (int k = 0; k < 3; ++k) *ib++ = v + i[k];
     }
     v += uint32_t(m.positions.size());
@@ -215,7 +218,7 @@ void EmbreeAccel::Impl::add_triangles() {
 }
 
 void EmbreeAccel::Impl::add_user_shapes() {
-  for (uint32_t i = 0; i < geometry.shape_count(); ++i)
+  for (uint32_t i = 0; i < geometry.count(); ++i)
     if (!geometry.is_triangle(i)) user_prim.push_back(i);
   if (user_prim.empty()) return;
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);

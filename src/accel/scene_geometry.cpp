@@ -1,11 +1,15 @@
 #include "accel/scene_geometry.h"
 
+#include <bit>
 #include <stdexcept>
+
+#include "core/hash_permute.h"
 
 namespace tray {
 
-SceneGeometry::SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh> meshes)
-    : m_shapes(shapes), m_meshes(meshes) {
+SceneGeometry::SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh> meshes, std::span<const Material> materials,
+                             std::span<const Texture> textures)
+    : m_shapes(shapes), m_meshes(meshes), m_materials(materials), m_textures(textures) {
   uint64_t total = shapes.size();
   for (const Mesh& m : meshes) {
     m_mesh_offsets.push_back(uint32_t(total - shapes.size()));
@@ -16,6 +20,47 @@ SceneGeometry::SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh
   for (const Shape& s : shapes) m_bounds.expand(s.bounds());
   for (const Mesh& m : meshes)
     for (Vec3 p : m.geom.positions) m_bounds.expand(p);
+
+  auto cut_out = [&](uint32_t material) { return material < materials.size() && materials[material].has_alpha(); };
+  bool any = false;
+  for (const Material& m : materials) any = any || m.has_alpha();
+  if (!any) return;
+  auto flags = std::make_shared<std::vector<uint8_t>>(m_count, uint8_t(0));
+  for (size_t i = 0; i < shapes.size(); ++i) (*flags)[i] = cut_out(shapes[i].material);
+  size_t prim = shapes.size();
+  for (const Mesh& m : meshes)
+    for (uint32_t tri = 0; tri < m.geom.triangle_count(); ++tri) (*flags)[prim++] = cut_out(m.material_of(tri));
+  m_alpha = std::move(flags);
+}
+
+bool SceneGeometry::alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv) const {
+  uint32_t material;
+  Vec2 st;
+  if (prim < shape_count()) {
+    const Shape& s = m_shapes[prim];
+    material = s.material;
+    st = s.surface(ray, Hit{t, prim, uv}).uv;
+  } else {
+    auto [m, tri] = mesh_triangle(prim);
+    const Mesh& mesh = m_meshes[m];
+    material = mesh.material_of(tri);
+    if (mesh.geom.uvs.empty()) {
+      st = uv;
+    } else {
+      const uint32_t* i = &mesh.geom.indices[3 * size_t(tri)];
+      st = mesh.geom.uvs[i[0]] * (1 - uv.x - uv.y) + mesh.geom.uvs[i[1]] * uv.x + mesh.geom.uvs[i[2]] * uv.y;
+    }
+  }
+  const Material& mat = m_materials[material];
+  float a = mat.alpha();
+  if (mat.alpha_texture() >= 0) a *= eval_texture_alpha(m_textures[size_t(mat.alpha_texture())], st);
+  if (a >= 1) return true;
+  if (!(a > 0)) return false;
+  // A uniform number from the ray's origin and direction (pbrt-v4's HashFloat(r.o, r.d)).
+  auto bits = [](float f) { return uint64_t(std::bit_cast<uint32_t>(f)); };
+  uint64_t h = hash_combine(bits(ray.o.x) | bits(ray.o.y) << 32, bits(ray.o.z) | bits(ray.d.x) << 32);
+  h = hash_combine(h, bits(ray.d.y) | bits(ray.d.z) << 32);
+  return hash_to_float(h) < a;
 }
 
 Bounds3 SceneGeometry::bounds(uint32_t prim) const {
@@ -30,10 +75,15 @@ Bounds3 SceneGeometry::bounds(uint32_t prim) const {
 }
 
 bool SceneGeometry::intersect(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const {
-  if (prim < shape_count()) return m_shapes[prim].intersect(ray, t, uv);
-  Vec3 a, b, c;
-  triangle(prim, a, b, c);
-  return intersect_triangle(ray.o, RayShear(ray.d), ray.t_max, a, b, c, t, uv);
+  bool hit;
+  if (prim < shape_count()) {
+    hit = m_shapes[prim].intersect(ray, t, uv);
+  } else {
+    Vec3 a, b, c;
+    triangle(prim, a, b, c);
+    hit = intersect_triangle(ray.o, RayShear(ray.d), ray.t_max, a, b, c, t, uv);
+  }
+  return hit && (!has_alpha(prim) || alpha_passes(prim, ray, t, uv));
 }
 
 }  // namespace tray

@@ -2,20 +2,27 @@
 // analytic shapes (spheres, discs, quads, single triangles), then every triangle of every mesh.
 // Triangles (from shapes or meshes) can be fetched as three vertices, so that accelerators can
 // store and test them in their own layout; other shapes are tested through Shape::intersect.
+// Primitives whose material is a cut-out (Material::has_alpha) are tested through intersect
+// too, which applies the alpha test: is_triangle is false for them.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "geometry/shape.h"
+#include "materials/material.h"
 #include "scene/mesh.h"
+#include "textures/texture.h"
 
 namespace tray {
 
 class SceneGeometry {
  public:
   SceneGeometry() = default;
-  SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh> meshes);
+  // The materials and textures are needed only when some primitive's material has alpha.
+  SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh> meshes, std::span<const Material> materials = {},
+                std::span<const Texture> textures = {});
 
   uint32_t count() const { return m_count; }
   uint32_t shape_count() const { return uint32_t(m_shapes.size()); }
@@ -23,8 +30,10 @@ class SceneGeometry {
   std::span<const Mesh> meshes() const { return m_meshes; }
 
   bool is_triangle(uint32_t prim) const {
-    return prim >= shape_count() || std::holds_alternative<Triangle>(m_shapes[prim].geometry);
+    return (prim >= shape_count() || std::holds_alternative<Triangle>(m_shapes[prim].geometry)) && !has_alpha(prim);
   }
+  // Whether the primitive's material is a cut-out.
+  bool has_alpha(uint32_t prim) const { return m_alpha && (*m_alpha)[prim]; }
   // The vertices of a triangle primitive (is_triangle(prim) must hold).
   void triangle(uint32_t prim, Vec3& a, Vec3& b, Vec3& c) const {
     if (prim < shape_count()) {
@@ -46,15 +55,25 @@ class SceneGeometry {
   Bounds3 bounds(uint32_t prim) const;
   Bounds3 bounds() const { return m_bounds; }
 
-  // Intersection of one primitive, for t in (0, ray.t_max).
+  // Intersection of one primitive, for t in (0, ray.t_max). A hit on a cut-out counts with
+  // probability alpha, decided by a hash of the ray (as pbrt-v4 does), so that the same ray
+  // always gets the same answer, whatever the accelerator or the thread.
   bool intersect(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const;
 
  private:
+  // Whether a hit at (t, uv) on a cut-out primitive counts.
+  bool alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv) const;
+
   std::span<const Shape> m_shapes;
   std::span<const Mesh> m_meshes;
   std::vector<uint32_t> m_mesh_offsets;  // first local triangle index of each mesh
   uint32_t m_count = 0;
   Bounds3 m_bounds;
+  std::span<const Material> m_materials;
+  std::span<const Texture> m_textures;
+  // One flag per primitive when some primitive is a cut-out, else null. Shared by the copies
+  // every accelerator keeps.
+  std::shared_ptr<const std::vector<uint8_t>> m_alpha;
 };
 
 }  // namespace tray

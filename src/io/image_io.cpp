@@ -253,6 +253,23 @@ void samples_to_linear(const T* px, size_t n, bool srgb, std::vector<float>& out
   for (size_t i = 0; i < n; ++i) out[i] = table[px[i]];
 }
 
+// The same for RGBA pixels: the colour to img.rgb, the alpha (never sRGB-encoded) to img.alpha,
+// which stays empty when every alpha is the largest value.
+template <typename T>
+void rgba_to_linear(const T* px, size_t pixels, bool srgb, Image& img) {
+  const std::vector<float> table = linear_table(long(std::numeric_limits<T>::max()), srgb);
+  const float scale = 1.0f / float(std::numeric_limits<T>::max());
+  img.rgb.resize(pixels * 3);
+  bool opaque = true;
+  for (size_t i = 0; i < pixels; ++i) {
+    for (int c = 0; c < 3; ++c) img.rgb[3 * i + size_t(c)] = table[px[4 * i + size_t(c)]];
+    opaque = opaque && px[4 * i + 3] == std::numeric_limits<T>::max();
+  }
+  if (opaque) return;
+  img.alpha.resize(pixels);
+  for (size_t i = 0; i < pixels; ++i) img.alpha[i] = float(px[4 * i + 3]) * scale;
+}
+
 // Whether stb hands out two-byte PNM samples in the file's byte order (most significant byte
 // first) rather than as numbers, as stb 2.27 does: found out once, from a one-pixel image.
 bool stb_pnm16_needs_swap() {
@@ -441,6 +458,8 @@ Image read_stb_image(const std::string& path, bool srgb8) {
   img.width = w;
   img.height = h;
   const size_t n = size_t(w) * size_t(h) * 3;
+  // Images with an alpha channel (grey + alpha, RGBA) keep it.
+  const int channels = comp == 2 || comp == 4 ? 4 : 3;
   // The decoder's output comes first: a header's claim is paid for only once the file has the data.
   int lw = 0, lh = 0;
   if (hdr) {
@@ -461,14 +480,14 @@ Image read_stb_image(const std::string& path, bool srgb8) {
     }
   } else if (stbi_is_16_bit_from_callbacks(&StbFile::kCallbacks, in.rewind())) {
     // Read at full precision: stb would otherwise keep only the high byte of each sample.
-    unsigned short* px = stbi_load_16_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 3);
+    unsigned short* px = stbi_load_16_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, channels);
     if (!px) throw InputError(fmt::format("{}: error: cannot decode the image ({})", path, stbi_failure_reason()));
-    if (lw == w && lh == h) samples_to_linear(px, n, srgb8, img.rgb);
+    if (lw == w && lh == h) channels == 4 ? rgba_to_linear(px, n / 3, srgb8, img) : samples_to_linear(px, n, srgb8, img.rgb);
     stbi_image_free(px);
   } else {
-    unsigned char* px = stbi_load_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, 3);
+    unsigned char* px = stbi_load_from_callbacks(&StbFile::kCallbacks, in.rewind(), &lw, &lh, &comp, channels);
     if (!px) throw InputError(fmt::format("{}: error: cannot decode the image ({})", path, stbi_failure_reason()));
-    if (lw == w && lh == h) samples_to_linear(px, n, srgb8, img.rgb);
+    if (lw == w && lh == h) channels == 4 ? rgba_to_linear(px, n / 3, srgb8, img) : samples_to_linear(px, n, srgb8, img.rgb);
     stbi_image_free(px);
   }
   if (lw != w || lh != h)
@@ -658,10 +677,22 @@ Image read_exr(const std::string& path) {
     } else {
       fb.insert("Y", Imf::Slice::Make(Imf::FLOAT, data, dw, xs, ys));
     }
+    const bool has_alpha = ch.findChannel("A") != nullptr;
+    if (has_alpha) {
+      img.alpha.assign(size_t(w * h), 1.0f);
+      fb.insert("A", Imf::Slice::Make(Imf::FLOAT, img.alpha.data(), dw, sizeof(float), sizeof(float) * size_t(w)));
+    }
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
     if (!has_rgb)
       for (size_t i = 0; i < size_t(w * h); ++i) img.rgb[3 * i + 1] = img.rgb[3 * i + 2] = img.rgb[3 * i];
+    // Alpha is a coverage: clamped to [0, 1] (NaN to 0), and dropped when it is 1 everywhere.
+    bool opaque = true;
+    for (float& a : img.alpha) {
+      a = a >= 1 ? 1.0f : a > 0 ? a : 0.0f;
+      opaque = opaque && a == 1;
+    }
+    if (opaque) img.alpha.clear();
     return img;
   } catch (const InputError&) {
     throw;

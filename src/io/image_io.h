@@ -10,6 +10,9 @@ namespace tray {
 struct Image {
   int width = 0, height = 0;
   std::vector<float> rgb;  // linear RGB, row-major from the top-left pixel
+  // The alpha channel in [0, 1], one value a pixel in the same order, when the file has one
+  // whose values are not all 1 (read_image only; write_image ignores it).
+  std::vector<float> alpha{};
 };
 
 enum class ImageFormat { kExr, kPng, kPfm };

@@ -45,7 +45,13 @@ MtlMaterial mtl_material(const ObjMaterial& m, bool textured) {
     if (textured) note("map_Kd does not apply to glass");
     return out;
   }
-  if (m.dissolve < 1) note(fmt::format("d {} (partial transparency) is not supported; the surface is opaque", m.dissolve));
+  if (!m.ke.is_black()) {
+    if (m.dissolve < 1 || !m.map_d.empty()) note("d and map_d do not apply to emitters; the surface is opaque");
+  } else {
+    out.cut_out = true;
+    if (m.dissolve <= 0 && m.map_d.empty())
+      note("d 0 (or Tr 1) would make the surface invisible; it is taken as opaque, as the exporters that write it mean");
+  }
 
   // The non-metallic part: diffuse and specular, scaled together to conserve energy.
   const bool mirror = is_mirror(m.illum);
@@ -92,6 +98,7 @@ MtlMaterial mtl_material(const ObjMaterial& m, bool textured) {
     mat.add(Rgb(metal), Conductor{Rgb(1.0f), conductor_k_of_reflectance(r), dist});
   }
   if (rough > 0 && metal == 0 && !mirror) note("Pr applies to metals (Pm), mirrors (illum 3, 5, 8) and glass; here it is not used");
+  if (out.cut_out && m.dissolve > 0 && m.dissolve < 1) mat.set_alpha(m.dissolve);
   return out;
 }
 

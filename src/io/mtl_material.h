@@ -10,6 +10,9 @@
 //   Pm > 0 (metalness)              that material with weight 1 - Pm, plus with weight Pm a
 //                                   rough conductor of reflectance Ks (Kd when Ks is black) and
 //                                   roughness Pr
+//   d (or 1 - Tr) in (0, 1), map_d  the opacity of a cut-out (Material::set_alpha), except
+//                                   for glass and emitters; d 0 without map_d is taken as
+//                                   opaque (a note), as the exporters that write it mean
 //
 // Roughness follows tray's convention (alpha = sqrt(roughness), as pbrt-v4's remapped
 // roughness). Where Kd + Ks exceeds 1 in a channel (common in MTL files), both are scaled by
@@ -28,6 +31,9 @@ struct MtlMaterial {
   // The component whose Lambertian albedo a map_Kd texture sets (its weight carries Kd, which
   // the texture multiplies), or -1 when the material has none.
   int diffuse = -1;
+  // Whether a map_d mask may cut the material out: not for glass (transparent by its BRDF)
+  // and not for emitters. A partial d has already set the material's alpha.
+  bool cut_out = false;
   // What could not be carried over, one sentence each, for warnings.
   std::vector<std::string> notes;
 };

@@ -316,11 +316,17 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
   for (float v : {opt.scale[0], opt.scale[1], opt.origin_offset[0], opt.origin_offset[1]})
     if (!std::isfinite(v) || std::fabs(v) > 1e30f)
       fail(mtl_file, lines.of("map_Kd"), fmt::format("material '{}': the -s and -o options of map_Kd must be finite numbers", m.name));
+  out.map_d = m.alpha_texname;
+  out.map_d_scale = Vec2(m.alpha_texopt.scale[0], m.alpha_texopt.scale[1]);
+  out.map_d_offset = Vec2(m.alpha_texopt.origin_offset[0], m.alpha_texopt.origin_offset[1]);
+  for (float v : {out.map_d_scale.x, out.map_d_scale.y, out.map_d_offset.x, out.map_d_offset.y})
+    if (!std::isfinite(v) || std::fabs(v) > 1e30f)
+      fail(mtl_file, lines.of("map_d"), fmt::format("material '{}': the -s and -o options of map_d must be finite numbers", m.name));
   out.line = lines.newmtl;
   out.mtl_file = mtl_file;
   const std::pair<const std::string*, const char*> maps[] = {
       {&m.specular_texname, "map_Ks"}, {&m.specular_highlight_texname, "map_Ns"}, {&m.bump_texname, "bump"},
-      {&m.displacement_texname, "disp"}, {&m.alpha_texname, "map_d"}, {&m.reflection_texname, "refl"},
+      {&m.displacement_texname, "disp"}, {&m.reflection_texname, "refl"},
       {&m.roughness_texname, "map_Pr"}, {&m.metallic_texname, "map_Pm"}, {&m.sheen_texname, "map_Ps"},
       {&m.emissive_texname, "map_Ke"}, {&m.normal_texname, "norm"}};
   for (const auto& [name, key] : maps)

@@ -32,9 +32,11 @@ struct ObjMaterial {
   std::string map_kd;    // diffuse texture (map_Kd), a path relative to the MTL file's folder
   Vec2 map_kd_scale{1, 1}, map_kd_offset{0, 0};  // its -s and -o options: uv * scale + offset
   bool map_kd_linear = false;                    // its -colorspace linear option (else sRGB)
+  std::string map_d;     // cut-out mask (map_d): the image's alpha, or its grey value, is the opacity
+  Vec2 map_d_scale{1, 1}, map_d_offset{0, 0};    // its -s and -o options
   std::string mtl_file;  // the library that defined the material
   long line = 0;         // its newmtl line there (0 when not known)
-  // The other texture maps the material names (map_Ks, map_d, bump, ...), which tray does not
+  // The other texture maps the material names (map_Ks, bump, ...), which tray does not
   // use; map_Ka is left out, as tray has no ambient term to miss.
   std::vector<std::string> unused_maps;
 };

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "io/image_io.h"
@@ -159,6 +160,10 @@ class PbrtBuilder : public PbrtTarget {
   // (for "power"), or is empty when every triangle is a shape of its own.
   void add_mesh(TriangleMesh m, std::vector<float> power_area, const ShapeTarget& t, const FileLoc& loc,
                 const std::string& what);
+
+  // The scene material `material` with pbrt's shape alpha (Material::set_alpha), made once.
+  uint32_t cut_out_material(uint32_t material, float alpha, int32_t texture);
+  std::map<std::tuple<uint32_t, float, int32_t>, uint32_t> m_cut_out_materials;
 
   std::string resolve_path(const std::string& file, const FileLoc& loc) const;
   void check_block(const Directive& d, const Entry& e);

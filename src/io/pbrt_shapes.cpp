@@ -213,15 +213,21 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
   const std::string what = fmt::format("Shape \"{}\"", type);
   if (!in_instance && gs.ctm.matrix().m != gs.ctm_end.matrix().m)
     m_diag.warn(d.loc, fmt::format("{}: motion blur is not supported; the shape stays at its start transform", what));
-  if (const Param* a = p.find("alpha")) {
-    if (a->type == ParamType::kTexture) {
-      m_diag.warn(a->loc, fmt::format("{}: alpha textures are not supported; the shape is opaque", what));
-    } else if (float v = float_value(p, "alpha", what).value_or(1.0f); v <= 0) {
-      m_diag.warn(a->loc, fmt::format("{}: alpha 0 makes the shape invisible; it was left out", what));
+  // A cut-out: "alpha", a float or a float texture (an image or checkerboard is kept as a
+  // texture, other textures become their average).
+  float alpha = 1;
+  int32_t alpha_texture = -1;
+  const Param* alpha_param = p.find("alpha");
+  if (alpha_param) {
+    auto named = alpha_param->type == ParamType::kTexture ? m_float_textures.find(alpha_param->strings.at(0)) : m_float_textures.end();
+    if (named != m_float_textures.end() && named->second.scene_texture >= 0)
+      alpha_texture = named->second.scene_texture;
+    else
+      alpha = float_value(p, "alpha", what).value_or(1.0f);
+    if (alpha <= 0) {
+      m_diag.warn(alpha_param->loc, fmt::format("{}: alpha 0 makes the shape invisible; it was left out", what));
       for (const Param& q : p.params) q.used = true;
       return;
-    } else if (v < 1) {
-      m_diag.warn(a->loc, fmt::format("{}: partial transparency (alpha {}) is not supported; the shape is opaque", what, v));
     }
   }
   for (const char* ignored : {"emissionfilename", "displacement", "edgelength"})
@@ -244,6 +250,12 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
     target.material = m_black_material;
   } else {
     target.material = material_index(ref);
+  }
+  if (alpha < 1 || alpha_texture >= 0) {
+    if (light)
+      m_diag.warn(alpha_param->loc, fmt::format("{}: alpha does not apply to emitters; the shape is opaque", what));
+    else
+      target.material = cut_out_material(target.material, std::min(alpha, 1.0f), alpha_texture);
   }
 
   const bool ro = gs.reverse_orientation, swaps = ctm.swaps_handedness();
@@ -420,6 +432,15 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
     return;
   }
   p.report_unused(m_diag, what);
+}
+
+uint32_t PbrtBuilder::cut_out_material(uint32_t material, float alpha, int32_t texture) {
+  auto key = std::make_tuple(material, alpha, texture);
+  if (auto it = m_cut_out_materials.find(key); it != m_cut_out_materials.end()) return it->second;
+  Material m = m_scene.materials[material];
+  m.set_alpha(alpha, texture);
+  m_scene.materials.push_back(m);
+  return m_cut_out_materials[key] = uint32_t(m_scene.materials.size() - 1);
 }
 
 }  // namespace tray

@@ -227,7 +227,9 @@ struct Loader {
     if (clamped) warn(file_path, 0, fmt::format("{}: {} texel values of {} outside [0, 1] were clamped", where, clamped, path));
     auto texels = std::make_shared<std::vector<Rgb>>(size_t(img.width) * img.height);
     for (size_t i = 0; i < texels->size(); ++i) (*texels)[i] = Rgb(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
-    return ImageTexture{img.width, img.height, texels, uv};
+    ImageTexture it{img.width, img.height, texels, uv};
+    if (!img.alpha.empty()) it.alpha = std::make_shared<const std::vector<float>>(std::move(img.alpha));
+    return it;
   }
 
   // The largest value of each channel anywhere on the texture.
@@ -264,27 +266,32 @@ struct Loader {
     for (auto [key, param] : params) {
       auto it = j.find(key);
       if (it == j.end() || !it->is_object()) continue;
-      JsonPath kp = at.key(key);
-      uint32_t id;
-      if (it->contains("texture")) {
-        JsonObject r(*it, kp);
-        std::string name = r.string("texture");
-        r.finish();
-        auto t = texture_ids.find(name);
-        if (t == texture_ids.end()) kp.fail(fmt::format("no texture named \"{}\"", name));
-        id = t->second;
-      } else {
-        id = texture(*it, kp);
-      }
-      out.push_back({component, param, id});
+      out.push_back({component, param, texture_field(*it, at.key(key))});
       patched[key] = 1.0;
     }
     return patched;
   }
 
+  // A texture field: {"texture": "name"} of a top-level texture, or an inline texture object.
+  uint32_t texture_field(const Json& j, const JsonPath& at) {
+    if (!j.contains("texture")) return texture(j, at);
+    JsonObject r(j, at);
+    std::string name = r.string("texture");
+    r.finish();
+    auto t = texture_ids.find(name);
+    if (t == texture_ids.end()) at.fail(fmt::format("no texture named \"{}\"", name));
+    return t->second;
+  }
+
   void material(const Json& j_in, const JsonPath& at) {
     std::vector<TextureBinding> bindings;
     Json j = bind_textures(j_in, at, 0, bindings);
+    // A cut-out: "opacity", a number or a texture whose alpha (or grey value) is the opacity.
+    int32_t opacity_texture = -1;
+    if (auto it = j.find("opacity"); it != j.end() && it->is_object()) {
+      opacity_texture = int32_t(texture_field(*it, at.key("opacity")));
+      j["opacity"] = 1.0;
+    }
     JsonObject o(j, at);
     std::string name = o.string("name");
     if (material_ids.count(name)) o.at("name").fail(fmt::format("a material named \"{}\" exists already", name));
@@ -312,6 +319,7 @@ struct Loader {
     } else {
       m = Material(read_brdf(o, type));
     }
+    m.set_alpha(float(o.number("opacity", 1, 0, 1)), opacity_texture);
     o.finish();
     try {
       for (const auto& b : bindings) m.bind(b);
@@ -464,11 +472,14 @@ struct Loader {
       std::vector<uint32_t> ids;
       for (const ObjMaterial& fm : file_materials) {
         std::optional<uint32_t> texture;
-        if (!fm.map_kd.empty()) texture = mtl_texture(fm, !m.geom.uvs.empty(), o.at("file"));
+        if (!fm.map_kd.empty()) texture = mtl_texture(fm, fm.map_kd, "map_Kd", !m.geom.uvs.empty(), o.at("file"));
         MtlMaterial mm = mtl_material(fm, texture.has_value());
         for (const std::string& n : mm.notes) warn(fm.mtl_file, fm.line, n);
         if (texture && mm.diffuse >= 0)
           mm.material.bind({uint8_t(mm.diffuse), TextureBinding::kAlbedo, *texture});
+        if (!fm.map_d.empty() && mm.cut_out)
+          if (auto mask = mtl_texture(fm, fm.map_d, "map_d", !m.geom.uvs.empty(), o.at("file")))
+            mm.material.set_alpha(fm.dissolve > 0 ? std::min(fm.dissolve, 1.0f) : 1.0f, int32_t(*mask));
         ids.push_back(uint32_t(scene.materials.size()));
         scene.materials.push_back(mm.material);
       }
@@ -488,6 +499,8 @@ struct Loader {
     } else {
       at.fail("missing required field \"material\" (the mesh file has no materials)");
     }
+    if (em && scene.materials[m.material].has_alpha())
+      o.at("material").fail("an emitter's material cannot have an opacity below 1 (light would leave the parts that are cut out)");
     if (em) {
       JsonObject e(*em, o.at("emission"));
       Rgb Le = e.rgb("radiance", 0, 1e30f);
@@ -519,20 +532,24 @@ struct Loader {
   // The texture of an MTL material's map_Kd, shared by the materials that name the same file;
   // none (with a warning) when the file is missing or the mesh has no texture coordinates.
   std::map<std::string, uint32_t> mtl_textures;
-  std::optional<uint32_t> mtl_texture(const ObjMaterial& fm, bool mesh_has_uvs, const JsonPath& at) {
-    fs::path tex(fm.map_kd);
+  // The texture of an MTL map (map_Kd, decoded from sRGB unless -colorspace linear; map_d, a
+  // mask read as data), shared by the materials that name the same file with the same options.
+  std::optional<uint32_t> mtl_texture(const ObjMaterial& fm, const std::string& file, const char* key_name, bool mesh_has_uvs, const JsonPath& at) {
+    const bool mask = std::string_view(key_name) == "map_d";
+    fs::path tex(file);
     std::string path = (tex.is_absolute() ? tex : fs::path(fm.mtl_file).parent_path() / tex).lexically_normal().string();
     auto note = [&](const std::string& why) {
-      warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": map_Kd {} {}; Kd is used", fm.name, fm.map_kd, why));
+      warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": {} {} {}; {}", fm.name, key_name, file, why, mask ? "the surface is opaque" : "Kd is used"));
       return std::nullopt;
     };
     if (!mesh_has_uvs) return note("needs texture coordinates, which the mesh has not");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return note(fmt::format("({}) is not a file", path));
-    const std::string key = fmt::format("{} {} {} {} {} {}", path, fm.map_kd_scale.x, fm.map_kd_scale.y, fm.map_kd_offset.x,
-                                        fm.map_kd_offset.y, fm.map_kd_linear);
+    const bool srgb = !mask && !fm.map_kd_linear;
+    const UvTransform uv = mask ? UvTransform{fm.map_d_scale, fm.map_d_offset} : UvTransform{fm.map_kd_scale, fm.map_kd_offset};
+    const std::string key = fmt::format("{} {} {} {} {} {}", path, uv.scale.x, uv.scale.y, uv.offset.x, uv.offset.y, srgb);
     if (auto it = mtl_textures.find(key); it != mtl_textures.end()) return it->second;
-    scene.textures.push_back(image_texture(path, !fm.map_kd_linear, UvTransform{fm.map_kd_scale, fm.map_kd_offset}, at, fmt::format("{}: material \"{}\": map_Kd", at.path, fm.name)));
+    scene.textures.push_back(image_texture(path, srgb, uv, at, fmt::format("{}: material \"{}\": {}", at.path, fm.name, key_name)));
     return mtl_textures[key] = uint32_t(scene.textures.size() - 1);
   }
 
@@ -578,6 +595,8 @@ struct Loader {
     } else {
       at.fail("missing required field \"material\"");
     }
+    if (em && scene.materials[s.material].has_alpha())
+      o.at("material").fail("an emitter's material cannot have an opacity below 1 (light would leave the parts that are cut out)");
     if (em) {
       JsonObject e(*em, o.at("emission"));
       Rgb Le = e.rgb("radiance", 0, 1e30f);

@@ -52,6 +52,17 @@ class Material {
   // True when the material reflects nothing (a pure emitter, say).
   bool is_black() const { return m_count == 0; }
 
+  // Cut-out (pbrt-v4's alpha, MTL's d): the fraction of the surface that is there, `alpha`
+  // times the texture's alpha (Texture's eval_alpha) when it has one. Where it is below 1, rays
+  // pass through the surface with probability 1 - alpha (SceneGeometry::intersect).
+  void set_alpha(float alpha, int32_t texture = -1) {
+    m_alpha = alpha;
+    m_alpha_texture = texture;
+  }
+  float alpha() const { return m_alpha; }
+  int32_t alpha_texture() const { return m_alpha_texture; }
+  bool has_alpha() const { return m_alpha < 1 || m_alpha_texture >= 0; }
+
   // Local-frame evaluation of the mixture, sum_i w_i f_i(wo, wi), without delta lobes.
   Rgb eval(Vec3 wo, Vec3 wi) const;
   // Mixture density of the non-delta lobes.
@@ -77,6 +88,8 @@ class Material {
   // Fixed-size, so that resolving textures per hit copies and never allocates.
   std::array<TextureBinding, kMaxBindings> m_bindings{};
   int m_binding_count = 0;
+  float m_alpha = 1;
+  int32_t m_alpha_texture = -1;
 
   void update_selection();
 };

@@ -5,7 +5,7 @@ namespace tray {
 void Scene::prepare() {
   camera = Camera(camera_desc.camera_to_world, camera_desc.fov, settings.width, settings.height,
                   camera_desc.lens_radius, camera_desc.focus_distance);
-  geometry = SceneGeometry(shapes, meshes);
+  geometry = SceneGeometry(shapes, meshes, materials, textures);
   accel.build(geometry, settings.accel);
   Bounds3 b = geometry.bounds();
   float radius = b.empty() ? 1.0f : 0.5f * length(b.extent());

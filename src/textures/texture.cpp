@@ -4,27 +4,44 @@
 
 namespace tray {
 
-Rgb ImageTexture::texel(int x, int y) const {
-  // Repeat: wrap into [0, size).
+namespace {
+
+// Repeat: wrap into [0, size).
+size_t wrap_index(int x, int y, int width, int height) {
   x %= width;
   y %= height;
   if (x < 0) x += width;
   if (y < 0) y += height;
-  return (*texels)[size_t(y) * size_t(width) + size_t(x)];
+  return size_t(y) * size_t(width) + size_t(x);
 }
 
-Rgb ImageTexture::eval(Vec2 st) const {
+}  // namespace
+
+Rgb ImageTexture::texel(int x, int y) const { return (*texels)[wrap_index(x, y, width, height)]; }
+
+template <typename T, typename Get>
+T ImageTexture::bilinear(Vec2 st, Get get) const {
   Vec2 p = uv.apply(st);
   // v = 1 is the top row of the image.
   float fx = p.x * float(width) - 0.5f, fy = (1.0f - p.y) * float(height) - 0.5f;
-  if (!std::isfinite(fx) || !std::isfinite(fy)) return texel(0, 0);
+  if (!std::isfinite(fx) || !std::isfinite(fy)) return get(0);
   float x0 = std::floor(fx), y0 = std::floor(fy);
   float tx = fx - x0, ty = fy - y0;
   // Keep indices small before converting, so huge coordinates cannot overflow.
-  long ix = long(std::fmod(double(x0), double(width))), iy = long(std::fmod(double(y0), double(height)));
-  Rgb c00 = texel(int(ix), int(iy)), c10 = texel(int(ix + 1), int(iy));
-  Rgb c01 = texel(int(ix), int(iy + 1)), c11 = texel(int(ix + 1), int(iy + 1));
+  int ix = int(std::fmod(double(x0), double(width))), iy = int(std::fmod(double(y0), double(height)));
+  T c00 = get(wrap_index(ix, iy, width, height)), c10 = get(wrap_index(ix + 1, iy, width, height));
+  T c01 = get(wrap_index(ix, iy + 1, width, height)), c11 = get(wrap_index(ix + 1, iy + 1, width, height));
   return (c00 * (1 - tx) + c10 * tx) * (1 - ty) + (c01 * (1 - tx) + c11 * tx) * ty;
+}
+
+Rgb ImageTexture::eval(Vec2 st) const {
+  return bilinear<Rgb>(st, [&](size_t i) { return (*texels)[i]; });
+}
+
+float ImageTexture::eval_alpha(Vec2 st) const {
+  if (opaque) return 1;
+  if (!alpha) return eval(st).average();
+  return bilinear<float>(st, [&](size_t i) { return (*alpha)[i]; });
 }
 
 }  // namespace tray

@@ -18,16 +18,28 @@ struct UvTransform {
 struct ConstantTexture {
   Rgb value;
   Rgb eval(Vec2) const { return value; }
+  float eval_alpha(Vec2) const { return value.average(); }
 };
 
 struct ImageTexture {
   int width = 0, height = 0;
   std::shared_ptr<const std::vector<Rgb>> texels;  // row-major, row 0 at v = 1 (the image's top)
   UvTransform uv;
+  // The image's alpha channel, in the same layout; null when it has none or when every alpha
+  // is 1 (then `opaque`).
+  std::shared_ptr<const std::vector<float>> alpha{};
+  bool opaque{false};
 
   Rgb texel(int x, int y) const;
   // Bilinear interpolation between texel centres, repeating in both directions.
   Rgb eval(Vec2 st) const;
+  // The alpha channel at st, bilinear as eval; the average of the colour for images without one.
+  float eval_alpha(Vec2 st) const;
+
+ private:
+  // Bilinear interpolation of get(x, y) (already wrapped into the image) at st.
+  template <typename T, typename Get>
+  T bilinear(Vec2 st, Get get) const;
 };
 
 struct CheckerboardTexture {
@@ -42,10 +54,16 @@ struct CheckerboardTexture {
     long i = long(std::fmod(fx, 2.0)) + long(std::fmod(fy, 2.0));
     return (i & 1) ? b : a;
   }
+  float eval_alpha(Vec2 st) const { return eval(st).average(); }
 };
 
 using Texture = std::variant<ConstantTexture, ImageTexture, CheckerboardTexture>;
 
 inline Rgb eval_texture(const Texture& t, Vec2 uv) { return std::visit([&](const auto& x) { return x.eval(uv); }, t); }
+// A texture as a cut-out mask: an image's alpha channel, or else the average of its colour
+// (grey masks, pbrt's float textures).
+inline float eval_texture_alpha(const Texture& t, Vec2 uv) {
+  return std::visit([&](const auto& x) { return x.eval_alpha(uv); }, t);
+}
 
 }  // namespace tray

@@ -117,6 +117,78 @@ TEST(Accel, EveryAcceleratorAgreesWithBruteForce) {
   }
 }
 
+// Cut-outs (materials with alpha) are tested through SceneGeometry::intersect by every
+// accelerator, and the alpha test of a ray decides the same everywhere.
+TEST(Accel, CutOutsAgreeWithBruteForce) {
+  auto shapes = random_shapes(300, 11);
+  std::vector<Mesh> meshes{noisy_sphere(12, Vec3(1, 0.5f, -1), 2.0f, 3), noisy_sphere(30, Vec3(-2, 1, 1), 1.5f, 4)};
+  std::vector<Material> materials(4, Material(Lambertian{}));
+  materials[1].set_alpha(0.5f);
+  materials[2].set_alpha(1.0f, 0);
+  materials[3].set_alpha(0.8f, 0);
+  std::vector<Texture> textures{CheckerboardTexture{Rgb(0.0f), Rgb(1.0f), UvTransform{Vec2(4, 4), Vec2(0, 0)}}};
+  for (size_t i = 0; i < shapes.size(); ++i) shapes[i].material = uint32_t(i % 4);
+  meshes[0].material = 1;
+  meshes[1].face_material.resize(meshes[1].geom.triangle_count());
+  for (size_t f = 0; f < meshes[1].face_material.size(); ++f) meshes[1].face_material[f] = uint32_t(f % 4);
+  SceneGeometry g(shapes, meshes, materials, textures);
+  EXPECT_TRUE(g.has_alpha(1));
+  EXPECT_FALSE(g.has_alpha(0));
+  EXPECT_FALSE(g.is_triangle(g.shape_count()));  // the first mesh is a cut-out
+  for (AccelKind kind : kinds()) {
+    Checked c;
+    compare(g, kind, true, c);
+    EXPECT_GT(c.hits, 0);
+  }
+  Checked c;
+  compare(g, AccelKind::kBvh, false, c);
+  EXPECT_GT(c.hits, 0);
+}
+
+// A quad of constant alpha a stops a fraction a of the rays through it (a binomial count, within
+// five standard deviations); with an alpha texture of 0 and 1 checks, exactly the rays through
+// the checks of 1, whose hits keep their distance.
+TEST(Accel, CutOutsStopTheirFractionOfRays) {
+  std::vector<Shape> shapes{{Quad(Vec3(-1, -1, 0), Vec3(2, 0, 0), Vec3(0, 2, 0))}};
+  std::vector<Material> materials(1, Material(Lambertian{}));
+  std::vector<Texture> textures{CheckerboardTexture{Rgb(0.0f), Rgb(1.0f), UvTransform{Vec2(4, 4), Vec2(0, 0)}}};
+  Pcg32 rng(5, 7);
+  for (float a : {0.3f, 0.9f}) {
+    materials[0].set_alpha(a);
+    SceneGeometry g(shapes, {}, materials, textures);
+    Accelerator bvh;
+    bvh.build(g, AccelKind::kBvh);
+    const int n = 20000;
+    int stopped = 0;
+    for (int i = 0; i < n; ++i) {
+      Ray r{Vec3(1.8f * rng.next_float() - 0.9f, 1.8f * rng.next_float() - 0.9f, 1), Vec3(0.1f * rng.next_float(), 0, -1), kInfinity};
+      Hit h;
+      const bool hit = bvh.intersect(r, h);
+      stopped += hit;
+      EXPECT_EQ(bvh.occluded(r), hit);  // the same ray, the same decision
+    }
+    const double sd = std::sqrt(n * double(a) * (1 - a));
+    EXPECT_NEAR(stopped, n * double(a), 5 * sd) << "alpha " << a;
+  }
+  materials[0].set_alpha(1.0f, 0);
+  SceneGeometry g(shapes, {}, materials, textures);
+  Accelerator bvh;
+  bvh.build(g, AccelKind::kBvh);
+  for (int i = 0; i < 2000; ++i) {
+    float u = rng.next_float(), v = rng.next_float();
+    // Away from the checks' edges, where rounding could put the hit in either check.
+    if (std::fabs(u * 4 - std::round(u * 4)) < 0.1f || std::fabs(v * 4 - std::round(v * 4)) < 0.1f) continue;
+    bool solid = ((int(u * 4) + int(v * 4)) & 1) == 1;
+    Ray r{Vec3(2 * u - 1, 2 * v - 1, 1), Vec3(0, 0, -1), kInfinity};
+    Hit h;
+    ASSERT_EQ(bvh.intersect(r, h), solid) << u << ", " << v;
+    EXPECT_EQ(bvh.occluded(r), solid);
+    if (solid) {
+      EXPECT_FLOAT_EQ(h.t, 1.0f);
+    }
+  }
+}
+
 // Large enough that the builder bins and recurses in parallel.
 TEST(Bvh, ParallelBuildOfALargeMeshAgreesWithBruteForce) {
   std::vector<Mesh> meshes{noisy_sphere(90, Vec3(0.0f), 2.0f, 8), noisy_sphere(40, Vec3(1, 1, 1), 1.0f, 9)};

@@ -11,6 +11,7 @@
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
 
+#include <stb_image_write.h>
 #include <turbojpeg.h>
 #include <zlib.h>
 
@@ -79,6 +80,46 @@ TEST(ImageIo, ExrDataWindowsAwayFromTheOriginAreReadFromTheirCorner) {
             EXPECT_EQ(img.rgb[(size_t(y) * 4 + x) * 3 + c], float(100 * y + 10 * x + (grey ? 0 : c)));
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+// A PNG of 8-bit samples with `comp` channels (stb's writer) as a file.
+void write_png(const std::string& path, const std::vector<unsigned char>& px, int w, int h, int comp) {
+  std::vector<unsigned char> bytes;
+  auto append = [](void* to, void* data, int size) {
+    auto* out = static_cast<std::vector<unsigned char>*>(to);
+    out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+  };
+  ASSERT_NE(stbi_write_png_to_func(append, &bytes, w, h, comp, px.data(), w * comp), 0);
+  write_bytes(path, bytes);
+}
+
+// RGBA and grey + alpha PNGs keep their alpha channel (never sRGB-decoded); an alpha of 1
+// everywhere is dropped; the colour is read as without alpha.
+TEST(ImageIo, AlphaChannelsAreKeptUnlessOpaque) {
+  auto dir = test::temp_dir("image-alpha");
+  const std::string path = (dir / "a.png").string();
+  write_png(path, {255, 0, 0, 255, 0, 0, 255, 51, 255, 255, 255, 0}, 3, 1, 4);
+  Image img = read_image(path);
+  ASSERT_EQ(img.alpha.size(), 3u);
+  EXPECT_EQ(img.alpha[0], 1.0f);
+  EXPECT_FLOAT_EQ(img.alpha[1], 0.2f);
+  EXPECT_EQ(img.alpha[2], 0.0f);
+  EXPECT_EQ(img.rgb[0], 1.0f);
+  EXPECT_EQ(img.rgb[5], 1.0f);
+  EXPECT_EQ(img.rgb[3], 0.0f);
+  write_png(path, {128, 255, 128, 102}, 2, 1, 2);
+  img = read_image(path, false);
+  ASSERT_EQ(img.alpha.size(), 2u);
+  EXPECT_EQ(img.alpha[0], 1.0f);
+  EXPECT_FLOAT_EQ(img.alpha[1], 0.4f);
+  EXPECT_FLOAT_EQ(img.rgb[4], 128.0f / 255.0f);
+  write_png(path, {10, 20, 30, 255, 40, 50, 60, 255}, 2, 1, 4);
+  img = read_image(path);
+  EXPECT_TRUE(img.alpha.empty());
+  write_png(path, {10, 20, 30, 40, 50, 60}, 2, 1, 3);
+  img = read_image(path);
+  EXPECT_TRUE(img.alpha.empty());
   std::filesystem::remove_all(dir);
 }
 

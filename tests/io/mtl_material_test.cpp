@@ -141,9 +141,16 @@ TEST(MtlMaterial, MetalnessBlendsInAConductorOfTheBaseColour) {
 }
 
 TEST(MtlMaterial, WhatCannotBeCarriedOverIsANote) {
+  // A partial d is a cut-out (no note); d 0 without map_d is taken as opaque, with a note.
   ObjMaterial m = mtl(2, Rgb(0.5f));
   m.dissolve = 0.5f;
-  EXPECT_EQ(mtl_material(m).notes.size(), 1u);
+  MtlMaterial half = mtl_material(m);
+  EXPECT_TRUE(half.notes.empty());
+  EXPECT_EQ(half.material.alpha(), 0.5f);
+  m.dissolve = 0;
+  MtlMaterial zero = mtl_material(m);
+  EXPECT_EQ(zero.notes.size(), 1u);
+  EXPECT_FALSE(zero.material.has_alpha());
   ObjMaterial no_ns = mtl(2, Rgb(0.5f), Rgb(0.5f), 0);
   MtlMaterial r = mtl_material(no_ns);
   EXPECT_EQ(r.material.size(), 1);
@@ -153,10 +160,10 @@ TEST(MtlMaterial, WhatCannotBeCarriedOverIsANote) {
   tinted.tf = Rgb(0.5f, 1, 1);
   EXPECT_EQ(mtl_material(tinted).notes.size(), 1u);
   ObjMaterial cutout = mtl(2, Rgb(0.5f));
-  cutout.unused_maps = {"map_d", "bump"};
+  cutout.unused_maps = {"map_Ks", "bump"};
   MtlMaterial c = mtl_material(cutout);
   ASSERT_EQ(c.notes.size(), 1u);
-  EXPECT_NE(c.notes[0].find("map_d, bump are not supported"), std::string::npos) << c.notes[0];
+  EXPECT_NE(c.notes[0].find("map_Ks, bump are not supported"), std::string::npos) << c.notes[0];
 }
 
 TEST(MtlMaterial, ATexturedDiffuseKeepsKdInItsWeight) {

@@ -394,6 +394,35 @@ MakeNamedMaterial "lacquer" "string type" "coatedconductor" "float interface.eta
   EXPECT_NE(error("WorldBegin\nMakeNamedMaterial \"m\" \"string type\" \"mix\" \"string materials\" [\"a\" \"b\"]"), "");
 }
 
+// A shape's alpha makes a cut-out copy of its material, shared by shapes with the same alpha;
+// a float checkerboard or image stays a texture; emitters stay opaque, with a warning.
+TEST_F(PbrtScene, ShapeAlphaMakesCutOuts) {
+  PbrtLoad l = load(R"(WorldBegin
+Texture "mask" "float" "checkerboard" "float tex1" 0 "float tex2" 1
+Material "diffuse"
+Shape "sphere" "float alpha" 0.25
+Shape "sphere" "texture alpha" "mask"
+Shape "sphere" "float alpha" 0.25
+Shape "sphere"
+AttributeBegin
+AreaLightSource "diffuse"
+Shape "sphere" "float alpha" 0.5
+AttributeEnd
+)");
+  ASSERT_EQ(l.scene.shapes.size(), 5u);
+  auto mat = [&](size_t i) -> const Material& { return l.scene.materials[l.scene.shapes[i].material]; };
+  EXPECT_EQ(mat(0).alpha(), 0.25f);
+  EXPECT_EQ(l.scene.shapes[0].material, l.scene.shapes[2].material);
+  ASSERT_GE(mat(1).alpha_texture(), 0);
+  EXPECT_EQ(mat(1).alpha(), 1.0f);
+  const auto& check = std::get<CheckerboardTexture>(l.scene.textures[size_t(mat(1).alpha_texture())]);
+  EXPECT_EQ(check.a, Rgb(0.0f));
+  EXPECT_EQ(check.b, Rgb(1.0f));
+  EXPECT_FALSE(mat(3).has_alpha());
+  EXPECT_FALSE(mat(4).has_alpha());
+  EXPECT_NE(warning(l, "scene.pbrt:10: warning: Shape \"sphere\": alpha does not apply to emitters"), "");
+}
+
 TEST_F(PbrtScene, InterfaceShapesAreLeftOut) {
   PbrtLoad l = load("WorldBegin\nMaterial \"interface\"\nShape \"sphere\"\nAreaLightSource \"diffuse\"\nShape \"sphere\"\n");
   ASSERT_EQ(l.scene.shapes.size(), 1u) << "only the emitter stays";

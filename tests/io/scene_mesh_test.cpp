@@ -137,6 +137,43 @@ TEST_F(SceneMesh, MtlModelsAndDiffuseTexturesBecomeMaterials) {
   EXPECT_NEAR(mat(4).albedo_estimate().g, 0.3f, 1e-6f);
 }
 
+// MTL cut-outs: d in (0, 1) is a constant opacity, map_d a mask (its grey value here, read as
+// data), d 0 without a mask is taken as opaque; glass and emitters are never cut out.
+TEST_F(SceneMesh, MtlDissolveAndMasksMakeCutOuts) {
+  Image mask;
+  mask.width = 4, mask.height = 1;
+  mask.rgb = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1};  // transparent on the left half, solid on the right
+  write_image((dir / "mask.png").string(), mask);
+  write("cut.mtl",
+        "newmtl half\nKd 0.5 0.5 0.5\nd 0.5\n"
+        "newmtl leaf\nKd 0.2 0.6 0.2\nmap_d mask.png\n"
+        "newmtl zero\nKd 0.5 0.5 0.5\nd 0\n"
+        "newmtl glass\nillum 7\nNi 1.5\nd 0.2\n"
+        "newmtl lamp\nKd 0 0 0\nKe 1 1 1\nmap_d mask.png\n");
+  write("cut.obj",
+        "mtllib cut.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
+        "usemtl half\nf 1/1 2/2 3/3\nusemtl leaf\nf 1/1 2/2 3/3\nusemtl zero\nf 1/1 2/2 3/3\n"
+        "usemtl glass\nf 1/1 2/2 3/3\nusemtl lamp\nf 1/1 2/2 3/3\n");
+  Scene s = load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "shapes": [{"type": "mesh", "file": "cut.obj"}]})");
+  const Mesh& m = s.meshes[0];
+  auto mat = [&](int f) -> const Material& { return s.materials[m.face_material[size_t(f)]]; };
+  EXPECT_EQ(mat(0).alpha(), 0.5f);
+  EXPECT_LT(mat(0).alpha_texture(), 0);
+  ASSERT_GE(mat(1).alpha_texture(), 0);
+  const Texture& t = s.textures[size_t(mat(1).alpha_texture())];
+  EXPECT_EQ(eval_texture_alpha(t, Vec2(0.25f, 0.5f)), 0.0f);
+  EXPECT_EQ(eval_texture_alpha(t, Vec2(0.75f, 0.5f)), 1.0f);
+  EXPECT_FALSE(mat(2).has_alpha());
+  EXPECT_FALSE(mat(3).has_alpha());
+  EXPECT_FALSE(mat(4).has_alpha());
+  // The prepared scene tests the cut-out triangles through their alpha.
+  s.prepare();
+  EXPECT_TRUE(s.geometry.has_alpha(0));
+  EXPECT_TRUE(s.geometry.has_alpha(1));
+  EXPECT_FALSE(s.geometry.has_alpha(2));
+}
+
 TEST_F(SceneMesh, BadMeshReferences) {
   auto expect_error = [&](const std::string& json, const std::string& what) {
     write("scene.json", json);
