@@ -74,16 +74,17 @@ Bounds3 SceneGeometry::bounds(uint32_t prim) const {
   return box;
 }
 
+bool SceneGeometry::intersect_opaque(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const {
+  if (prim < shape_count()) return m_shapes[prim].intersect(ray, t, uv);
+  Vec3 a, b, c;
+  triangle(prim, a, b, c);
+  return intersect_triangle(ray.o, RayShear(ray.d), ray.t_max, a, b, c, t, uv);
+}
+
 bool SceneGeometry::intersect(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const {
-  bool hit;
-  if (prim < shape_count()) {
-    hit = m_shapes[prim].intersect(ray, t, uv);
-  } else {
-    Vec3 a, b, c;
-    triangle(prim, a, b, c);
-    hit = intersect_triangle(ray.o, RayShear(ray.d), ray.t_max, a, b, c, t, uv);
-  }
-  return hit && (!has_alpha(prim) || alpha_passes(prim, ray, t, uv));
+  // Scenes without cut-outs take the geometric test alone.
+  if (!m_alpha) [[likely]] return intersect_opaque(prim, ray, t, uv);
+  return intersect_opaque(prim, ray, t, uv) && (!(*m_alpha)[prim] || alpha_passes(prim, ray, t, uv));
 }
 
 }  // namespace tray

@@ -61,6 +61,7 @@ class SceneGeometry {
   bool intersect(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const;
 
  private:
+  bool intersect_opaque(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const;
   // Whether a hit at (t, uv) on a cut-out primitive counts.
   bool alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv) const;
 
