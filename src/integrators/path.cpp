@@ -1,5 +1,7 @@
 #include "integrators/path.h"
 
+#include "textures/normal_map.h"
+
 #include <new>
 #include <optional>
 #include <type_traits>
@@ -203,6 +205,8 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     const Material& mat = stored.textured() ? *new (textured) Material(stored.at(sp.uv, scene.textures)) : stored;
     if (aovs && depth == 0) aovs->albedo = mat.albedo_estimate();
     if (mat.is_black()) break;
+    if (mat.normal_map() >= 0)
+      sp.ns = normal_mapped(sp.ns, scene.tangent(hit), eval_texture(scene.textures[size_t(mat.normal_map())], sp.uv));
     // Isotropic BRDFs look the same in any frame around the normal; anisotropic ones are
     // oriented by the surface's dp/du.
     Frame frame = mat.is_anisotropic() ? Frame::from_normal_tangent(sp.ns, scene.tangent(hit)) : Frame::from_normal(sp.ns);

@@ -316,19 +316,25 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
   for (float v : {opt.scale[0], opt.scale[1], opt.origin_offset[0], opt.origin_offset[1]})
     if (!std::isfinite(v) || std::fabs(v) > 1e30f)
       fail(mtl_file, lines.of("map_Kd"), fmt::format("material '{}': the -s and -o options of map_Kd must be finite numbers", m.name));
+  // The -s and -o options of the other maps tray reads.
+  auto map_options = [&](const tinyobj::texture_option_t& o, const char* key, Vec2& scale, Vec2& offset) {
+    scale = Vec2(o.scale[0], o.scale[1]);
+    offset = Vec2(o.origin_offset[0], o.origin_offset[1]);
+    for (float v : {scale.x, scale.y, offset.x, offset.y})
+      if (!std::isfinite(v) || std::fabs(v) > 1e30f)
+        fail(mtl_file, lines.of(key), fmt::format("material '{}': the -s and -o options of {} must be finite numbers", m.name, key));
+  };
   out.map_d = m.alpha_texname;
-  out.map_d_scale = Vec2(m.alpha_texopt.scale[0], m.alpha_texopt.scale[1]);
-  out.map_d_offset = Vec2(m.alpha_texopt.origin_offset[0], m.alpha_texopt.origin_offset[1]);
-  for (float v : {out.map_d_scale.x, out.map_d_scale.y, out.map_d_offset.x, out.map_d_offset.y})
-    if (!std::isfinite(v) || std::fabs(v) > 1e30f)
-      fail(mtl_file, lines.of("map_d"), fmt::format("material '{}': the -s and -o options of map_d must be finite numbers", m.name));
+  map_options(m.alpha_texopt, "map_d", out.map_d_scale, out.map_d_offset);
+  out.norm = m.normal_texname;
+  map_options(m.normal_texopt, "norm", out.norm_scale, out.norm_offset);
   out.line = lines.newmtl;
   out.mtl_file = mtl_file;
   const std::pair<const std::string*, const char*> maps[] = {
       {&m.specular_texname, "map_Ks"}, {&m.specular_highlight_texname, "map_Ns"}, {&m.bump_texname, "bump"},
       {&m.displacement_texname, "disp"}, {&m.reflection_texname, "refl"},
       {&m.roughness_texname, "map_Pr"}, {&m.metallic_texname, "map_Pm"}, {&m.sheen_texname, "map_Ps"},
-      {&m.emissive_texname, "map_Ke"}, {&m.normal_texname, "norm"}};
+      {&m.emissive_texname, "map_Ke"}};
   for (const auto& [name, key] : maps)
     if (!name->empty()) out.unused_maps.push_back(key);
   return out;

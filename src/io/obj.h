@@ -34,6 +34,8 @@ struct ObjMaterial {
   bool map_kd_linear = false;                    // its -colorspace linear option (else sRGB)
   std::string map_d;     // cut-out mask (map_d): the image's alpha, or its grey value, is the opacity
   Vec2 map_d_scale{1, 1}, map_d_offset{0, 0};    // its -s and -o options
+  std::string norm;      // tangent-space normal map (norm), read as data
+  Vec2 norm_scale{1, 1}, norm_offset{0, 0};      // its -s and -o options
   std::string mtl_file;  // the library that defined the material
   long line = 0;         // its newmtl line there (0 when not known)
   // The other texture maps the material names (map_Ks, bump, ...), which tray does not

@@ -164,6 +164,7 @@ class PbrtBuilder : public PbrtTarget {
   // The scene material `material` with pbrt's shape alpha (Material::set_alpha), made once.
   uint32_t cut_out_material(uint32_t material, float alpha, int32_t texture);
   std::map<std::tuple<uint32_t, float, int32_t>, uint32_t> m_cut_out_materials;
+  std::map<std::string, int32_t> m_normal_maps;  // scene textures of normal map files, by path
 
   std::string resolve_path(const std::string& file, const FileLoc& loc) const;
   void check_block(const Directive& d, const Entry& e);

@@ -25,8 +25,22 @@ uint32_t PbrtBuilder::material_index(PbrtMaterialRef& ref) {
 PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const ParamList& p, const FileLoc& loc,
                                              const std::string& what) {
   auto approx = [&](const std::string& how) { m_diag.warn(loc, fmt::format("{}: {}", what, how)); };
-  for (const char* unsupported : {"displacement", "normalmap"})
-    if (const Param* q = p.find(unsupported)) m_diag.warn(q->loc, fmt::format("{}: \"{}\" is not supported and was ignored", what, unsupported));
+  if (const Param* q = p.find("displacement")) m_diag.warn(q->loc, fmt::format("{}: \"displacement\" is not supported and was ignored", what));
+  // pbrt-v4 reads normal maps as linear images and applies them without a uv transform.
+  int32_t normal_map = -1;
+  if (const Param* q = p.find("normalmap")) {
+    const std::string file = p.get_string("normalmap", "");
+    const std::string key = resolve_path(file, q->loc);
+    if (auto it = m_normal_maps.find(key); it != m_normal_maps.end()) {
+      normal_map = it->second;
+    } else {
+      Image img = read_pbrt_image(file, q->loc, "linear");
+      auto texels = std::make_shared<std::vector<Rgb>>(size_t(img.width) * size_t(img.height));
+      for (size_t i = 0; i < texels->size(); ++i) (*texels)[i] = Rgb(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
+      normal_map = m_normal_maps[key] = int32_t(m_scene.textures.size());
+      m_scene.textures.push_back(ImageTexture{img.width, img.height, texels, UvTransform{}});
+    }
+  }
   // A microfacet distribution from roughness or uroughness/vroughness (with pbrt's remapping
   // alpha = sqrt(roughness) unless remaproughness is false).
   auto distribution = [&](const std::string& prefix) {
@@ -52,6 +66,7 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     if (auto t = scene_texture(p, name)) m.bind(TextureBinding{uint8_t(c), param, *t});
   };
   auto add = [&](Material m) {
+    m.set_normal_map(normal_map);
     PbrtMaterialRef ref;
     ref.index = int(m_scene.materials.size());
     m_scene.materials.push_back(m);

@@ -169,7 +169,9 @@ struct Loader {
 
   // A texture definition: {"type": "image", "file", "scale", "offset", "srgb"} or
   // {"type": "checkerboard", "colors": [a, b], "scale", "offset"} or {"type": "constant", "value"}.
-  uint32_t texture(const Json& j, const JsonPath& at, std::string* name_out = nullptr) {
+  // An image's "srgb" defaults to srgb_default: true for colours, false for data (masks,
+  // normal maps).
+  uint32_t texture(const Json& j, const JsonPath& at, std::string* name_out = nullptr, bool srgb_default = true) {
     JsonObject o(j, at);
     if (name_out) *name_out = o.string("name");
     std::string type = o.string("type");
@@ -190,7 +192,7 @@ struct Loader {
     Texture t;
     if (type == "image") {
       std::string path = resolve_path(o.string("file"));
-      bool srgb = o.boolean("srgb", true);
+      bool srgb = o.boolean("srgb", srgb_default);
       t = image_texture(path, srgb, uv, o.at("file"), at.path);
     } else if (type == "checkerboard") {
       CheckerboardTexture c;
@@ -273,8 +275,8 @@ struct Loader {
   }
 
   // A texture field: {"texture": "name"} of a top-level texture, or an inline texture object.
-  uint32_t texture_field(const Json& j, const JsonPath& at) {
-    if (!j.contains("texture")) return texture(j, at);
+  uint32_t texture_field(const Json& j, const JsonPath& at, bool srgb_default = true) {
+    if (!j.contains("texture")) return texture(j, at, nullptr, srgb_default);
     JsonObject r(j, at);
     std::string name = r.string("texture");
     r.finish();
@@ -289,8 +291,14 @@ struct Loader {
     // A cut-out: "opacity", a number or a texture whose alpha (or grey value) is the opacity.
     int32_t opacity_texture = -1;
     if (auto it = j.find("opacity"); it != j.end() && it->is_object()) {
-      opacity_texture = int32_t(texture_field(*it, at.key("opacity")));
+      opacity_texture = int32_t(texture_field(*it, at.key("opacity"), false));
       j["opacity"] = 1.0;
+    }
+    // A tangent-space normal map: a texture, whose image is read as data unless told otherwise.
+    int32_t normal_map = -1;
+    if (auto it = j.find("normal_map"); it != j.end()) {
+      normal_map = int32_t(texture_field(*it, at.key("normal_map"), false));
+      j.erase("normal_map");
     }
     JsonObject o(j, at);
     std::string name = o.string("name");
@@ -320,6 +328,7 @@ struct Loader {
       m = Material(read_brdf(o, type));
     }
     m.set_alpha(float(o.number("opacity", 1, 0, 1)), opacity_texture);
+    m.set_normal_map(normal_map);
     o.finish();
     try {
       for (const auto& b : bindings) m.bind(b);
@@ -472,14 +481,17 @@ struct Loader {
       std::vector<uint32_t> ids;
       for (const ObjMaterial& fm : file_materials) {
         std::optional<uint32_t> texture;
-        if (!fm.map_kd.empty()) texture = mtl_texture(fm, fm.map_kd, "map_Kd", !m.geom.uvs.empty(), o.at("file"));
+        if (!fm.map_kd.empty()) texture = mtl_texture(fm, MtlMap::kDiffuse, !m.geom.uvs.empty(), o.at("file"));
         MtlMaterial mm = mtl_material(fm, texture.has_value());
         for (const std::string& n : mm.notes) warn(fm.mtl_file, fm.line, n);
         if (texture && mm.diffuse >= 0)
           mm.material.bind({uint8_t(mm.diffuse), TextureBinding::kAlbedo, *texture});
         if (!fm.map_d.empty() && mm.cut_out)
-          if (auto mask = mtl_texture(fm, fm.map_d, "map_d", !m.geom.uvs.empty(), o.at("file")))
+          if (auto mask = mtl_texture(fm, MtlMap::kMask, !m.geom.uvs.empty(), o.at("file")))
             mm.material.set_alpha(fm.dissolve > 0 ? std::min(fm.dissolve, 1.0f) : 1.0f, int32_t(*mask));
+        if (!fm.norm.empty())
+          if (auto normals = mtl_texture(fm, MtlMap::kNormal, !m.geom.uvs.empty(), o.at("file")))
+            mm.material.set_normal_map(int32_t(*normals));
         ids.push_back(uint32_t(scene.materials.size()));
         scene.materials.push_back(mm.material);
       }
@@ -533,20 +545,26 @@ struct Loader {
   // none (with a warning) when the file is missing or the mesh has no texture coordinates.
   std::map<std::string, uint32_t> mtl_textures;
   // The texture of an MTL map (map_Kd, decoded from sRGB unless -colorspace linear; map_d, a
-  // mask read as data), shared by the materials that name the same file with the same options.
-  std::optional<uint32_t> mtl_texture(const ObjMaterial& fm, const std::string& file, const char* key_name, bool mesh_has_uvs, const JsonPath& at) {
-    const bool mask = std::string_view(key_name) == "map_d";
+  // mask, and norm, a normal map, read as data), shared by the materials that name the same
+  // file with the same options.
+  enum class MtlMap { kDiffuse, kMask, kNormal };
+  std::optional<uint32_t> mtl_texture(const ObjMaterial& fm, MtlMap map, bool mesh_has_uvs, const JsonPath& at) {
+    const char* key_name = map == MtlMap::kDiffuse ? "map_Kd" : map == MtlMap::kMask ? "map_d" : "norm";
+    const std::string& file = map == MtlMap::kDiffuse ? fm.map_kd : map == MtlMap::kMask ? fm.map_d : fm.norm;
     fs::path tex(file);
     std::string path = (tex.is_absolute() ? tex : fs::path(fm.mtl_file).parent_path() / tex).lexically_normal().string();
     auto note = [&](const std::string& why) {
-      warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": {} {} {}; {}", fm.name, key_name, file, why, mask ? "the surface is opaque" : "Kd is used"));
+      const char* fallback = map == MtlMap::kDiffuse ? "Kd is used" : map == MtlMap::kMask ? "the surface is opaque" : "the normals are not mapped";
+      warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": {} {} {}; {}", fm.name, key_name, file, why, fallback));
       return std::nullopt;
     };
     if (!mesh_has_uvs) return note("needs texture coordinates, which the mesh has not");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return note(fmt::format("({}) is not a file", path));
-    const bool srgb = !mask && !fm.map_kd_linear;
-    const UvTransform uv = mask ? UvTransform{fm.map_d_scale, fm.map_d_offset} : UvTransform{fm.map_kd_scale, fm.map_kd_offset};
+    const bool srgb = map == MtlMap::kDiffuse && !fm.map_kd_linear;
+    const UvTransform uv = map == MtlMap::kDiffuse ? UvTransform{fm.map_kd_scale, fm.map_kd_offset}
+                           : map == MtlMap::kMask  ? UvTransform{fm.map_d_scale, fm.map_d_offset}
+                                                   : UvTransform{fm.norm_scale, fm.norm_offset};
     const std::string key = fmt::format("{} {} {} {} {} {}", path, uv.scale.x, uv.scale.y, uv.offset.x, uv.offset.y, srgb);
     if (auto it = mtl_textures.find(key); it != mtl_textures.end()) return it->second;
     scene.textures.push_back(image_texture(path, srgb, uv, at, fmt::format("{}: material \"{}\": {}", at.path, fm.name, key_name)));

@@ -63,6 +63,10 @@ class Material {
   int32_t alpha_texture() const { return m_alpha_texture; }
   bool has_alpha() const { return m_alpha < 1 || m_alpha_texture >= 0; }
 
+  // A tangent-space normal map (textures/normal_map.h): a texture of the scene, or -1.
+  void set_normal_map(int32_t texture) { m_normal_map = texture; }
+  int32_t normal_map() const { return m_normal_map; }
+
   // Local-frame evaluation of the mixture, sum_i w_i f_i(wo, wi), without delta lobes.
   Rgb eval(Vec3 wo, Vec3 wi) const;
   // Mixture density of the non-delta lobes.
@@ -90,6 +94,7 @@ class Material {
   int m_binding_count = 0;
   float m_alpha = 1;
   int32_t m_alpha_texture = -1;
+  int32_t m_normal_map = -1;
 
   void update_selection();
 };

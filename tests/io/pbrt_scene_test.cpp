@@ -423,6 +423,31 @@ AttributeEnd
   EXPECT_NE(warning(l, "scene.pbrt:10: warning: Shape \"sphere\": alpha does not apply to emitters"), "");
 }
 
+// "normalmap" reads the image as linear (pbrt-v4's rule), once for every material naming it.
+TEST_F(PbrtScene, NormalMapsAreLinearImages) {
+  Image img;
+  img.width = 1, img.height = 1;
+  img.rgb = {0.5f, 0.5f, 1.0f};
+  write_image(path("n.png"), img);  // written sRGB-encoded: 188, 188, 255
+  PbrtLoad l = load(R"(WorldBegin
+Material "diffuse" "string normalmap" "n.png"
+Shape "sphere"
+Material "conductor" "string normalmap" "n.png"
+Shape "sphere"
+Material "diffuse"
+Shape "sphere"
+)");
+  auto mat = [&](size_t i) -> const Material& { return l.scene.materials[l.scene.shapes[i].material]; };
+  ASSERT_GE(mat(0).normal_map(), 0);
+  EXPECT_EQ(mat(0).normal_map(), mat(1).normal_map());
+  EXPECT_LT(mat(2).normal_map(), 0);
+  ASSERT_EQ(l.scene.textures.size(), 1u);
+  Rgb c = eval_texture(l.scene.textures[0], Vec2(0.5f, 0.5f));
+  EXPECT_NEAR(c.r, 188.0f / 255.0f, 1e-6f);
+  EXPECT_EQ(c.b, 1.0f);
+  EXPECT_EQ(warning(l, "normalmap"), "");
+}
+
 TEST_F(PbrtScene, InterfaceShapesAreLeftOut) {
   PbrtLoad l = load("WorldBegin\nMaterial \"interface\"\nShape \"sphere\"\nAreaLightSource \"diffuse\"\nShape \"sphere\"\n");
   ASSERT_EQ(l.scene.shapes.size(), 1u) << "only the emitter stays";

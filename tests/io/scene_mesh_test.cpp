@@ -167,6 +167,20 @@ TEST_F(SceneMesh, MtlDissolveAndMasksMakeCutOuts) {
   EXPECT_FALSE(mat(2).has_alpha());
   EXPECT_FALSE(mat(3).has_alpha());
   EXPECT_FALSE(mat(4).has_alpha());
+  // norm: a normal map, read as data, for any model.
+  write("normals.mtl", "newmtl bumpy\nKd 0.5 0.5 0.5\nnorm -s 2 2 1 mask.png\nnewmtl clear\nillum 7\nnorm mask.png\n");
+  write("normals.obj", "mtllib normals.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
+                       "usemtl bumpy\nf 1/1 2/2 3/3\nusemtl clear\nf 1/1 2/2 3/3\n");
+  Scene n = load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "shapes": [{"type": "mesh", "file": "normals.obj"}]})");
+  const Material& bumpy = n.materials[n.meshes[0].face_material[0]];
+  const Material& clear = n.materials[n.meshes[0].face_material[1]];
+  ASSERT_GE(bumpy.normal_map(), 0);
+  ASSERT_GE(clear.normal_map(), 0);
+  EXPECT_NE(bumpy.normal_map(), clear.normal_map());  // -s makes a texture of its own
+  EXPECT_EQ(eval_texture(n.textures[size_t(bumpy.normal_map())], Vec2(0.125f, 0.5f)).r, 0.0f);
+  EXPECT_EQ(eval_texture(n.textures[size_t(bumpy.normal_map())], Vec2(0.375f, 0.5f)).r, 1.0f);
+
   // The prepared scene tests the cut-out triangles through their alpha.
   s.prepare();
   EXPECT_TRUE(s.geometry.has_alpha(0));
