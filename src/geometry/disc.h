@@ -56,6 +56,11 @@ struct Disc {
     float phi = 2 * kPi * h.uv.y;
     return (frame.s * std::cos(phi) + frame.t * std::sin(phi)) * r;
   }
+  // v = phi / 2 pi: dp/dv runs around the circle through the point.
+  Vec3 dpdv(const Hit& h) const {
+    float phi = 2 * kPi * h.uv.y;
+    return (frame.t * std::cos(phi) - frame.s * std::sin(phi)) * (2 * kPi * r * h.uv.x);
+  }
 
   AreaSample sample_area(Vec2 u) const {
     Vec2 d = square_to_disc_concentric(u);

@@ -47,6 +47,9 @@ struct Shape {
   Vec3 dpdu(const Hit& h) const {
     return std::visit([&](const auto& g) { return g.dpdu(h); }, geometry);
   }
+  Vec3 dpdv(const Hit& h) const {
+    return std::visit([&](const auto& g) { return g.dpdv(h); }, geometry);
+  }
 };
 
 }  // namespace tray

@@ -63,6 +63,11 @@ struct Sphere {
     float phi = 2 * kPi * h.uv.x;
     return Vec3(-std::sin(phi), std::cos(phi), 0) * (2 * kPi * r);
   }
+  // v = theta / pi from the +z pole: dp/dv runs along the meridian.
+  Vec3 dpdv(const Hit& h) const {
+    float phi = 2 * kPi * h.uv.x, theta = kPi * h.uv.y;
+    return Vec3(std::cos(theta) * std::cos(phi), std::cos(theta) * std::sin(phi), -std::sin(theta)) * (kPi * r);
+  }
 
   AreaSample sample_area(Vec2 u) const {
     Vec3 n = square_to_uniform_sphere(u);

@@ -18,6 +18,14 @@ inline Vec3 triangle_dpdu(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 t0, Vec2 t1, Vec2 t2) 
   if (det == 0 || !is_finite(dpdu) || length_squared(dpdu) == 0) return p1 - p0;
   return dpdu;
 }
+// dp/dv from the same system; p2 - p0 (the barycentric b2 direction) when it has no solution.
+inline Vec3 triangle_dpdv(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 t0, Vec2 t1, Vec2 t2) {
+  Vec2 d02 = t0 - t2, d12 = t1 - t2;
+  float det = d02.x * d12.y - d02.y * d12.x;
+  Vec3 dpdv = ((p1 - p2) * d02.x - (p0 - p2) * d12.x) / det;
+  if (det == 0 || !is_finite(dpdv) || length_squared(dpdv) == 0) return p2 - p0;
+  return dpdv;
+}
 
 struct Triangle {
   Vec3 p[3];
@@ -54,6 +62,7 @@ struct Triangle {
   }
 
   Vec3 dpdu(const Hit&) const { return triangle_dpdu(p[0], p[1], p[2], t[0], t[1], t[2]); }
+  Vec3 dpdv(const Hit&) const { return triangle_dpdv(p[0], p[1], p[2], t[0], t[1], t[2]); }
 
   AreaSample sample_area(Vec2 u) const {
     Vec2 b = square_to_triangle(u);

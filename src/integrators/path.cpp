@@ -1,5 +1,6 @@
 #include "integrators/path.h"
 
+#include "textures/bump_map.h"
 #include "textures/normal_map.h"
 
 #include <new>
@@ -71,6 +72,20 @@ struct VertexNumbers {
     return {light[next - 2], light[next - 1]};
   }
 };
+
+// The shading normal of a material with a normal map and/or a bump map (the normal map
+// first). Out of line: most materials have neither, and the path's loop stays small.
+[[gnu::noinline]] Vec3 mapped_normal(const Scene& scene, const Material& mat, const Hit& hit, const SurfacePoint& sp) {
+  Vec3 ns = sp.ns;
+  if (mat.normal_map() >= 0) ns = normal_mapped(ns, scene.tangent(hit), eval_texture(scene.textures[size_t(mat.normal_map())], sp.uv));
+  if (mat.bump_map() >= 0) {
+    const Texture& bump = scene.textures[size_t(mat.bump_map())];
+    auto height = [&](Vec2 uv) { return mat.bump_scale() * eval_texture(bump, uv).average(); };
+    ns = bump_mapped(ns, scene.tangent(hit), scene.bitangent(hit), height(sp.uv), height(sp.uv + Vec2(kBumpStep, 0)),
+                     height(sp.uv + Vec2(0, kBumpStep)));
+  }
+  return ns;
+}
 
 // Storage for the light numbers and samples, allocated once per thread.
 thread_local std::vector<float> t_light_numbers;
@@ -205,8 +220,8 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     const Material& mat = stored.textured() ? *new (textured) Material(stored.at(sp.uv, scene.textures)) : stored;
     if (aovs && depth == 0) aovs->albedo = mat.albedo_estimate();
     if (mat.is_black()) break;
-    if (mat.normal_map() >= 0)
-      sp.ns = normal_mapped(sp.ns, scene.tangent(hit), eval_texture(scene.textures[size_t(mat.normal_map())], sp.uv));
+    if (mat.normal_map() >= 0 || mat.bump_map() >= 0) [[unlikely]]
+      sp.ns = mapped_normal(scene, mat, hit, sp);
     // Isotropic BRDFs look the same in any frame around the normal; anisotropic ones are
     // oriented by the surface's dp/du.
     Frame frame = mat.is_anisotropic() ? Frame::from_normal_tangent(sp.ns, scene.tangent(hit)) : Frame::from_normal(sp.ns);

@@ -328,10 +328,12 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
   map_options(m.alpha_texopt, "map_d", out.map_d_scale, out.map_d_offset);
   out.norm = m.normal_texname;
   map_options(m.normal_texopt, "norm", out.norm_scale, out.norm_offset);
+  out.bump = m.bump_texname;
+  map_options(m.bump_texopt, "bump", out.bump_scale, out.bump_offset);
   out.line = lines.newmtl;
   out.mtl_file = mtl_file;
   const std::pair<const std::string*, const char*> maps[] = {
-      {&m.specular_texname, "map_Ks"}, {&m.specular_highlight_texname, "map_Ns"}, {&m.bump_texname, "bump"},
+      {&m.specular_texname, "map_Ks"}, {&m.specular_highlight_texname, "map_Ns"},
       {&m.displacement_texname, "disp"}, {&m.reflection_texname, "refl"},
       {&m.roughness_texname, "map_Pr"}, {&m.metallic_texname, "map_Pm"}, {&m.sheen_texname, "map_Ps"},
       {&m.emissive_texname, "map_Ke"}};

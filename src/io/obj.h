@@ -36,6 +36,10 @@ struct ObjMaterial {
   Vec2 map_d_scale{1, 1}, map_d_offset{0, 0};    // its -s and -o options
   std::string norm;      // tangent-space normal map (norm), read as data
   Vec2 norm_scale{1, 1}, norm_offset{0, 0};      // its -s and -o options
+  // bump (or map_bump): a height map in the MTL standard, but often a normal map; used when it
+  // looks like one (docs/scene-format.md)
+  std::string bump;
+  Vec2 bump_scale{1, 1}, bump_offset{0, 0};      // its -s and -o options
   std::string mtl_file;  // the library that defined the material
   long line = 0;         // its newmtl line there (0 when not known)
   // The other texture maps the material names (map_Ks, bump, ...), which tray does not

@@ -25,7 +25,15 @@ uint32_t PbrtBuilder::material_index(PbrtMaterialRef& ref) {
 PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const ParamList& p, const FileLoc& loc,
                                              const std::string& what) {
   auto approx = [&](const std::string& how) { m_diag.warn(loc, fmt::format("{}: {}", what, how)); };
-  if (const Param* q = p.find("displacement")) m_diag.warn(q->loc, fmt::format("{}: \"displacement\" is not supported and was ignored", what));
+  // "displacement" bumps the surface by a float texture's heights; a constant has no effect.
+  int32_t bump_map = -1;
+  if (const Param* q = p.find("displacement")) {
+    auto named = q->type == ParamType::kTexture ? m_float_textures.find(q->strings.at(0)) : m_float_textures.end();
+    if (named != m_float_textures.end() && named->second.scene_texture >= 0)
+      bump_map = named->second.scene_texture;
+    else
+      float_value(p, "displacement", what);
+  }
   // pbrt-v4 reads normal maps as linear images and applies them without a uv transform.
   int32_t normal_map = -1;
   if (const Param* q = p.find("normalmap")) {
@@ -67,6 +75,7 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
   };
   auto add = [&](Material m) {
     m.set_normal_map(normal_map);
+    m.set_bump_map(bump_map);
     PbrtMaterialRef ref;
     ref.index = int(m_scene.materials.size());
     m_scene.materials.push_back(m);

@@ -234,6 +234,18 @@ struct Loader {
     return it;
   }
 
+  // Whether an image texture's mean colour is that of a tangent-space normal map: blue near 1,
+  // red and green near 0.5 (a height map is grey).
+  static bool looks_like_normal_map(const Texture& t) {
+    const auto* img = std::get_if<ImageTexture>(&t);
+    if (!img || img->texels->empty()) return false;
+    double r = 0, g = 0, b = 0;
+    for (Rgb c : *img->texels) r += c.r, g += c.g, b += c.b;
+    const double n = double(img->texels->size());
+    r /= n, g /= n, b /= n;
+    return b > 0.7 && std::fabs(r - 0.5) < 0.15 && std::fabs(g - 0.5) < 0.15;
+  }
+
   // The largest value of each channel anywhere on the texture.
   static Rgb texture_max(const Texture& t) {
     return std::visit(
@@ -300,6 +312,13 @@ struct Loader {
       normal_map = int32_t(texture_field(*it, at.key("normal_map"), false));
       j.erase("normal_map");
     }
+    // A bump map: heights in scene units, bump_scale times the texture's value.
+    int32_t bump_map = -1;
+    if (auto it = j.find("bump_map"); it != j.end()) {
+      bump_map = int32_t(texture_field(*it, at.key("bump_map"), false));
+      j.erase("bump_map");
+    }
+    if (bump_map < 0 && j.contains("bump_scale")) at.key("bump_scale").fail("bump_scale needs a bump_map");
     JsonObject o(j, at);
     std::string name = o.string("name");
     if (material_ids.count(name)) o.at("name").fail(fmt::format("a material named \"{}\" exists already", name));
@@ -329,6 +348,7 @@ struct Loader {
     }
     m.set_alpha(float(o.number("opacity", 1, 0, 1)), opacity_texture);
     m.set_normal_map(normal_map);
+    if (bump_map >= 0) m.set_bump_map(bump_map, float(o.number("bump_scale", 1, -1e6, 1e6)));
     o.finish();
     try {
       for (const auto& b : bindings) m.bind(b);
@@ -492,6 +512,20 @@ struct Loader {
         if (!fm.norm.empty())
           if (auto normals = mtl_texture(fm, MtlMap::kNormal, !m.geom.uvs.empty(), o.at("file")))
             mm.material.set_normal_map(int32_t(*normals));
+        if (!fm.bump.empty() && fm.norm.empty()) {
+          // MTL's bump is a height map without a unit, which tray cannot scale; many files put
+          // a tangent-space normal map there instead, which is recognised by its colour.
+          if (auto bump = mtl_texture(fm, MtlMap::kBump, !m.geom.uvs.empty(), o.at("file"))) {
+            if (looks_like_normal_map(scene.textures[*bump])) {
+              mm.material.set_normal_map(int32_t(*bump));
+              warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": bump {} holds a normal map (its mean colour is near (0.5, 0.5, 1)); it is used as one", fm.name, fm.bump));
+            } else {
+              warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": bump {} is a height map, which is not supported; the surface is smooth", fm.name, fm.bump));
+            }
+          }
+        } else if (!fm.bump.empty()) {
+          warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": bump is not used, as norm gives the normals", fm.name));
+        }
         ids.push_back(uint32_t(scene.materials.size()));
         scene.materials.push_back(mm.material);
       }
@@ -547,10 +581,10 @@ struct Loader {
   // The texture of an MTL map (map_Kd, decoded from sRGB unless -colorspace linear; map_d, a
   // mask, and norm, a normal map, read as data), shared by the materials that name the same
   // file with the same options.
-  enum class MtlMap { kDiffuse, kMask, kNormal };
+  enum class MtlMap { kDiffuse, kMask, kNormal, kBump };
   std::optional<uint32_t> mtl_texture(const ObjMaterial& fm, MtlMap map, bool mesh_has_uvs, const JsonPath& at) {
-    const char* key_name = map == MtlMap::kDiffuse ? "map_Kd" : map == MtlMap::kMask ? "map_d" : "norm";
-    const std::string& file = map == MtlMap::kDiffuse ? fm.map_kd : map == MtlMap::kMask ? fm.map_d : fm.norm;
+    const char* key_name = map == MtlMap::kDiffuse ? "map_Kd" : map == MtlMap::kMask ? "map_d" : map == MtlMap::kNormal ? "norm" : "bump";
+    const std::string& file = map == MtlMap::kDiffuse ? fm.map_kd : map == MtlMap::kMask ? fm.map_d : map == MtlMap::kNormal ? fm.norm : fm.bump;
     fs::path tex(file);
     std::string path = (tex.is_absolute() ? tex : fs::path(fm.mtl_file).parent_path() / tex).lexically_normal().string();
     auto note = [&](const std::string& why) {
@@ -562,9 +596,10 @@ struct Loader {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return note(fmt::format("({}) is not a file", path));
     const bool srgb = map == MtlMap::kDiffuse && !fm.map_kd_linear;
-    const UvTransform uv = map == MtlMap::kDiffuse ? UvTransform{fm.map_kd_scale, fm.map_kd_offset}
-                           : map == MtlMap::kMask  ? UvTransform{fm.map_d_scale, fm.map_d_offset}
-                                                   : UvTransform{fm.norm_scale, fm.norm_offset};
+    const UvTransform uv = map == MtlMap::kDiffuse  ? UvTransform{fm.map_kd_scale, fm.map_kd_offset}
+                           : map == MtlMap::kMask   ? UvTransform{fm.map_d_scale, fm.map_d_offset}
+                           : map == MtlMap::kNormal ? UvTransform{fm.norm_scale, fm.norm_offset}
+                                                    : UvTransform{fm.bump_scale, fm.bump_offset};
     const std::string key = fmt::format("{} {} {} {} {} {}", path, uv.scale.x, uv.scale.y, uv.offset.x, uv.offset.y, srgb);
     if (auto it = mtl_textures.find(key); it != mtl_textures.end()) return it->second;
     scene.textures.push_back(image_texture(path, srgb, uv, at, fmt::format("{}: material \"{}\": {}", at.path, fm.name, key_name)));

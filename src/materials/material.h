@@ -66,6 +66,14 @@ class Material {
   // A tangent-space normal map (textures/normal_map.h): a texture of the scene, or -1.
   void set_normal_map(int32_t texture) { m_normal_map = texture; }
   int32_t normal_map() const { return m_normal_map; }
+  // A bump map (textures/bump_map.h): heights `scale` times the texture's value (the average
+  // of its colour), or texture -1.
+  void set_bump_map(int32_t texture, float scale = 1) {
+    m_bump_map = texture;
+    m_bump_scale = scale;
+  }
+  int32_t bump_map() const { return m_bump_map; }
+  float bump_scale() const { return m_bump_scale; }
 
   // Local-frame evaluation of the mixture, sum_i w_i f_i(wo, wi), without delta lobes.
   Rgb eval(Vec3 wo, Vec3 wi) const;
@@ -83,18 +91,22 @@ class Material {
   Material at(Vec2 uv, const Textures& textures) const;
 
  private:
-  std::array<MaterialComponent, kMaxComponents> m_components{};
-  std::array<float, kMaxComponents> m_select{};  // selection probabilities (sum to 1)
+  // What every path vertex reads comes first, so that a one-component material is read from
+  // its first two cache lines.
   int m_count = 0;
   bool m_all_delta = false;
   bool m_all_diffuse = false;
   bool m_anisotropic = false;
+  int m_binding_count = 0;
+  int32_t m_normal_map = -1;
+  int32_t m_bump_map = -1;
+  std::array<MaterialComponent, kMaxComponents> m_components{};
+  std::array<float, kMaxComponents> m_select{};  // selection probabilities (sum to 1)
   // Fixed-size, so that resolving textures per hit copies and never allocates.
   std::array<TextureBinding, kMaxBindings> m_bindings{};
-  int m_binding_count = 0;
   float m_alpha = 1;
   int32_t m_alpha_texture = -1;
-  int32_t m_normal_map = -1;
+  float m_bump_scale = 1;
 
   void update_selection();
 };

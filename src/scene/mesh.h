@@ -52,6 +52,12 @@ struct Mesh {
     if (geom.uvs.empty()) return p1 - p0;
     return triangle_dpdu(p0, p1, p2, geom.uvs[i[0]], geom.uvs[i[1]], geom.uvs[i[2]]);
   }
+  Vec3 dpdv(uint32_t tri) const {
+    const uint32_t* i = &geom.indices[3 * size_t(tri)];
+    const Vec3 p0 = geom.positions[i[0]], p1 = geom.positions[i[1]], p2 = geom.positions[i[2]];
+    if (geom.uvs.empty()) return p2 - p0;
+    return triangle_dpdv(p0, p1, p2, geom.uvs[i[0]], geom.uvs[i[1]], geom.uvs[i[2]]);
+  }
 };
 
 }  // namespace tray

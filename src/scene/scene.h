@@ -78,6 +78,12 @@ struct Scene {
     auto [m, tri] = geometry.mesh_triangle(hit.prim);
     return meshes[m].dpdu(tri);
   }
+  // dp/dv at a hit, for bump maps.
+  Vec3 bitangent(const Hit& hit) const {
+    if (hit.prim < shapes.size()) return shapes[hit.prim].dpdv(hit);
+    auto [m, tri] = geometry.mesh_triangle(hit.prim);
+    return meshes[m].dpdv(tri);
+  }
   HitInfo resolve(const Ray& ray, const Hit& hit) const {
     if (hit.prim < shapes.size()) {
       const Shape& s = shapes[hit.prim];

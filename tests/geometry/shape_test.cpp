@@ -1,5 +1,6 @@
-// dp/du of every shape: the direction in which the surface parameter u grows, checked against a
-// finite difference of the shape's own parametrisation.
+// dp/du and dp/dv of every shape: the directions in which the surface parameters grow, checked
+// against finite differences of the shape's own parametrisation (dp/dv also in length, which
+// bump maps need).
 #include <gtest/gtest.h>
 
 #include "geometry/shape.h"
@@ -50,6 +51,53 @@ TEST(Shape, DpduFollowsTheParametrisation) {
   expect_parallel(m.dpdu(0), Vec3(0, 0, 1), "mesh without uvs");
   m.geom.uvs = {Vec2(0, 0), Vec2(0, 1), Vec2(1, 0)};
   expect_parallel(m.dpdu(0), Vec3(0, 1, 0), "mesh with uvs");
+}
+
+void expect_vec(Vec3 a, Vec3 b, float rel, const char* what) {
+  EXPECT_LT(length(a - b), rel * length(b)) << what << ": (" << a.x << ", " << a.y << ", " << a.z << ") against (" << b.x
+                                             << ", " << b.y << ", " << b.z << ")";
+}
+
+TEST(Shape, DpdvIsTheDerivativeAlongV) {
+  Quad q(Vec3(1, 2, 3), Vec3(0, 2, 0), Vec3(0, 0, -1));
+  expect_vec(q.dpdv(Hit{1, 0, Vec2(0.3f, 0.6f)}), Vec3(0, 0, -1), 1e-6f, "quad");
+  // Triangle with u = x / 2, v = y / 3.
+  Triangle t;
+  t.p[0] = Vec3(0, 0, 0), t.p[1] = Vec3(2, 0, 0), t.p[2] = Vec3(0, 3, 0);
+  t.t[0] = Vec2(0, 0), t.t[1] = Vec2(1, 0), t.t[2] = Vec2(0, 1);
+  expect_vec(t.dpdu(Hit{}), Vec3(2, 0, 0), 1e-6f, "triangle dp/du");
+  expect_vec(t.dpdv(Hit{}), Vec3(0, 3, 0), 1e-6f, "triangle dp/dv");
+  t.t[1] = t.t[2] = Vec2(0, 0);  // no parametrisation: the second edge
+  expect_vec(t.dpdv(Hit{}), Vec3(0, 3, 0), 1e-6f, "unparametrised triangle");
+  // Sphere: v = theta / pi.
+  Sphere s{Vec3(1, 1, 1), 2};
+  const float eps = 1e-3f;
+  for (Vec3 d : {normalize(Vec3(1, 0.2f, 0.3f)), normalize(Vec3(-1, 2, 0.5f)), normalize(Vec3(0.3f, -0.2f, -0.9f))}) {
+    Vec2 uv = s.param(s.c + d * s.r);
+    auto at = [&](float v) {
+      float phi = 2 * kPi * uv.x, theta = kPi * v;
+      return s.c + Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)) * s.r;
+    };
+    expect_vec(s.dpdv(Hit{1, 0, uv}), (at(uv.y + eps) - at(uv.y - eps)) / (2 * eps), 1e-3f, "sphere");
+  }
+  // Disc: v = phi / 2 pi, at the point's distance from the centre.
+  Disc disc(Vec3(0, 0, 1), Vec3(0, 0, 1), 2);
+  Ray r{Vec3(0.5f, 0.7f, 3), Vec3(0, 0, -1), kInfinity};
+  float th;
+  Vec2 uv;
+  ASSERT_TRUE(disc.intersect(r, th, uv));
+  auto at = [&](float v) {
+    float phi = 2 * kPi * v, rad = uv.x * disc.r;
+    return disc.c + (disc.frame.s * std::cos(phi) + disc.frame.t * std::sin(phi)) * rad;
+  };
+  expect_vec(disc.dpdv(Hit{th, 0, uv}), (at(uv.y + eps) - at(uv.y - eps)) / (2 * eps), 1e-3f, "disc");
+  // Mesh: from its uvs, or its barycentrics (the second edge) without them.
+  Mesh m;
+  m.geom.positions = {Vec3(0, 0, 0), Vec3(0, 0, 2), Vec3(0, 3, 0)};
+  m.geom.indices = {0, 1, 2};
+  expect_vec(m.dpdv(0), Vec3(0, 3, 0), 1e-6f, "mesh without uvs");
+  m.geom.uvs = {Vec2(0, 0), Vec2(0, 1), Vec2(1, 0)};
+  expect_vec(m.dpdv(0), Vec3(0, 0, 2), 1e-6f, "mesh with uvs");
 }
 
 }  // namespace

@@ -448,6 +448,26 @@ Shape "sphere"
   EXPECT_EQ(warning(l, "normalmap"), "");
 }
 
+// "displacement" of a float image texture is a bump map; a constant displacement changes nothing.
+TEST_F(PbrtScene, DisplacementTexturesAreBumpMaps) {
+  Image img;
+  img.width = 2, img.height = 1;
+  img.rgb = {0, 0, 0, 1, 1, 1};
+  write_image(path("h.png"), img);
+  PbrtLoad l = load(R"(WorldBegin
+Texture "h" "float" "imagemap" "string filename" "h.png" "float scale" 0.01
+Material "diffuse" "texture displacement" "h"
+Shape "sphere"
+Material "diffuse" "float displacement" 0.2
+Shape "sphere"
+)");
+  auto mat = [&](size_t i) -> const Material& { return l.scene.materials[l.scene.shapes[i].material]; };
+  ASSERT_GE(mat(0).bump_map(), 0);
+  EXPECT_NEAR(eval_texture(l.scene.textures[size_t(mat(0).bump_map())], Vec2(0.75f, 0.5f)).r, 0.01f, 1e-6f);
+  EXPECT_LT(mat(1).bump_map(), 0);
+  EXPECT_EQ(warning(l, "displacement"), "");
+}
+
 TEST_F(PbrtScene, InterfaceShapesAreLeftOut) {
   PbrtLoad l = load("WorldBegin\nMaterial \"interface\"\nShape \"sphere\"\nAreaLightSource \"diffuse\"\nShape \"sphere\"\n");
   ASSERT_EQ(l.scene.shapes.size(), 1u) << "only the emitter stays";

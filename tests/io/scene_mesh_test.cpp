@@ -181,6 +181,20 @@ TEST_F(SceneMesh, MtlDissolveAndMasksMakeCutOuts) {
   EXPECT_EQ(eval_texture(n.textures[size_t(bumpy.normal_map())], Vec2(0.125f, 0.5f)).r, 0.0f);
   EXPECT_EQ(eval_texture(n.textures[size_t(bumpy.normal_map())], Vec2(0.375f, 0.5f)).r, 1.0f);
 
+  // bump: a normal map when it looks like one (bluish), else a height map that is not used.
+  Image bluish;
+  bluish.width = 1, bluish.height = 1;
+  bluish.rgb = {0.22f, 0.22f, 1.0f};  // sRGB-encoded: about (0.5, 0.5, 1)
+  write_image((dir / "ddn.png").string(), bluish);
+  write("bumps.mtl", "newmtl a\nKd 0.5 0.5 0.5\nmap_bump ddn.png\nnewmtl b\nKd 0.5 0.5 0.5\nbump mask.png\n");
+  write("bumps.obj", "mtllib bumps.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
+                     "usemtl a\nf 1/1 2/2 3/3\nusemtl b\nf 1/1 2/2 3/3\n");
+  Scene bumps = load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "shapes": [{"type": "mesh", "file": "bumps.obj"}]})");
+  EXPECT_GE(bumps.materials[bumps.meshes[0].face_material[0]].normal_map(), 0);
+  EXPECT_LT(bumps.materials[bumps.meshes[0].face_material[1]].normal_map(), 0);
+  EXPECT_LT(bumps.materials[bumps.meshes[0].face_material[1]].bump_map(), 0);
+
   // The prepared scene tests the cut-out triangles through their alpha.
   s.prepare();
   EXPECT_TRUE(s.geometry.has_alpha(0));
