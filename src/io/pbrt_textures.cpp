@@ -126,12 +126,15 @@ std::optional<float> PbrtBuilder::float_value(const ParamList& params, std::stri
   }
   if (p->type == ParamType::kTexture) {
     const std::string& tex = p->strings.at(0);
-    auto it = m_float_textures.find(tex);
-    if (it == m_float_textures.end()) it = m_spectrum_textures.find(tex);
-    if (it == m_spectrum_textures.end()) pbrt_error(p->loc, fmt::format("{}: no texture named \"{}\"", what, tex));
-    if (!it->second.constant)
+    const NamedTexture* named = nullptr;
+    if (auto f = m_float_textures.find(tex); f != m_float_textures.end())
+      named = &f->second;
+    else if (auto s = m_spectrum_textures.find(tex); s != m_spectrum_textures.end())
+      named = &s->second;
+    if (!named) pbrt_error(p->loc, fmt::format("{}: no texture named \"{}\"", what, tex));
+    if (!named->constant)
       m_diag.warn(p->loc, fmt::format("{}: the texture \"{}\" of \"{}\" is replaced by its average", what, tex, p->name));
-    return it->second.average.average();
+    return named->average.average();
   }
   pbrt_error(p->loc, fmt::format("{}: \"{}\" must be a float or a texture, not {}", what, p->name, param_type_name(p->type)));
 }
