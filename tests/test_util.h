@@ -72,6 +72,25 @@ inline CommandResult run(const std::string& cmd) {
 
 inline std::string tray_binary() { return TRAY_BINARY; }
 
+// The mean of f(x, y) and of its square over pixel (px, py), from a grid x grid of points: the
+// expected value of a box-filtered pixel whose radiance f has no noise but the jitter of its
+// camera rays, and that jitter's variance (mean2 - mean^2).
+struct PixelMoments {
+  double mean, mean2;
+};
+template <typename F>
+PixelMoments pixel_moments(F f, int px, int py, int grid = 12) {
+  double s = 0, s2 = 0;
+  for (int i = 0; i < grid; ++i)
+    for (int j = 0; j < grid; ++j) {
+      double v = f(float(px) + (float(i) + 0.5f) / float(grid), float(py) + (float(j) + 0.5f) / float(grid));
+      s += v;
+      s2 += v * v;
+    }
+  const double n = double(grid) * grid;
+  return {s / n, s2 / n};
+}
+
 // Mean and standard error of the mean of a list of values.
 struct MeanSe {
   double mean, se;

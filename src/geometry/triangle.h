@@ -1,6 +1,8 @@
 // A single triangle (p0, p1, p2), optionally with per-vertex shading normals and texture
 // coordinates. Its front side is the side of cross(p1 - p0, p2 - p0) (counter-clockwise).
 #pragma once
+#include <utility>
+
 #include "core/bounds.h"
 #include "core/ray.h"
 #include "core/warp.h"
@@ -9,23 +11,19 @@
 
 namespace tray {
 
-// dp/du of the triangle (p0, p1, p2) with texture coordinates (t0, t1, t2): the direction in
-// which u grows on its plane. When the coordinates do not span a plane, the first edge.
-inline Vec3 triangle_dpdu(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 t0, Vec2 t1, Vec2 t2) {
+// dp/du and dp/dv of the triangle (p0, p1, p2) with texture coordinates (t0, t1, t2): how the
+// point moves on its plane as u and v grow. When the coordinates do not span a plane, the
+// first and second edges (the barycentric parametrisation).
+inline std::pair<Vec3, Vec3> triangle_dpduv(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 t0, Vec2 t1, Vec2 t2) {
   Vec2 d02 = t0 - t2, d12 = t1 - t2;
   float det = d02.x * d12.y - d02.y * d12.x;
   Vec3 dpdu = ((p0 - p2) * d12.y - (p1 - p2) * d02.y) / det;
-  if (det == 0 || !is_finite(dpdu) || length_squared(dpdu) == 0) return p1 - p0;
-  return dpdu;
-}
-// dp/dv from the same system; p2 - p0 (the barycentric b2 direction) when it has no solution.
-inline Vec3 triangle_dpdv(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 t0, Vec2 t1, Vec2 t2) {
-  Vec2 d02 = t0 - t2, d12 = t1 - t2;
-  float det = d02.x * d12.y - d02.y * d12.x;
   Vec3 dpdv = ((p1 - p2) * d02.x - (p0 - p2) * d12.x) / det;
-  if (det == 0 || !is_finite(dpdv) || length_squared(dpdv) == 0) return p2 - p0;
-  return dpdv;
+  auto usable = [&](Vec3 d) { return det != 0 && is_finite(d) && length_squared(d) != 0; };
+  return {usable(dpdu) ? dpdu : p1 - p0, usable(dpdv) ? dpdv : p2 - p0};
 }
+inline Vec3 triangle_dpdu(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 t0, Vec2 t1, Vec2 t2) { return triangle_dpduv(p0, p1, p2, t0, t1, t2).first; }
+inline Vec3 triangle_dpdv(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 t0, Vec2 t1, Vec2 t2) { return triangle_dpduv(p0, p1, p2, t0, t1, t2).second; }
 
 struct Triangle {
   Vec3 p[3];

@@ -61,18 +61,11 @@ TEST(CutOut, ShadowRaysPassWithTheComplementOfTheOpacity) {
     double r2 = dot(d, d), cos_t = d.y / std::sqrt(r2);
     return double(rho) / M_PI * I * cos_t / r2;
   };
-  const int grid = 12, spp = scene.settings.spp;
+  const int spp = scene.settings.spp;
   const double pass = 1 - double(a);
   for (int y = 0; y < film.height(); ++y)
     for (int x = 0; x < film.width(); ++x) {
-      double s = 0, s2 = 0;
-      for (int i = 0; i < grid; ++i)
-        for (int j = 0; j < grid; ++j) {
-          double v = radiance(x + (i + 0.5f) / grid, y + (j + 0.5f) / grid);
-          s += v;
-          s2 += v * v;
-        }
-      const double mean = s / (grid * grid), mean2 = s2 / (grid * grid);
+      const auto [mean, mean2] = test::pixel_moments(radiance, x, y);
       const double var = std::max(0.0, pass * mean2 - pass * pass * mean * mean);
       const double tol = 5 * std::sqrt(var / spp) + 2e-5 * mean + 1e-6;
       EXPECT_NEAR(pixel_mean(film, x, y, 0), pass * mean, tol) << "pixel " << x << "," << y;

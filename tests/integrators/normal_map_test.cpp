@@ -46,18 +46,12 @@ TEST(NormalMap, TiltedPlaneMatchesPixelByPixel) {
     if (cos_l * cos_e <= 0) return 0.0;
     return double(rho) / M_PI * I * std::fabs(cos_l) / r2;
   };
-  const int grid = 12, spp = scene.settings.spp;
+  const int spp = scene.settings.spp;
   double changed = 0;
   for (int y = 0; y < film.height(); ++y)
     for (int x = 0; x < film.width(); ++x) {
-      double s = 0, s2 = 0;
-      for (int i = 0; i < grid; ++i)
-        for (int j = 0; j < grid; ++j) {
-          double v = radiance(x + (i + 0.5f) / grid, y + (j + 0.5f) / grid);
-          s += v;
-          s2 += v * v;
-        }
-      double mean = s / (grid * grid), sd = std::sqrt(std::max(0.0, s2 / (grid * grid) - mean * mean));
+      auto [mean, mean2] = test::pixel_moments(radiance, x, y);
+      double sd = std::sqrt(std::max(0.0, mean2 - mean * mean));
       double tol = 5 * sd / std::sqrt(double(spp)) + 2e-5 * mean + 1e-6;
       EXPECT_NEAR(pixel_mean(film, x, y, 1), mean, tol) << "pixel " << x << "," << y;
       // How far the tilt moves the image from the untilted plane's (cos from the y axis).

@@ -116,18 +116,12 @@ TEST(DirectLighting, PointLitPlaneMatchesPixelByPixel) {
     double r2 = dot(d, d), cos_t = d.y / std::sqrt(r2);
     return double(rho) / M_PI * I * cos_t / r2;
   };
-  const int grid = 12, spp = scene.settings.spp;
+  const int spp = scene.settings.spp;
   int checked = 0;
   for (int y = 0; y < film.height(); ++y)
     for (int x = 0; x < film.width(); ++x) {
-      double s = 0, s2 = 0;
-      for (int i = 0; i < grid; ++i)
-        for (int j = 0; j < grid; ++j) {
-          double v = radiance(x + (i + 0.5f) / grid, y + (j + 0.5f) / grid);
-          s += v;
-          s2 += v * v;
-        }
-      double mean = s / (grid * grid), sd = std::sqrt(std::max(0.0, s2 / (grid * grid) - mean * mean));
+      auto [mean, mean2] = test::pixel_moments(radiance, x, y);
+      double sd = std::sqrt(std::max(0.0, mean2 - mean * mean));
       double tol = 5 * sd / std::sqrt(double(spp)) + 2e-5 * mean + 1e-6;
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(pixel_mean(film, x, y, c), mean, tol) << "pixel " << x << "," << y;
       ++checked;
