@@ -38,8 +38,8 @@ struct PendingLight {
 // One light sample toward light `l` picked with probability `prob` (1 when every light is
 // sampled), weighted by MIS against BRDF sampling when the light is not a delta light. Returns
 // false when it cannot contribute, and then has no shadow ray.
-bool light_sample(const Vertex& v, const Light& l, float prob, float n_light, Vec2 u, PendingLight& out) {
-  auto ls = sample_li(l, v.sp.p, u);
+bool light_sample(const Vertex& v, const Light& l, int32_t slot, float prob, float n_light, Vec2 u, PendingLight& out) {
+  auto ls = sample_li(l, slot, v.sp.p, u);
   if (!ls || ls->pdf == 0) return false;
   Vec3 wi_local = v.frame.to_local(ls->wi);
   Rgb f = v.mat.eval(v.wo_local, wi_local);
@@ -101,13 +101,14 @@ void sample_lights(const Vertex& v, VertexNumbers& u, std::vector<PendingLight>&
   if (scene.light_sampler.mode() == LightSelection::kAll) {
     for (const Light& light : scene.lights)
       for (int k = 0; k < n; ++k)
-        if (light_sample(v, light, 1.0f, float(n), u.get_2d(), p)) out.push_back(p);
+        if (light_sample(v, light, -1, 1.0f, float(n), u.get_2d(), p)) out.push_back(p);
     return;
   }
   for (int k = 0; k < n; ++k) {
-    float prob;
-    uint32_t i = scene.light_sampler.pick(u.get_1d(), prob);
-    if (light_sample(v, scene.lights[i], prob, float(n), u.get_2d(), p)) out.push_back(p);
+    LightPick pick;
+    const bool picked = scene.light_sampler.pick(v.sp.p, v.sp.ng, u.get_1d(), pick);
+    const Vec2 u_light = u.get_2d();  // drawn whether or not a light was picked
+    if (picked && light_sample(v, scene.lights[pick.light], pick.slot, pick.prob, float(n), u_light, p)) out.push_back(p);
   }
 }
 
@@ -149,7 +150,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
   Rgb L(0.0f), beta(1.0f);
   bool specular = true;  // camera rays and rays after delta lobes see emitters with full weight
   float pdf_bsdf = 0;    // density of the BRDF sample that made the current ray
-  Vec3 prev_p;           // where that ray started
+  Vec3 prev_p, prev_n;   // where that ray started, and the geometric normal there
   int diffuse = 0;        // diffuse reflections so far along the path
   if (aovs) *aovs = PathAovs{};
   // Adds a contribution that reached the camera after `bounces` scattering events (0: emission
@@ -186,7 +187,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
         if (specular) {
           add(beta * Le, depth, diffuse);
         } else if (cfg.mis) {
-          float pl = n_light * scene.light_sampler.probability(i) * escaped_pdf_li(l, ray.d);
+          float pl = n_light * scene.light_sampler.escaped_pdf(scene.lights, i, prev_p, prev_n, ray.d);
           add(beta * Le * power_heuristic(pdf_bsdf, pl), depth, diffuse);
         }
       }
@@ -205,7 +206,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
         if (specular) {
           add(beta * Le, depth, diffuse);
         } else if (cfg.mis) {
-          float pl = n_light * scene.light_sampler.probability(uint32_t(light)) * surface_pdf_li(l, prev_p, sp.p, sp.ng);
+          float pl = n_light * scene.light_sampler.surface_pdf(scene.lights, uint32_t(light), tri, prev_p, prev_n, sp.p, sp.ng);
           add(beta * Le * power_heuristic(pdf_bsdf, pl), depth, diffuse);
         }
       }
@@ -244,6 +245,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
       if (bs->flags & kLobeDiffuse) ++diffuse;
       pdf_bsdf = bs->pdf;
       prev_p = sp.p;
+      prev_n = sp.ng;
       if (!beta.is_black()) {
         ray = spawn_ray(sp.p, sp.ng, wi);
         next = true;

@@ -176,7 +176,18 @@ void PbrtBuilder::integrator(Directive& d) {
   if (max_depth < 0 || max_depth > kMaxDepth) pbrt_error(p.find("maxdepth")->loc, fmt::format("maxdepth must be in 0..{}", kMaxDepth));
   m_scene.settings.max_depth = max_depth;
   // Light selection changes the noise, not the expected image.
-  p.find("lightsampler");
+  const std::string sampler = p.get_string("lightsampler", "bvh");
+  if (sampler == "bvh" || sampler == "exhaustive") {
+    m_scene.settings.light_selection = LightSelection::kBvh;
+    if (sampler == "exhaustive")
+      m_diag.warn(p.find("lightsampler")->loc, fmt::format("{}: lightsampler \"exhaustive\" is rendered with tray's \"bvh\"", what));
+  } else if (sampler == "power") {
+    m_scene.settings.light_selection = LightSelection::kPower;
+  } else if (sampler == "uniform") {
+    m_scene.settings.light_selection = LightSelection::kUniform;
+  } else {
+    m_diag.warn(p.find("lightsampler")->loc, fmt::format("{}: unknown lightsampler \"{}\"; tray uses \"bvh\"", what, sampler));
+  }
   if (type == "path" || type == "volpath") {
     if (p.get_bool("regularize", false))
       m_diag.warn(p.find("regularize")->loc, fmt::format("{}: path regularization is not supported", what));

@@ -46,6 +46,17 @@ inline float surface_pdf_li(const Light& l, Vec3 ref, Vec3 p, Vec3 n) {
   if (auto* m = std::get_if<MeshLight>(&l)) return r2 / (cos_l * m->total_area);
   return 0;
 }
+// The same when only the emissive triangle `slot` of a mesh light was sampled (slot >= 0).
+inline float surface_pdf_li(const Light& l, int32_t slot, Vec3 ref, Vec3 p, Vec3 n) {
+  const MeshLight* m = slot >= 0 ? std::get_if<MeshLight>(&l) : nullptr;
+  if (!m) return surface_pdf_li(l, ref, p, n);
+  if (size_t(slot) >= m->area.size() || !(m->area[size_t(slot)] > 0)) return 0;
+  Vec3 d = p - ref;
+  float r2 = dot(d, d);
+  float cos_l = std::fabs(dot(n, d)) / std::sqrt(r2);
+  if (cos_l == 0) return 0;
+  return r2 / (cos_l * m->area[size_t(slot)]);
+}
 
 inline float escaped_pdf_li(const Light& l, Vec3 dir) {
   if (auto* c = std::get_if<ConstantInfiniteLight>(&l)) return c->pdf_li(dir);
@@ -55,6 +66,12 @@ inline float escaped_pdf_li(const Light& l, Vec3 dir) {
 
 inline std::optional<LightSample> sample_li(const Light& l, Vec3 ref, Vec2 u) {
   return std::visit([&](const auto& x) { return x.sample_li(ref, u); }, l);
+}
+// The same, of the emissive triangle `slot` of a mesh light alone when slot >= 0.
+inline std::optional<LightSample> sample_li(const Light& l, int32_t slot, Vec3 ref, Vec2 u) {
+  if (slot >= 0)
+    if (auto* m = std::get_if<MeshLight>(&l)) return m->sample_triangle_li(uint32_t(slot), ref, u);
+  return sample_li(l, ref, u);
 }
 // The luminance of the light's emitted power, in double precision: lights whose power grows with
 // the scene's radius (infinite, environment and directional lights) would overflow a float in

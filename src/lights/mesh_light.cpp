@@ -9,11 +9,13 @@ namespace tray {
 void MeshLight::finish(const Mesh& m) {
   geometry = &m;
   cdf.resize(triangles.size());
+  area.resize(triangles.size());
   double acc = 0;
   for (size_t i = 0; i < triangles.size(); ++i) {
     Vec3 a, b, c;
     m.vertices(triangles[i], a, b, c);
-    acc += 0.5 * double(length(cross(b - a, c - a)));
+    area[i] = 0.5f * length(cross(b - a, c - a));
+    acc += double(area[i]);
     cdf[i] = float(acc);
   }
   total_area = float(acc);
@@ -28,9 +30,20 @@ std::optional<LightSample> MeshLight::sample_li(Vec3 ref, Vec2 u) const {
   i = std::min(i, cdf.size() - 1);
   float lo = i == 0 ? 0.0f : cdf[i - 1], width = cdf[i] - lo;
   float ux = width > 0 ? std::min((u.x - lo) / width, kOneMinusEpsilon) : 0.5f;
+  return sample_point(i, ref, Vec2(ux, u.y), total_area);
+}
+
+std::optional<LightSample> MeshLight::sample_triangle_li(uint32_t s, Vec3 ref, Vec2 u) const {
+  if (s >= triangles.size() || !(area[s] > 0)) return std::nullopt;
+  return sample_point(s, ref, u, area[s]);
+}
+
+// A uniform point on the triangle of entry i, its solid-angle density from ref being that of
+// the area density 1 / area_norm.
+std::optional<LightSample> MeshLight::sample_point(size_t i, Vec3 ref, Vec2 u, float area_norm) const {
   Vec3 a, b, c;
   geometry->vertices(triangles[i], a, b, c);
-  Vec2 bc = square_to_triangle(Vec2(ux, u.y));
+  Vec2 bc = square_to_triangle(u);
   Vec3 p = a * (1 - bc.x - bc.y) + b * bc.x + c * bc.y;
   Vec3 n = geometry->surface(triangles[i], bc).ng;
   Vec3 d = p - ref;
@@ -41,14 +54,13 @@ std::optional<LightSample> MeshLight::sample_li(Vec3 ref, Vec2 u) const {
   if (cos_l == 0) return std::nullopt;
   Rgb L = (two_sided || dot(n, -wi) > 0) ? radiance[i] : Rgb(0.0f);
   if (L.is_black()) return std::nullopt;
-  return LightSample{L, wi, p, n, r2 / (cos_l * total_area), false, false};
+  return LightSample{L, wi, p, n, r2 / (cos_l * area_norm), false, false};
 }
 
 double MeshLight::power() const {
   double p = 0;
   for (size_t i = 0; i < triangles.size(); ++i) {
-    double area = double(cdf[i] - (i ? cdf[i - 1] : 0.0f)) * double(total_area);
-    p += double(radiance[i].luminance()) * area * kPiD * (two_sided ? 2 : 1);
+    p += double(radiance[i].luminance()) * double(area[i]) * kPiD * (two_sided ? 2 : 1);
   }
   return p;
 }

@@ -27,7 +27,7 @@ struct RenderSettings {
   AccelKind accel = AccelKind::kBvh;
   enum class Integrator { kPath, kDirect } integrator = Integrator::kPath;
   bool mis = true;             // combine light and BRDF samples by the power heuristic
-  LightSelection light_selection = LightSelection::kPower;
+  LightSelection light_selection = LightSelection::kBvh;
   float clamp = 0;             // > 0: largest channel of any contribution after a bounce
   SamplerKind sampler = SamplerKind::kSobol;  // measured best (docs/quality.md)
 };

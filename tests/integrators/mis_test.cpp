@@ -46,8 +46,50 @@ TEST(Mis, LightSelectionStrategiesAgree) {
   Film all = test::render_json(scene(R"(, "light_selection": "all")"));
   Film power = test::render_json(scene(R"(, "light_selection": "power", "light_samples": 2)"));
   Film uniform = test::render_json(scene(R"(, "light_selection": "uniform", "light_samples": 2)"));
+  Film bvh = test::render_json(scene(R"(, "light_selection": "bvh", "light_samples": 2)"));
   expect_same_expectation(all, power, "all vs power");
   expect_same_expectation(all, uniform, "all vs uniform");
+  expect_same_expectation(all, bvh, "all vs bvh");
+}
+
+// An emissive mesh of many triangles (a ceiling panel, tessellated), which the bvh selection
+// samples triangle by triangle, over a plane and a sphere: its image agrees with the power
+// selection's (triangles by area) and with its own without MIS, which checks the density MIS
+// gives BRDF samples that hit a single triangle.
+TEST(Mis, MeshLightTrianglesAgreeAcrossSelections) {
+  auto dir = test::temp_dir("mesh-light");
+  const auto obj = dir / "panel.obj";
+  {
+    std::FILE* f = std::fopen(obj.c_str(), "w");
+    ASSERT_TRUE(f);
+    const int n = 6;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) fmt::print(f, "v {} 2.2 {}\n", -1.5 + 3.0 * i / n, -1.5 + 3.0 * j / n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 1, d = c + 1;
+        fmt::print(f, "f {} {} {}\nf {} {} {}\n", a, b, d, a, d, c);  // facing down
+      }
+    std::fclose(f);
+  }
+  auto render = [&](const std::string& settings) {
+    return test::render_json(fmt::format(R"({{
+      "render": {{"resolution": [16, 12], "spp": 512, "max_depth": 3, "seed": 21 {}}},
+      "camera": {{"fov": 50, "look_at": {{"eye": [0, 1.5, 4], "target": [0, 0.5, 0]}}}},
+      "materials": [{{"name": "a", "type": "lambertian", "albedo": [0.7, 0.5, 0.3]}}],
+      "shapes": [
+        {{"type": "quad", "corner": [-3, 0, 3], "edge_u": [6, 0, 0], "edge_v": [0, 0, -6], "material": "a"}},
+        {{"type": "sphere", "center": [0.4, 0.5, 0], "radius": 0.5, "material": "a"}},
+        {{"type": "mesh", "file": "{}", "emission": {{"radiance": 3}}}}
+      ]
+    }})", settings, obj.string()));
+  };
+  Film bvh = render(R"(, "light_selection": "bvh")");
+  Film power = render(R"(, "light_selection": "power")");
+  Film plain = render(R"(, "light_selection": "bvh", "mis": false)");
+  expect_same_expectation(bvh, power, "bvh vs power");
+  expect_same_expectation(bvh, plain, "bvh with vs without mis");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Mis, DirectIntegratorEqualsPathAtDepthOne) {

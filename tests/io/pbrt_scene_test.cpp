@@ -1,6 +1,7 @@
 // What pbrt directives become in the Scene: transforms, attributes, instancing, camera and
 // settings, shapes, materials, textures and lights, with the warnings for what is approximated.
 #include <gtest/gtest.h>
+#include <fmt/core.h>
 #include <zlib.h>
 
 #include <cmath>
@@ -235,6 +236,15 @@ WorldBegin)");
   EXPECT_NE(warning(z, "scene.pbrt:3: warning: PixelFilter \"gaussian\" is approximated"), "");
   PbrtLoad r = load("Integrator \"volpath\" \"bool regularize\" true\nWorldBegin");
   EXPECT_NE(warning(r, "path regularization is not supported"), "");
+  // The light sampler: pbrt's default is its BVH, as tray's.
+  EXPECT_EQ(l.scene.settings.light_selection, LightSelection::kBvh);
+  for (auto [name, selection] : {std::pair{"bvh", LightSelection::kBvh}, {"power", LightSelection::kPower},
+                                 {"uniform", LightSelection::kUniform}, {"exhaustive", LightSelection::kBvh}}) {
+    PbrtLoad ls = load(fmt::format("Integrator \"path\" \"string lightsampler\" \"{}\"\nWorldBegin", name));
+    EXPECT_EQ(ls.scene.settings.light_selection, selection) << name;
+    EXPECT_EQ(ls.warnings.empty(), std::string(name) != "exhaustive") << name;
+  }
+  EXPECT_NE(warning(load("Integrator \"path\" \"string lightsampler\" \"magic\"\nWorldBegin"), "unknown lightsampler \"magic\""), "");
   EXPECT_NE(error("Film \"rgb\" \"integer xresolution\" 0\nWorldBegin"), "");
 }
 

@@ -133,16 +133,17 @@ TEST(LightSampler, PowersOfHugeScenesGiveFiniteProbabilities) {
   ls.build(lights, LightSelection::kPower);
   // 4 pi^2 r^2 against pi r^2 * 2: the sky has 2 pi times the sun's power; the lamp next to none.
   const double sky_p = 4 * kPiD * kPiD, sun_p = 2 * kPiD;
-  EXPECT_NEAR(ls.probability(0), sky_p / (sky_p + sun_p), 1e-6);
-  EXPECT_NEAR(ls.probability(1), sun_p / (sky_p + sun_p), 1e-6);
-  EXPECT_GE(ls.probability(2), 0.0f);
-  EXPECT_LT(ls.probability(2), 1e-30f);
+  const Vec3 p(0.0f), n(0, 0, 1);
+  EXPECT_NEAR(ls.probability(0, -1, p, n), sky_p / (sky_p + sun_p), 1e-6);
+  EXPECT_NEAR(ls.probability(1, -1, p, n), sun_p / (sky_p + sun_p), 1e-6);
+  EXPECT_GE(ls.probability(2, -1, p, n), 0.0f);
+  EXPECT_LT(ls.probability(2, -1, p, n), 1e-30f);
   for (float u : {0.0f, 0.3f, 0.7f, 0.8f, 0.99f}) {
-    float prob = -1;
-    uint32_t i = ls.pick(u, prob);
-    ASSERT_LT(i, 2u) << u;
-    EXPECT_TRUE(std::isfinite(prob) && prob > 0) << u;
-    EXPECT_EQ(prob, ls.probability(i)) << u;
+    LightPick pick;
+    ASSERT_TRUE(ls.pick(p, n, u, pick)) << u;
+    ASSERT_LT(pick.light, 2u) << u;
+    EXPECT_TRUE(std::isfinite(pick.prob) && pick.prob > 0) << u;
+    EXPECT_EQ(pick.prob, ls.probability(pick.light, -1, p, n)) << u;
   }
 }
 
