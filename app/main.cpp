@@ -40,6 +40,8 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   render->add_option("--resolution", ra.resolution, "Image size WxH, e.g. 640x480");
   render->add_option("--accel", ra.accel, "Accelerator: bvh (default), lbvh, embree or brute");
   render->add_option("--sampler", ra.sampler, "Sampler: independent, stratified, lhs or sobol (default)");
+  render->add_option("--light-selection", ra.light_selection,
+                     "How each shadow ray picks its light: bvh (default), power, uniform or all");
   render->add_option("--spp-range", ra.spp_range, "Render sample indices A..B-1 only, as a partial film (.exr) for tray merge");
   render->add_option("--checkpoint", ra.checkpoint, "Save the render's state to this file periodically and at the end");
   render->add_option("--checkpoint-every", ra.checkpoint_every, "Checkpoint interval (default 60s)");

@@ -90,6 +90,7 @@ std::string settings_json(const RenderArgs& a) {
   if (a.resolution) j["resolution"] = *a.resolution;
   if (a.accel) j["accel"] = *a.accel;
   if (a.sampler) j["sampler"] = *a.sampler;
+  if (a.light_selection) j["light_selection"] = *a.light_selection;
   if (a.noise) j["noise"] = *a.noise;
   if (a.spp_range) j["spp_range"] = *a.spp_range;
   return j.dump();
@@ -111,6 +112,7 @@ void apply_settings_json(const std::string& text, RenderArgs& a, const std::stri
     if (!a.resolution && j.contains("resolution")) a.resolution = j["resolution"].get<std::string>();
     if (!a.accel && j.contains("accel")) a.accel = j["accel"].get<std::string>();
     if (!a.sampler && j.contains("sampler")) a.sampler = j["sampler"].get<std::string>();
+    if (!a.light_selection && j.contains("light_selection")) a.light_selection = j["light_selection"].get<std::string>();
     if (!a.noise && j.contains("noise")) a.noise = j["noise"].get<double>();
     if (!a.spp_range && j.contains("spp_range")) a.spp_range = j["spp_range"].get<std::string>();
   } catch (const InputError&) {
@@ -211,6 +213,13 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
         s.sampler = parse_sampler_kind(*args.sampler);
       } catch (const std::invalid_argument& e) {
         throw InputError(std::string("--sampler: ") + e.what());
+      }
+    }
+    if (args.light_selection) {
+      try {
+        s.light_selection = parse_light_selection(*args.light_selection);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("--light-selection: ") + e.what());
       }
     }
     uint64_t begin = 0, end = uint64_t(s.spp);

@@ -17,6 +17,7 @@ struct RenderArgs {
   std::optional<std::string> resolution;  // "WxH"
   std::optional<std::string> accel;
   std::optional<std::string> sampler;
+  std::optional<std::string> light_selection;  // bvh, power, uniform or all
   std::optional<std::string> spp_range;   // "A:B": render sample indices A..B-1, write a partial film
   std::optional<std::string> checkpoint;  // checkpoint file
   std::optional<std::string> checkpoint_every = std::string("60s");

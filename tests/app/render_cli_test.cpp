@@ -108,8 +108,38 @@ TEST_F(Cli, MissingFileAndBadOptions) {
   EXPECT_EQ(render(s, "--spp 0").status, 2);
   EXPECT_EQ(render(s, "--resolution 12").status, 2);
   EXPECT_EQ(render(s, "--accel kdtree").status, 2);
+  auto ls = render(s, "--light-selection nearest");
+  EXPECT_EQ(ls.status, 2);
+  EXPECT_NE(ls.output.find("--light-selection: unknown light selection \"nearest\""), std::string::npos) << ls.output;
   EXPECT_EQ(test::run(test::tray_binary() + " render '" + s.string() + "' -o '" + (dir / "x.tga").string() + "'").status, 2);
   EXPECT_FALSE(output_exists());
+}
+
+// --light-selection overrides the scene's: the same image as the scene file's setting, and a
+// different one (the same expectation, other noise) from the default's.
+TEST_F(Cli, LightSelectionOverridesTheScene) {
+  const std::string scene = R"({
+    "render": {"resolution": [8, 6], "spp": 4, "seed": 3},
+    "camera": {"look_at": {"eye": [0, 0, 3], "target": [0, 0, 0]}},
+    "materials": [{"name": "m", "type": "lambertian", "albedo": 0.5}],
+    "shapes": [{"type": "sphere", "material": "m"}],
+    "lights": [{"type": "point", "position": [1, 2, 2], "intensity": 3}, {"type": "infinite", "radiance": 0.2}]
+  })";
+  fs::path s = write("two.json", scene);
+  std::string with_power = scene;
+  with_power.replace(with_power.find("\"seed\": 3"), 9, "\"seed\": 3, \"light_selection\": \"power\"");
+  fs::path p = write("two-power.json", with_power);
+  auto image = [&](const fs::path& f, const std::string& extra, const char* name) {
+    auto out = dir / name;
+    auto r = test::run(test::tray_binary() + " render '" + f.string() + "' -q -o '" + out.string() + "' " + extra);
+    EXPECT_EQ(r.status, 0) << r.output;
+    std::ifstream in(out, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string cli = image(s, "--light-selection power", "a.exr"), file = image(p, "", "b.exr"), bvh = image(s, "", "c.exr");
+  EXPECT_FALSE(cli.empty());
+  EXPECT_EQ(cli, file);
+  EXPECT_NE(cli, bvh);
 }
 
 TEST_F(Cli, UnwritableOutputFailsBeforeRendering) {
