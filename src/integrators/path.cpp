@@ -221,8 +221,11 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     const Material& mat = stored.textured() ? *new (textured) Material(stored.at(sp.uv, scene.textures)) : stored;
     if (aovs && depth == 0) aovs->albedo = mat.albedo_estimate();
     if (mat.is_black()) break;
-    if (mat.normal_map() >= 0 || mat.bump_map() >= 0) [[unlikely]]
+    if (mat.normal_map() >= 0 || mat.bump_map() >= 0) [[unlikely]] {
       sp.ns = mapped_normal(scene, mat, hit, sp);
+      // The normal guide a denoiser wants is the one shading used.
+      if (aovs && depth == 0) aovs->normal = dot(sp.ns, wo) < 0 ? -sp.ns : sp.ns;
+    }
     // Isotropic BRDFs look the same in any frame around the normal; anisotropic ones are
     // oriented by the surface's dp/du.
     Frame frame = mat.is_anisotropic() ? Frame::from_normal_tangent(sp.ns, scene.tangent(hit)) : Frame::from_normal(sp.ns);

@@ -1,5 +1,6 @@
 // The separate accounts add up to the beauty image, and each holds what it should.
 #include <gtest/gtest.h>
+#include <fmt/core.h>
 
 #include <ImfChannelList.h>
 #include <ImfHeader.h>
@@ -64,6 +65,29 @@ TEST(Aovs, AlbedoNormalDepthAndCounts) {
   EXPECT_NEAR(a.depth[c], 3.6f, 0.3f);
   EXPECT_EQ(a.count[c], 8.0f);
   EXPECT_GT(a.variance[c], 0.0f);
+}
+
+// The normal layer holds the normal that shading used: with a normal map, the mapped one.
+TEST(Aovs, NormalIsAfterNormalMapping) {
+  const float tilt = 25.0f * float(M_PI) / 180.0f;
+  auto scene = [&](bool mapped) {
+    return fmt::format(R"({{
+      "render": {{"resolution": [8, 6], "spp": 2, "max_depth": 1}},
+      "camera": {{"fov": 30, "look_at": {{"eye": [0, 3, 0.5], "target": [0, 0, 0]}}}},
+      "materials": [{{"name": "m", "type": "lambertian", "albedo": 0.5 {}}}],
+      "shapes": [{{"type": "quad", "corner": [-20, 0, 20], "edge_u": [40, 0, 0], "edge_v": [0, 0, -40], "material": "m"}}],
+      "lights": [{{"type": "infinite", "radiance": 1}}]
+    }})", mapped ? fmt::format(R"(, "normal_map": {{"type": "constant", "value": [{}, 0.5, {}]}})", 0.5f + 0.5f * std::sin(tilt),
+                               0.5f + 0.5f * std::cos(tilt))
+                 : "");
+  };
+  AovImages flat = render_aovs(scene(false)), mapped = render_aovs(scene(true));
+  for (size_t i = 0; i < flat.count.size(); ++i) {
+    EXPECT_NEAR(flat.normal[3 * i + 1], 1.0f, 1e-5f) << i;
+    // The quad's dp/du is +x: the map tilts the normal toward +x by 25 degrees.
+    EXPECT_NEAR(mapped.normal[3 * i], std::sin(tilt), 1e-3f) << i;
+    EXPECT_NEAR(mapped.normal[3 * i + 1], std::cos(tilt), 1e-3f) << i;
+  }
 }
 
 TEST(Aovs, WrittenAsOneMultiLayerExrAndAsPfm) {
