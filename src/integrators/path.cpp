@@ -35,8 +35,8 @@ struct PendingLight {
   Rgb c;
 };
 
-// One light sample toward light `l` picked with probability `prob` (1 when every light is
-// sampled), weighted by MIS against BRDF sampling when the light is not a delta light. Returns
+// One light sample toward light `l` (with slot >= 0, toward that emissive triangle of a mesh
+// light alone) picked with probability `prob` (1 when every light is sampled), weighted by MIS against BRDF sampling when the light is not a delta light. Returns
 // false when it cannot contribute, and then has no shadow ray.
 bool light_sample(const Vertex& v, const Light& l, int32_t slot, float prob, float n_light, Vec2 u, PendingLight& out) {
   auto ls = sample_li(l, slot, v.sp.p, u);

@@ -32,6 +32,7 @@ class LightBvh {
   // entries' storage is reused for the build.
   void build(std::vector<LightEntry> entries);
   bool empty() const { return m_nodes.empty(); }
+  bool single_leaf() const { return m_nodes.size() == 1; }
   size_t size() const { return m_refs.size(); }
   const Ref& entry(uint32_t i) const { return m_refs[i]; }
   size_t memory_bytes() const { return m_nodes.size() * sizeof(Node) + m_refs.size() * (sizeof(Ref) + sizeof(uint32_t)); }

@@ -133,6 +133,7 @@ void LightSampler::build(const std::vector<Light>& lights, LightSelection mode, 
   m_infinite.clear();
   m_infinite_each = 0;
   m_tree_share = 0;
+  m_single = m_single_slot = -1;
   if (mode == LightSelection::kBvh) {
     std::vector<LightEntry> entries;
     for (uint32_t i = 0; i < lights.size(); ++i) {
@@ -151,6 +152,12 @@ void LightSampler::build(const std::vector<Light>& lights, LightSelection mode, 
     if (shares > 0) {
       m_infinite_each = float(1.0 / double(shares));
       m_tree_share = m_bvh.empty() ? 0.0 : 1.0 / double(shares);
+    }
+    uint32_t e;
+    double pmf;
+    if (m_infinite.empty() && m_bvh.single_leaf() && m_bvh.pick(Vec3(0.0f), Vec3(0.0f), 0.5f, e, pmf)) {
+      m_single = int32_t(m_bvh.entry(e).light);
+      m_single_slot = m_bvh.entry(e).slot;
     }
     return;
   }
@@ -179,6 +186,10 @@ void LightSampler::build(const std::vector<Light>& lights, LightSelection mode, 
 }
 
 bool LightSampler::pick(Vec3 p, Vec3 n, float u, LightPick& out) const {
+  if (m_single >= 0) {
+    out = {uint32_t(m_single), m_single_slot, 1.0f};
+    return true;
+  }
   if (m_mode == LightSelection::kBvh) {
     // The infinite lights take the first shares of [0, 1), the tree the last one.
     const float infinite_part = float(m_infinite.size()) * m_infinite_each;
@@ -210,6 +221,7 @@ bool LightSampler::pick(Vec3 p, Vec3 n, float u, LightPick& out) const {
 float LightSampler::probability(uint32_t i, int32_t slot, Vec3 p, Vec3 n) const {
   if (m_mode == LightSelection::kAll) return 1;
   if (m_mode != LightSelection::kBvh) return i < m_prob.size() ? m_prob[i] : 0;
+  if (m_single >= 0) return i == uint32_t(m_single) && (m_single_slot < 0 || slot == m_single_slot) ? 1.0f : 0.0f;
   if (i >= m_first_entry.size()) return 0;
   if (std::find(m_infinite.begin(), m_infinite.end(), i) != m_infinite.end()) return m_infinite_each;
   const uint32_t e = m_first_entry[i] + (per_triangle(i) ? uint32_t(std::max(slot, 0)) : 0);
@@ -217,7 +229,7 @@ float LightSampler::probability(uint32_t i, int32_t slot, Vec3 p, Vec3 n) const 
   return float(m_tree_share * m_bvh.pmf(p, n, e));
 }
 
-float LightSampler::surface_pdf(const std::vector<Light>& lights, uint32_t i, uint32_t tri, Vec3 ref, Vec3 ref_n, Vec3 p,
+float LightSampler::surface_pdf_general(const std::vector<Light>& lights, uint32_t i, uint32_t tri, Vec3 ref, Vec3 ref_n, Vec3 p,
                                 Vec3 n) const {
   const Light& l = lights[i];
   int32_t slot = -1;

@@ -50,7 +50,10 @@ class LightSampler {
   // The solid-angle density with which next-event estimation from (ref, ref_n) reaches the
   // point p (normal n) of light i, triangle `tri` of its mesh, picking included: what MIS
   // weighs a BRDF sample that hit the light against.
-  float surface_pdf(const std::vector<Light>& lights, uint32_t i, uint32_t tri, Vec3 ref, Vec3 ref_n, Vec3 p, Vec3 n) const;
+  float surface_pdf(const std::vector<Light>& lights, uint32_t i, uint32_t tri, Vec3 ref, Vec3 ref_n, Vec3 p, Vec3 n) const {
+    if (m_single >= 0 && m_single_slot < 0) return surface_pdf_li(lights[i], ref, p, n);  // the only light
+    return surface_pdf_general(lights, i, tri, ref, ref_n, p, n);
+  }
   // The same for infinite light i, reached by a ray that left the scene in direction dir.
   float escaped_pdf(const std::vector<Light>& lights, uint32_t i, Vec3 ref, Vec3 ref_n, Vec3 dir) const;
 
@@ -66,6 +69,10 @@ class LightSampler {
   std::vector<uint32_t> m_infinite;
   float m_infinite_each = 0;
   double m_tree_share = 0;
+  // The only light when there is one (with bvh: one leaf and no infinite light): every pick
+  // is it, with probability 1, at no cost.
+  int32_t m_single = -1, m_single_slot = -1;
+  float surface_pdf_general(const std::vector<Light>& lights, uint32_t i, uint32_t tri, Vec3 ref, Vec3 ref_n, Vec3 p, Vec3 n) const;
 };
 
 }  // namespace tray
