@@ -108,16 +108,11 @@ LightBounds merge(const LightBounds& a, const LightBounds& b) {
   const D3 wa = d3(a.w), wb = d3(b.w);
   const double cd = std::clamp(dot(wa, wb), -1.0, 1.0), sd = sqrt0(1 - cd * cd);
   const double ca = double(a.cos_o), sa = sqrt0(1 - ca * ca), cb = double(b.cos_o), sb = sqrt0(1 - cb * cb);
-  // cos(x + y) for angles x, y in [0, pi], or -1 when x + y >= pi.
-  auto cos_sum = [](double cx, double sx, double cy, double sy) {
-    const double c = cx * cy - sx * sy, s = sx * cy + cx * sy;
-    return s < 0 ? -1.0 : c;  // sin(x + y) < 0: past pi
-  };
-  if (cos_sum(cd, sd, cb, sb) >= ca) {
+  if (cos_of_sum(cd, sd, cb, sb) >= ca) {
     m.w = a.w, m.cos_o = a.cos_o;
     return m;
   }
-  if (cos_sum(cd, sd, ca, sa) >= cb) {
+  if (cos_of_sum(cd, sd, ca, sa) >= cb) {
     m.w = b.w, m.cos_o = b.cos_o;
     return m;
   }

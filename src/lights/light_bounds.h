@@ -41,6 +41,12 @@ struct ImportanceBounds {
   double eval(Vec3 p, Vec3 n) const;
 };
 
+// cos(x + y) for angles x, y in [0, pi] given by their cosines and sines, or -1 when x + y is
+// past pi: the cosine of a cone widened by another angle, without inverse cosines.
+inline double cos_of_sum(double cx, double sx, double cy, double sy) {
+  return sx * cy + cx * sy < 0 ? -1.0 : cx * cy - sx * sy;
+}
+
 // Bounds of the union of two lights' bounds.
 LightBounds merge(const LightBounds& a, const LightBounds& b);
 

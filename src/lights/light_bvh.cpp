@@ -75,9 +75,6 @@ struct Bin {
   }
 };
 
-// cos(x + y) for angles x, y in [0, pi] given by cosines and sines; -1 past pi.
-double cos_sum(double cx, double sx, double cy, double sy) { return sx * cy + cx * sy < 0 ? -1.0 : cx * cy - sx * sy; }
-
 }  // namespace
 
 LightBounds LightBvh::build_node(uint32_t id, uint32_t parent, LightEntry* refs, uint32_t count, int depth) {
@@ -137,7 +134,7 @@ LightBounds LightBvh::build_node(uint32_t id, uint32_t parent, LightEntry* refs,
         if (!axis_ok[a]) continue;
         const int k = bin_of(c, a);
         const double cd = std::clamp(double(dot(axes[a][k], e.w)), -1.0, 1.0);
-        bins[a][k].cos_o = std::min(bins[a][k].cos_o, cos_sum(cd, std::sqrt(1 - cd * cd), co, so));
+        bins[a][k].cos_o = std::min(bins[a][k].cos_o, cos_of_sum(cd, std::sqrt(1 - cd * cd), co, so));
       }
     }
     if (!cones)

@@ -61,8 +61,7 @@ void light_bounds(const Light& light, uint32_t index, size_t max_triangle_entrie
       b = planar_bounds(d->bounds(), d->frame.n, le, d->area(), al->two_sided);
     } else if (auto* t = std::get_if<Triangle>(&al->shape)) {
       // Shading normals may turn the emitting side: then both sides bound it.
-      Vec3 n = normalize(cross(t->p[1] - t->p[0], t->p[2] - t->p[0]));
-      b = planar_bounds(t->bounds(), n, le, t->area(), al->two_sided || t->has_normals);
+      b = planar_bounds(t->bounds(), normalize(t->face_normal()), le, t->area(), al->two_sided || t->has_normals);
     }
     out.push_back({index, -1, b});
   } else if (auto* ml = std::get_if<MeshLight>(&light)) {
