@@ -54,12 +54,13 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   render->add_flag("--exr-float", ra.exr_float32, "Write 32-bit float EXR instead of half");
   render->add_flag("-q,--quiet", ra.quiet, "No progress bar");
 
-  std::vector<std::string> merge_parts, merge_outputs;
-  bool merge_float = false;
+  tray::MergeArgs ma;
   auto* merge = app.add_subcommand("merge", "Add partial renders (--spp-range) of one scene into one image");
-  merge->add_option("parts", merge_parts, "Partial films (.exr)")->required();
-  merge->add_option("-o,--output", merge_outputs, "Output image(s): .exr or .png")->required();
-  merge->add_flag("--exr-float", merge_float, "Write 32-bit float EXR instead of half");
+  merge->add_option("parts", ma.parts, "Partial films (.exr)")->required();
+  merge->add_option("-o,--output", ma.outputs, "Output image(s): .exr or .png")->required();
+  merge->add_option("--aovs", ma.aovs, "Also write the merged separate accounts (parts rendered with --aovs) to this .exr (or PREFIX.LAYER.pfm files)");
+  merge->add_option("--denoise", ma.denoise, "Noise filter of the merged image: none (default), jensen or atrous (parts rendered with --aovs)");
+  merge->add_flag("--exr-float", ma.exr_float32, "Write 32-bit float EXR instead of half");
 
   std::string compare_a, compare_b;
   std::optional<std::string> compare_error;
@@ -89,7 +90,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
     return code == 0 ? 0 : 2;
   }
   if (*render) return tray::run_render(ra, dist);
-  if (*merge) return tray::run_merge(merge_parts, merge_outputs, merge_float);
+  if (*merge) return tray::run_merge(ma);
   if (*compare) return tray::run_compare(compare_a, compare_b, compare_error);
   if (*converge) return tray::run_converge(ca);
   return 2;

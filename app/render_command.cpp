@@ -93,6 +93,9 @@ std::string settings_json(const RenderArgs& a) {
   if (a.light_selection) j["light_selection"] = *a.light_selection;
   if (a.noise) j["noise"] = *a.noise;
   if (a.spp_range) j["spp_range"] = *a.spp_range;
+  if (!a.outputs.empty()) j["outputs"] = a.outputs;
+  if (a.aovs) j["aovs"] = *a.aovs;
+  if (a.denoise) j["denoise"] = *a.denoise;
   return j.dump();
 }
 
@@ -115,6 +118,9 @@ void apply_settings_json(const std::string& text, RenderArgs& a, const std::stri
     if (!a.light_selection && j.contains("light_selection")) a.light_selection = j["light_selection"].get<std::string>();
     if (!a.noise && j.contains("noise")) a.noise = j["noise"].get<double>();
     if (!a.spp_range && j.contains("spp_range")) a.spp_range = j["spp_range"].get<std::string>();
+    if (a.outputs.empty() && j.contains("outputs")) a.outputs = j["outputs"].get<std::vector<std::string>>();
+    if (!a.aovs && j.contains("aovs")) a.aovs = j["aovs"].get<std::string>();
+    if (!a.denoise && j.contains("denoise")) a.denoise = j["denoise"].get<std::string>();
   } catch (const InputError&) {
     throw;
   } catch (const std::exception&) {
@@ -127,13 +133,42 @@ std::string default_checkpoint(const std::string& output) {
   return (p.parent_path() / (p.stem().string() + ".checkpoint.exr")).string();
 }
 
-void write_outputs(const std::vector<std::string>& outputs, const Film& film, const FilmInfo* partial, bool exr_float32) {
+// A partial render's outputs are films (with the accounts when they are kept); a whole
+// render's are images, filtered when a denoiser is given (the image as rendered then goes
+// beside each output), and the accounts' layers when asked for.
+void write_outputs(const std::vector<std::string>& outputs, const Film& film, const AovFilm* accounts,
+                   const FilmInfo* partial, Denoiser denoiser, const std::optional<std::string>& aovs, bool exr_float32) {
   if (partial) {
-    for (const auto& o : outputs) write_film(o, film, *partial);
-    return;
+    for (const auto& o : outputs) write_film(o, film, *partial, accounts);
+  } else if (denoiser != Denoiser::kNone) {
+    AovImages layers = make_aov_images(film, *accounts);
+    Image noisy{film.width(), film.height(), layers.beauty};
+    Image filtered{film.width(), film.height(), denoise(denoiser, layers)};
+    for (const auto& o : outputs) {
+      write_image(noisy_path(o), noisy, exr_float32);
+      write_image(o, filtered, exr_float32);
+    }
+  } else {
+    Image img{film.width(), film.height(), film.mean_rgb()};
+    for (const auto& o : outputs) write_image(o, img, exr_float32);
   }
-  Image img{film.width(), film.height(), film.mean_rgb()};
-  for (const auto& o : outputs) write_image(o, img, exr_float32);
+  if (aovs) write_aovs(*aovs, make_aov_images(film, *accounts));
+}
+
+Denoiser denoiser_of(const std::optional<std::string>& name) {
+  if (!name) return Denoiser::kNone;
+  try {
+    return parse_denoiser(*name);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--denoise: ") + e.what());
+  }
+}
+
+void check_aovs_path(const std::optional<std::string>& aovs) {
+  if (!aovs) return;
+  std::string ext = fs::path(*aovs).extension().string();
+  if (ext != ".exr" && ext != ".pfm") throw InputError(fmt::format("{}: error: --aovs writes .exr or .pfm", *aovs));
+  check_writable(*aovs);
 }
 
 uint64_t min_count(const Film& f) {
@@ -171,10 +206,11 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
   try {
     // A resumed render takes its scene and settings from the checkpoint.
     Film film;
+    AovFilm aov_film;
     FilmInfo resumed;
     bool resuming = args.resume.has_value();
     if (resuming) {
-      film = read_film(*args.resume, resumed);
+      film = read_film(*args.resume, resumed, &aov_film);
       if (args.scene.empty()) args.scene = resumed.scene;
       apply_settings_json(resumed.settings, args, *args.resume);
     }
@@ -234,23 +270,15 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     double ckpt_every = args.checkpoint_every ? parse_duration(*args.checkpoint_every, "--checkpoint-every") : 60;
     double preview_every = args.preview_every ? parse_duration(*args.preview_every, "--preview-every") : 0;
 
-    if (args.aovs && (resuming || partial))
-      throw InputError("--aovs: the separate accounts are kept for whole renders only (not with --resume or --spp-range)");
-    if (args.aovs) {
-      std::string ext = fs::path(*args.aovs).extension().string();
-      if (ext != ".exr" && ext != ".pfm") throw InputError(fmt::format("{}: error: --aovs writes .exr or .pfm", *args.aovs));
-      check_writable(*args.aovs);
-    }
-    Denoiser denoiser = Denoiser::kNone;
-    if (args.denoise) {
-      try {
-        denoiser = parse_denoiser(*args.denoise);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(std::string("--denoise: ") + e.what());
-      }
-      if (denoiser != Denoiser::kNone && (resuming || partial || dist.active()))
-        throw InputError("--denoise: the filters read the separate accounts, kept for whole renders on one process only (not with --resume, --spp-range or mpirun)");
-    }
+    check_aovs_path(args.aovs);
+    const Denoiser denoiser = denoiser_of(args.denoise);
+    if (denoiser != Denoiser::kNone && partial)
+      throw InputError("--denoise: a partial render (--spp-range) is filtered when its parts are merged: tray merge --denoise");
+    // The separate accounts are kept when they are written or filtered, and in every film the
+    // render writes (checkpoints, partial films), so that resumed and merged renders have them.
+    const bool accounts = args.aovs || denoiser != Denoiser::kNone || (resuming && resumed.accounts);
+    if (resuming && accounts && !resumed.accounts)
+      throw InputError(located(*args.resume, 0, "the checkpoint keeps no separate accounts (it was rendered without --aovs or --denoise); resume it without them"));
     FilmInfo info{args.scene, scene_hash(text, s), s.seed, begin, end, settings_json(args)};
     if (resuming) {
       if (resumed.scene_hash != info.scene_hash || resumed.seed != info.seed)
@@ -263,7 +291,6 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     if (args.noise && !(*args.noise > 0 && *args.noise < 1)) throw InputError("--noise: expected a relative error in (0, 1), e.g. 0.01");
     if (dist.active()) {
       if (args.noise) throw InputError("tray render: --noise works on one process, not under mpirun");
-      if (args.aovs) throw InputError("tray render: --aovs works on one process, not under mpirun");
       if (resuming || args.checkpoint || args.time_budget || args.preview_every)
         throw InputError("tray render: --resume, --checkpoint, --time and --preview-every work on one process, not under mpirun");
       if (!all_ranks_agree(dist, info.scene_hash ^ mix64(info.seed)))
@@ -279,11 +306,11 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     opt.sample_begin = begin;
     uint64_t rank_end = end;
     if (dist.active()) split_samples(begin, end, dist.rank, dist.size, opt.sample_begin, rank_end);
-    AovFilm aov_film;
-    if (args.aovs || denoiser != Denoiser::kNone) {
-      aov_film = AovFilm(s.width, s.height);
+    if (accounts) {
+      if (!resuming) aov_film = AovFilm(s.width, s.height);
       opt.aovs = &aov_film;
     }
+    const AovFilm* kept = accounts ? &aov_film : nullptr;
     if (progress.cancel.load()) {
       remove_interrupt_handlers();
       fmt::print(stderr, "tray: interrupted before rendering began; nothing to save\n");
@@ -342,17 +369,18 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
           pass_spp = std::max<uint64_t>(1, uint64_t(target / seconds_per_spp));
         }
         if (args.checkpoint && seconds_since(last_ckpt) >= ckpt_every && level < end) {
-          write_film(checkpoint, film, info);
+          write_film(checkpoint, film, info, kept);
           last_ckpt = Clock::now();
         }
         if (preview_every > 0 && seconds_since(last_preview) >= preview_every && level < end) {
-          write_outputs(outputs, film, partial ? &info : nullptr, args.exr_float32);
+          // Previews are the image as rendered so far, unfiltered.
+          write_outputs(outputs, film, kept, partial ? &info : nullptr, Denoiser::kNone, std::nullopt, args.exr_float32);
           last_preview = Clock::now();
         }
       }
     }
     if (dist.active()) {
-      reduce_films(dist, film);
+      reduce_films(dist, film, accounts ? &aov_film : nullptr);
       total.rays = reduce_sum(dist, total.rays);
       total.rejected = reduce_sum(dist, total.rejected);
       if (dist.rank != 0) {
@@ -362,21 +390,9 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     }
     total.seconds = seconds_since(start);
     // The handlers stay until every file is written, so that a signal now still saves the work.
-    if (denoiser != Denoiser::kNone) {
-      // The filtered image is the output; the image as rendered goes beside it.
-      AovImages accounts = make_aov_images(film, aov_film);
-      Image noisy{film.width(), film.height(), accounts.beauty};
-      Image filtered{film.width(), film.height(), denoise(denoiser, accounts)};
-      for (const auto& o : outputs) {
-        write_image(noisy_path(o), noisy, args.exr_float32);
-        write_image(o, filtered, args.exr_float32);
-      }
-    } else {
-      write_outputs(outputs, film, partial ? &info : nullptr, args.exr_float32);
-    }
-    if (args.aovs) write_aovs(*args.aovs, make_aov_images(film, aov_film));
+    write_outputs(outputs, film, kept, partial ? &info : nullptr, denoiser, args.aovs, args.exr_float32);
     int sig = interrupt_signal();
-    if (args.checkpoint || sig != 0) write_film(checkpoint, film, info);
+    if (args.checkpoint || sig != 0) write_film(checkpoint, film, info, kept);
     remove_interrupt_handlers();
     if (sig != 0) {
       fmt::print(stderr, "tray: interrupted after {} of every pixel's samples; the work so far is in {}\n",
@@ -408,17 +424,31 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
   }
 }
 
-int run_merge(const std::vector<std::string>& parts, const std::vector<std::string>& outputs, bool exr_float32) {
+int run_merge(const MergeArgs& args) {
+  const std::vector<std::string>& parts = args.parts;
+  const std::vector<std::string>& outputs = args.outputs;
   return exit_status_of([&] {
     if (parts.empty()) throw InputError("tray merge: no partial films given");
     if (outputs.empty()) throw InputError("tray merge: no output given (-o)");
     for (const auto& o : outputs) image_format_for(o);
+    check_aovs_path(args.aovs);
+    const Denoiser denoiser = denoiser_of(args.denoise);
+    const bool accounts = args.aovs || denoiser != Denoiser::kNone;
+    // Every part must keep the accounts that the outputs need.
+    auto read_part = [&](const std::string& path, FilmInfo& info, AovFilm& a) {
+      Film f = read_film(path, info, accounts ? &a : nullptr);
+      if (accounts && !info.accounts)
+        throw InputError(located(path, 0, "the part keeps no separate accounts, which --aovs and --denoise need (render the parts with --aovs)"));
+      return f;
+    };
     FilmInfo first;
-    Film sum = read_film(parts[0], first);
+    AovFilm account_sum;
+    Film sum = read_part(parts[0], first, account_sum);
     std::vector<std::pair<uint64_t, uint64_t>> ranges{{first.sample_begin, first.sample_begin + min_count(sum)}};
     for (size_t i = 1; i < parts.size(); ++i) {
       FilmInfo info;
-      Film f = read_film(parts[i], info);
+      AovFilm a;
+      Film f = read_part(parts[i], info, a);
       if (info.scene_hash != first.scene_hash || info.seed != first.seed)
         throw InputError(located(parts[i], 0, fmt::format("a part of another scene or seed than {}", parts[0])));
       if (f.width() != sum.width() || f.height() != sum.height())
@@ -429,6 +459,7 @@ int run_merge(const std::vector<std::string>& parts, const std::vector<std::stri
       if (max_count(sum) + max_count(f) > kMaxFilmSamples)
         throw InputError(located(parts[i], 0, fmt::format("with the parts before it, a pixel has more than {} samples (do the parts overlap?)", kMaxFilmSamples)));
       sum.merge(f);
+      if (accounts) account_sum.merge(a);
     }
     std::sort(ranges.begin(), ranges.end());
     for (size_t i = 1; i < ranges.size(); ++i)
@@ -436,8 +467,7 @@ int run_merge(const std::vector<std::string>& parts, const std::vector<std::stri
         throw InputError(fmt::format("tray merge: error: the parts overlap (samples {}:{} and {}:{})", ranges[i - 1].first,
                                      ranges[i - 1].second, ranges[i].first, ranges[i].second));
     for (const auto& o : outputs) check_writable(o);
-    Image img{sum.width(), sum.height(), sum.mean_rgb()};
-    for (const auto& o : outputs) write_image(o, img, exr_float32);
+    write_outputs(outputs, sum, accounts ? &account_sum : nullptr, nullptr, denoiser, args.aovs, args.exr_float32);
     fmt::print(stderr, "tray: merged {} parts ({} samples per pixel) into {}\n", parts.size(), min_count(sum), outputs[0]);
     return 0;
   });

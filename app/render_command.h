@@ -37,8 +37,17 @@ struct RenderArgs {
 // rank 0 writes the outputs.
 int run_render(const RenderArgs& args, const Distributed& dist = {});
 
-// `tray merge PART... -o OUT`: adds partial films of one scene into one image.
-int run_merge(const std::vector<std::string>& parts, const std::vector<std::string>& outputs, bool exr_float32);
+struct MergeArgs {
+  std::vector<std::string> parts;    // partial films (--spp-range) of one scene
+  std::vector<std::string> outputs;  // .exr or .png
+  std::optional<std::string> aovs;   // the merged accounts, as tray render --aovs writes them
+  std::optional<std::string> denoise;
+  bool exr_float32 = false;
+};
+
+// `tray merge PART... -o OUT`: adds partial films of one scene into one image (filtered with
+// --denoise, the accounts written with --aovs: both need parts rendered with --aovs).
+int run_merge(const MergeArgs& args);
 
 // "90", "90s", "1.5m", "2h" in seconds; throws InputError naming `what` otherwise.
 double parse_duration(const std::string& s, const std::string& what);

@@ -8,8 +8,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   tray::is_film_file(path);
   try {
     tray::FilmInfo info;
-    tray::Film film = tray::read_film(path, info);
+    tray::AovFilm accounts;
+    tray::Film film = tray::read_film(path, info, &accounts);
     if (film.pixels().size() != size_t(film.width()) * size_t(film.height())) std::abort();
+    if (info.accounts != !accounts.empty()) std::abort();
+    if (info.accounts && accounts.sums().size() != film.pixels().size() * tray::AovFilm::kChannels) std::abort();
     film.mean_rgb();
   } catch (const tray::InputError&) {
   }

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
@@ -22,53 +23,74 @@ namespace tray {
 
 namespace {
 
-constexpr const char* kFormat = "tray-film 1";
-// Per pixel: 3 sums x 4 words, the count as 2 words, the squared-luminance sum's bits as 2.
-constexpr int kWords = 16;
+// Version 2 keeps the squared-luminance sum exact; version 1 films (a double) are still read.
+constexpr const char* kFormat = "tray-film 2";
+constexpr const char* kFormatV1 = "tray-film 1";
+// Per pixel: 4 sums (RGB, squared luminance) x 4 words, the count as 2 words. Version 1: the
+// squared-luminance sum was a double's bits, 2 words after the count.
+constexpr int kWords = 18, kWordsV1 = 16;
+// The separate accounts (render/aov_film.h), when the film keeps them: 4 words a sum.
+constexpr int kAccountWords = 4 * AovFilm::kChannels;
 // The largest film (as the largest render), and the most pixels a byte of the file may hold:
-// read_film allocates 128 bytes for each pixel, which takes 64 bytes of sums and counts in the
-// file before compression, and deflate packs at most 1032 bytes into one.
-constexpr long kMaxSide = 16384, kMaxPixels = 1l << 27, kMaxPixelsPerByte = 64;
+// read_film allocates at most 8 bytes for every byte a pixel takes in the file before
+// compression (72 bytes of sums and counts, 304 more with the accounts), and deflate packs at
+// most 1032 bytes into one.
+constexpr long kMaxSide = 16384, kMaxPixels = 1l << 27, kMaxPixelsPerByte = 64, kMaxPixelsPerByteWithAccounts = 4;
 
 std::string word_channel(int w) { return fmt::format("tray.w{:02}", w); }
+std::string account_channel(int w) { return fmt::format("tray.a{:02}", w); }
 
-void pack(const FilmPixel& p, uint32_t* out) {
-  for (int c = 0; c < 3; ++c) {
-    uint128_t v = static_cast<uint128_t>(p.sum[c].v);
-    for (int k = 0; k < 4; ++k) out[4 * c + k] = uint32_t(v >> (32 * k));
-  }
-  out[12] = uint32_t(p.count);
-  out[13] = uint32_t(p.count >> 32);
-  uint64_t bits;
-  std::memcpy(&bits, &p.sum_sq, 8);
-  out[14] = uint32_t(bits);
-  out[15] = uint32_t(bits >> 32);
+void pack_sum(const ExactSum& s, uint32_t* out) {
+  uint128_t v = static_cast<uint128_t>(s.v);
+  for (int k = 0; k < 4; ++k) out[k] = uint32_t(v >> (32 * k));
 }
 
-void unpack(const uint32_t* in, FilmPixel& p) {
-  for (int c = 0; c < 3; ++c) {
-    uint128_t v = 0;
-    for (int k = 3; k >= 0; --k) v = (v << 32) | in[4 * c + k];
-    p.sum[c].v = static_cast<int128_t>(v);
-  }
+ExactSum unpack_sum(const uint32_t* in) {
+  uint128_t v = 0;
+  for (int k = 3; k >= 0; --k) v = (v << 32) | in[k];
+  return ExactSum{static_cast<int128_t>(v)};
+}
+
+void pack(const FilmPixel& p, uint32_t* out) {
+  for (int c = 0; c < 3; ++c) pack_sum(p.sum[c], out + 4 * c);
+  out[12] = uint32_t(p.count);
+  out[13] = uint32_t(p.count >> 32);
+  pack_sum(p.sum_sq, out + 14);
+}
+
+// False when a version 1 film's squared-luminance sum is not a finite number >= 0.
+bool unpack(const uint32_t* in, bool v1, FilmPixel& p) {
+  for (int c = 0; c < 3; ++c) p.sum[c] = unpack_sum(in + 4 * c);
   p.count = uint64_t(in[12]) | (uint64_t(in[13]) << 32);
+  if (!v1) {
+    p.sum_sq = unpack_sum(in + 14);
+    return true;
+  }
   uint64_t bits = uint64_t(in[14]) | (uint64_t(in[15]) << 32);
-  std::memcpy(&p.sum_sq, &bits, 8);
+  double sq;
+  std::memcpy(&sq, &bits, 8);
+  if (!std::isfinite(sq) || sq < 0 || sq > double(p.count) * ExactSum::kMaxValue) return false;
+  p.sum_sq = ExactSum{};
+  p.sum_sq.add(sq);
+  return true;
 }
 
 // The checksum finds damage, not a film made to hold sums no render makes, which merging or
 // resuming would overflow: a render gives a pixel at most 2^24 samples, each adding at most
 // ExactSum::kMaxValue in magnitude to each sum.
+bool within(const ExactSum& s, uint64_t count) {
+  const int128_t bound = int128_t(count) * int128_t(ExactSum::kMaxValue * ExactSum::kScale + 1);
+  return s.v <= bound && s.v >= -bound;
+}
+
 bool plausible(const FilmPixel& p) {
-  if (p.count > kMaxFilmSamples || !std::isfinite(p.sum_sq) || p.sum_sq < 0) return false;
-  const int128_t bound = int128_t(p.count) * int128_t(ExactSum::kMaxValue * ExactSum::kScale + 1);
+  if (p.count > kMaxFilmSamples || p.sum_sq.v < 0 || !within(p.sum_sq, p.count)) return false;
   for (const ExactSum& s : p.sum)
-    if (s.v > bound || s.v < -bound) return false;
+    if (!within(s, p.count)) return false;
   return true;
 }
 
-uint64_t checksum(const std::vector<uint32_t>& words) {
-  uint64_t h = 0x7261797472617931ull;
+uint64_t checksum(const std::vector<uint32_t>& words, uint64_t h = 0x7261797472617931ull) {
   for (size_t i = 0; i < words.size(); i += 2)
     h = hash_combine(h, uint64_t(words[i]) | (i + 1 < words.size() ? uint64_t(words[i + 1]) << 32 : 0));
   return h;
@@ -93,11 +115,17 @@ uint64_t to_u64(const std::string& s, const char* name, const std::string& file)
 
 }  // namespace
 
-void write_film(const std::string& path, const Film& film, const FilmInfo& info) {
+void write_film(const std::string& path, const Film& film, const FilmInfo& info, const AovFilm* accounts) {
   const int w = film.width(), h = film.height();
   const size_t n = size_t(w) * h;
   std::vector<uint32_t> words(n * kWords);
   for (size_t i = 0; i < n; ++i) pack(film.pixels()[i], &words[i * kWords]);
+  std::vector<uint32_t> account_words;
+  if (accounts) {
+    if (accounts->width() != w || accounts->height() != h) throw std::invalid_argument("write_film: the accounts' size differs from the film's");
+    account_words.resize(n * kAccountWords);
+    for (size_t i = 0; i < n * AovFilm::kChannels; ++i) pack_sum(accounts->sums()[i], &account_words[4 * i]);
+  }
   std::vector<float> rgb = film.mean_rgb();
 
   Imf::Header header(w, h);
@@ -109,10 +137,12 @@ void write_film(const std::string& path, const Film& film, const FilmInfo& info)
   header.insert("tray.sample_begin", Imf::StringAttribute(fmt::format("{:x}", info.sample_begin)));
   header.insert("tray.sample_end", Imf::StringAttribute(fmt::format("{:x}", info.sample_end)));
   header.insert("tray.settings", Imf::StringAttribute(info.settings));
-  header.insert("tray.checksum", Imf::StringAttribute(fmt::format("{:x}", checksum(words))));
+  header.insert("tray.checksum", Imf::StringAttribute(fmt::format("{:x}", checksum(account_words, checksum(words)))));
   const char* names[3] = {"R", "G", "B"};
   for (const char* c : names) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
   for (int k = 0; k < kWords; ++k) header.channels().insert(word_channel(k), Imf::Channel(Imf::UINT));
+  if (accounts)
+    for (int k = 0; k < kAccountWords; ++k) header.channels().insert(account_channel(k), Imf::Channel(Imf::UINT));
 
   std::string tmp = temp_path_for(path);
   try {
@@ -125,6 +155,11 @@ void write_film(const std::string& path, const Film& film, const FilmInfo& info)
     for (int k = 0; k < kWords; ++k)
       fb.insert(word_channel(k), Imf::Slice(Imf::UINT, wb + k * sizeof(uint32_t), kWords * sizeof(uint32_t),
                                             kWords * sizeof(uint32_t) * size_t(w)));
+    char* ab = reinterpret_cast<char*>(account_words.data());
+    if (accounts)
+      for (int k = 0; k < kAccountWords; ++k)
+        fb.insert(account_channel(k), Imf::Slice(Imf::UINT, ab + k * sizeof(uint32_t), kAccountWords * sizeof(uint32_t),
+                                                 kAccountWords * sizeof(uint32_t) * size_t(w)));
     file.setFrameBuffer(fb);
     file.writePixels(h);
   } catch (const std::exception& e) {
@@ -144,13 +179,16 @@ bool is_film_file(const std::string& path) {
   }
 }
 
-Film read_film(const std::string& path, FilmInfo& info) {
+Film read_film(const std::string& path, FilmInfo& info, AovFilm* accounts) {
   check_exr_header(path, kMaxSide, kMaxPixels, kMaxPixelsPerByte);
   try {
     Imf::InputFile file(path.c_str());
     const Imf::Header& hd = file.header();
-    if (attr(hd, "tray.format", path) != kFormat)
+    const std::string format = attr(hd, "tray.format", path);
+    if (format != kFormat && format != kFormatV1)
       throw InputError(located(path, 0, "not a tray film of a version this tray reads"));
+    const bool v1 = format == kFormatV1;
+    const int nwords = v1 ? kWordsV1 : kWords;
     Imath::Box2i dw = hd.dataWindow();
     long w = long(dw.max.x) - dw.min.x + 1, h = long(dw.max.y) - dw.min.y + 1;
     if (dw.min.x != 0 || dw.min.y != 0 || w <= 0 || h <= 0 || w > kMaxSide || h > kMaxSide || w * h > kMaxPixels)
@@ -162,26 +200,57 @@ Film read_film(const std::string& path, FilmInfo& info) {
     info.sample_end = to_u64(attr(hd, "tray.sample_end", path), "tray.sample_end", path);
     info.settings = attr(hd, "tray.settings", path);
     uint64_t expected = to_u64(attr(hd, "tray.checksum", path), "tray.checksum", path);
-    for (int k = 0; k < kWords; ++k) {
+    for (int k = 0; k < nwords; ++k) {
       const Imf::Channel* ch = hd.channels().findChannel(word_channel(k));
       if (!ch || ch->type != Imf::UINT) throw InputError(located(path, 0, "not a tray film: its sum channels are missing"));
     }
+    // The accounts are there whole or not at all.
+    int account_channels = 0;
+    for (int k = 0; k < kAccountWords; ++k) {
+      const Imf::Channel* ch = hd.channels().findChannel(account_channel(k));
+      account_channels += ch && ch->type == Imf::UINT;
+    }
+    if (account_channels != 0 && (account_channels != kAccountWords || v1))
+      throw InputError(located(path, 0, "the film is damaged: some of its account channels are missing"));
+    info.accounts = account_channels != 0;
+    const bool read_accounts = info.accounts;  // the checksum covers them: read whole either way
     size_t n = size_t(w) * size_t(h);
-    std::vector<uint32_t> words(n * kWords);
+    if (read_accounts && n > uint64_t(kMaxPixelsPerByteWithAccounts) * std::filesystem::file_size(path))
+      throw InputError(located(path, 0, fmt::format("a file of {} bytes cannot hold a {}x{} film with its accounts (is it truncated?)",
+                                                    std::filesystem::file_size(path), w, h)));
+    std::vector<uint32_t> words(n * size_t(nwords)), account_words(read_accounts ? n * kAccountWords : 0);
     Imf::FrameBuffer fb;
     char* wb = reinterpret_cast<char*>(words.data());
-    for (int k = 0; k < kWords; ++k)
-      fb.insert(word_channel(k), Imf::Slice(Imf::UINT, wb + k * sizeof(uint32_t), kWords * sizeof(uint32_t),
-                                            kWords * sizeof(uint32_t) * size_t(w)));
+    for (int k = 0; k < nwords; ++k)
+      fb.insert(word_channel(k), Imf::Slice(Imf::UINT, wb + k * sizeof(uint32_t), nwords * sizeof(uint32_t),
+                                            nwords * sizeof(uint32_t) * size_t(w)));
+    char* ab = reinterpret_cast<char*>(account_words.data());
+    if (read_accounts)
+      for (int k = 0; k < kAccountWords; ++k)
+        fb.insert(account_channel(k), Imf::Slice(Imf::UINT, ab + k * sizeof(uint32_t), kAccountWords * sizeof(uint32_t),
+                                                 kAccountWords * sizeof(uint32_t) * size_t(w)));
     file.setFrameBuffer(fb);
     file.readPixels(0, int(h) - 1);
-    if (checksum(words) != expected) throw InputError(located(path, 0, "the film is damaged (its checksum does not match)"));
+    if (checksum(account_words, checksum(words)) != expected)
+      throw InputError(located(path, 0, "the film is damaged (its checksum does not match)"));
     Film film{int(w), int(h)};
+    auto damaged = [&](size_t i) {
+      return InputError(located(path, 0, fmt::format("the film is damaged: pixel ({}, {}) holds sums that no render makes", i % size_t(w), i / size_t(w))));
+    };
     for (size_t i = 0; i < n; ++i) {
       FilmPixel& p = film.pixels()[i];
-      unpack(&words[i * kWords], p);
-      if (!plausible(p))
-        throw InputError(located(path, 0, fmt::format("the film is damaged: pixel ({}, {}) holds sums that no render makes", i % size_t(w), i / size_t(w))));
+      if (!unpack(&words[i * size_t(nwords)], v1, p) || !plausible(p)) throw damaged(i);
+    }
+    if (accounts) *accounts = AovFilm();
+    if (read_accounts && accounts) {
+      *accounts = AovFilm(int(w), int(h));
+      for (size_t i = 0; i < n; ++i) {
+        ExactSum* s = &accounts->sums()[i * AovFilm::kChannels];
+        for (int c = 0; c < AovFilm::kChannels; ++c) {
+          s[c] = unpack_sum(&account_words[i * kAccountWords + 4 * size_t(c)]);
+          if (!within(s[c], film.pixels()[i].count)) throw damaged(i);
+        }
+      }
     }
     return film;
   } catch (const InputError&) {

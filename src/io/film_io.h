@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "render/aov_film.h"
 #include "render/film.h"
 
 namespace tray {
@@ -22,15 +23,18 @@ struct FilmInfo {
   uint64_t seed = 0;
   uint64_t sample_begin = 0, sample_end = 0;  // the sample range this film covers (or aims at)
   std::string settings;     // command-line overrides, to resume with the same settings
+  bool accounts = false;    // read_film: the film keeps the separate accounts
 };
 
 // Writes atomically (temporary file, flushed, renamed). Throws std::runtime_error on failure.
-void write_film(const std::string& path, const Film& film, const FilmInfo& info);
+// With `accounts`, the film keeps the separate accounts' sums too (of the film's size).
+void write_film(const std::string& path, const Film& film, const FilmInfo& info, const AovFilm* accounts = nullptr);
 
 // Reads a film written by write_film; throws InputError naming the file when it is not one, is
 // damaged, its checksum does not match, or a pixel holds more than kMaxFilmSamples samples or
-// sums beyond what they can add up to.
-Film read_film(const std::string& path, FilmInfo& info);
+// sums beyond what they can add up to. info.accounts tells whether it keeps the separate
+// accounts; they are returned in *accounts when given (empty when the film has none).
+Film read_film(const std::string& path, FilmInfo& info, AovFilm* accounts = nullptr);
 
 // True when the file is a tray film (has the film channels and attributes).
 bool is_film_file(const std::string& path);

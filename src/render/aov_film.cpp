@@ -1,16 +1,23 @@
 #include "render/aov_film.h"
 
+#include <stdexcept>
+
 namespace tray {
 
 void AovFilm::add(int x, int y, const PathAovs& a) {
-  double* p = &m_sums[(size_t(y) * m_width + x) * kChannels];
+  ExactSum* p = &m_sums[(size_t(y) * m_width + x) * kChannels];
   const Rgb* rgb[5] = {&a.emitted, &a.direct, &a.indirect, &a.diffuse2, &a.albedo};
   for (int k = 0; k < 5; ++k)
-    for (int c = 0; c < 3; ++c) p[3 * k + c] += (*rgb[k])[c];
-  p[15] += a.normal.x;
-  p[16] += a.normal.y;
-  p[17] += a.normal.z;
-  p[18] += a.depth;
+    for (int c = 0; c < 3; ++c) p[3 * k + c].add((*rgb[k])[c]);
+  p[15].add(a.normal.x);
+  p[16].add(a.normal.y);
+  p[17].add(a.normal.z);
+  p[18].add(a.depth);
+}
+
+void AovFilm::merge(const AovFilm& other) {
+  if (other.m_width != m_width || other.m_height != m_height) throw std::invalid_argument("account films differ in size");
+  for (size_t i = 0; i < m_sums.size(); ++i) m_sums[i].add(other.m_sums[i]);
 }
 
 }  // namespace tray

@@ -6,10 +6,13 @@
 //   diffuse2  light reflected diffusely at least twice (the account that Jensen & Christensen
 //             1995 and the t-ray report filter)
 // emitted + direct + indirect is the beauty image, to floating-point rounding.
+// The sums are exact (render/exact_sum.h), as the film's are: accounts of split, merged, resumed
+// and distributed renders have the bits of one render's.
 #pragma once
 #include <vector>
 
 #include "core/vec.h"
+#include "render/exact_sum.h"
 
 namespace tray {
 
@@ -25,17 +28,24 @@ class AovFilm {
  public:
   static constexpr int kChannels = 19;  // 5 RGB accounts, normal, depth
   AovFilm() = default;
-  AovFilm(int width, int height) : m_width(width), m_height(height), m_sums(size_t(width) * height * kChannels, 0.0) {}
+  AovFilm(int width, int height) : m_width(width), m_height(height), m_sums(size_t(width) * height * kChannels) {}
 
   int width() const { return m_width; }
   int height() const { return m_height; }
+  bool empty() const { return m_sums.empty(); }
   void add(int x, int y, const PathAovs& a);
-  // The mean of channel c of every pixel given the pixels' sample counts.
-  const double* pixel(int x, int y) const { return &m_sums[(size_t(y) * m_width + x) * kChannels]; }
+  // Adds another account film's sums (of the same size) to this one.
+  void merge(const AovFilm& other);
+  // A pixel's kChannels sums: emitted, direct, indirect, diffuse2, albedo (RGB each), normal
+  // (x, y, z), depth. Divided by the film pixel's sample count they are the accounts' means.
+  const ExactSum* pixel(int x, int y) const { return &m_sums[(size_t(y) * m_width + x) * kChannels]; }
+  // Every pixel's sums, row-major, kChannels per pixel.
+  std::vector<ExactSum>& sums() { return m_sums; }
+  const std::vector<ExactSum>& sums() const { return m_sums; }
 
  private:
   int m_width = 0, m_height = 0;
-  std::vector<double> m_sums;
+  std::vector<ExactSum> m_sums;
 };
 
 }  // namespace tray

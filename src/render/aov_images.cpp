@@ -26,14 +26,14 @@ AovImages make_aov_images(const Film& film, const AovFilm& aovs) {
       double cnt = double(p.count);
       a.count[i] = float(cnt);
       if (p.count == 0) continue;
-      const double* s = aovs.pixel(x, y);
+      const ExactSum* s = aovs.pixel(x, y);
       for (int k = 0; k < 6; ++k)
-        for (int c = 0; c < 3; ++c) (*rgb[k])[3 * i + c] = float(s[3 * k + c] / cnt);
-      a.depth[i] = float(s[18] / cnt);
+        for (int c = 0; c < 3; ++c) (*rgb[k])[3 * i + c] = float(s[3 * k + c].value() / cnt);
+      a.depth[i] = float(s[18].value() / cnt);
       // The variance of the pixel's mean luminance: the unbiased sample variance over n.
       double mean_y = (p.sum[0].value() * 0.2126 + p.sum[1].value() * 0.7152 + p.sum[2].value() * 0.0722) / cnt;
       if (p.count > 1) {
-        double var = (p.sum_sq - cnt * mean_y * mean_y) / (cnt - 1);
+        double var = (p.sum_sq.value() - cnt * mean_y * mean_y) / (cnt - 1);
         a.variance[i] = float(std::max(var, 0.0) / cnt);
       }
     }

@@ -20,27 +20,40 @@ void split_samples(uint64_t begin, uint64_t end, int rank, int size, uint64_t& b
 #ifdef TRAY_HAVE_MPI
 
 namespace {
-// One pixel on the wire: the three 128-bit sums as words, the count, the squared sum.
-struct WirePixel {
-  uint64_t words[6];
-  uint64_t count;
-  double sum_sq;
-};
-
-void add_pixels(void* in, void* inout, int* len, MPI_Datatype*) {
-  auto* a = static_cast<WirePixel*>(in);
-  auto* b = static_cast<WirePixel*>(inout);
+// Exact sums and counts travel as 128-bit integers, two 64-bit words each, and are added with
+// wrap-around: two's complement gives the bits of the signed sums.
+void add_words(void* in, void* inout, int* len, MPI_Datatype*) {
+  auto* a = static_cast<const uint64_t*>(in);
+  auto* b = static_cast<uint64_t*>(inout);
   for (int i = 0; i < *len; ++i) {
-    for (int c = 0; c < 3; ++c) {
-      uint128_t x = (uint128_t(a[i].words[2 * c + 1]) << 64) | a[i].words[2 * c];
-      uint128_t y = (uint128_t(b[i].words[2 * c + 1]) << 64) | b[i].words[2 * c];
-      uint128_t s = x + y;  // two's complement: the same bits as the signed sum
-      b[i].words[2 * c] = uint64_t(s);
-      b[i].words[2 * c + 1] = uint64_t(s >> 64);
-    }
-    b[i].count += a[i].count;
-    b[i].sum_sq += a[i].sum_sq;
+    uint128_t s = ((uint128_t(a[2 * i + 1]) << 64) | a[2 * i]) + ((uint128_t(b[2 * i + 1]) << 64) | b[2 * i]);
+    b[2 * i] = uint64_t(s);
+    b[2 * i + 1] = uint64_t(s >> 64);
   }
+}
+
+// Adds every rank's values into rank 0's.
+void reduce_to_root(const Distributed& d, std::vector<uint128_t>& values) {
+  std::vector<uint64_t> send(2 * values.size()), recv(d.rank == 0 ? send.size() : 0);
+  for (size_t i = 0; i < values.size(); ++i) {
+    send[2 * i] = uint64_t(values[i]);
+    send[2 * i + 1] = uint64_t(values[i] >> 64);
+  }
+  MPI_Datatype type;
+  MPI_Type_contiguous(16, MPI_BYTE, &type);
+  MPI_Type_commit(&type);
+  MPI_Op op;
+  MPI_Op_create(&add_words, /*commute=*/1, &op);
+  // In chunks, so that no message exceeds an int's count.
+  const size_t chunk = size_t(1) << 22;
+  for (size_t off = 0; off < values.size(); off += chunk) {
+    int len = int(std::min(chunk, values.size() - off));
+    MPI_Reduce(send.data() + 2 * off, d.rank == 0 ? recv.data() + 2 * off : nullptr, len, type, op, 0, MPI_COMM_WORLD);
+  }
+  MPI_Op_free(&op);
+  MPI_Type_free(&type);
+  if (d.rank != 0) return;
+  for (size_t i = 0; i < values.size(); ++i) values[i] = (uint128_t(recv[2 * i + 1]) << 64) | recv[2 * i];
 }
 }  // namespace
 
@@ -71,41 +84,33 @@ bool all_ranks_agree(const Distributed& d, uint64_t value) {
   return mn == mx;
 }
 
-void reduce_films(const Distributed& d, Film& film) {
+void reduce_films(const Distributed& d, Film& film, AovFilm* accounts) {
   if (!d.active()) return;
+  // Per pixel: the three colour sums, the squared-luminance sum, the count.
+  constexpr int kValues = 5;
   const size_t n = film.pixels().size();
-  std::vector<WirePixel> send(n), recv(d.rank == 0 ? n : 0);
+  std::vector<uint128_t> values(n * kValues);
   for (size_t i = 0; i < n; ++i) {
     const FilmPixel& p = film.pixels()[i];
-    for (int c = 0; c < 3; ++c) {
-      uint128_t v = uint128_t(p.sum[c].v);
-      send[i].words[2 * c] = uint64_t(v);
-      send[i].words[2 * c + 1] = uint64_t(v >> 64);
+    for (int c = 0; c < 3; ++c) values[i * kValues + c] = uint128_t(p.sum[c].v);
+    values[i * kValues + 3] = uint128_t(p.sum_sq.v);
+    values[i * kValues + 4] = p.count;
+  }
+  reduce_to_root(d, values);
+  if (d.rank == 0) {
+    for (size_t i = 0; i < n; ++i) {
+      FilmPixel& p = film.pixels()[i];
+      for (int c = 0; c < 3; ++c) p.sum[c].v = int128_t(values[i * kValues + c]);
+      p.sum_sq.v = int128_t(values[i * kValues + 3]);
+      p.count = uint64_t(values[i * kValues + 4]);
     }
-    send[i].count = p.count;
-    send[i].sum_sq = p.sum_sq;
   }
-  MPI_Datatype type;
-  MPI_Type_contiguous(int(sizeof(WirePixel)), MPI_BYTE, &type);
-  MPI_Type_commit(&type);
-  MPI_Op op;
-  MPI_Op_create(&add_pixels, /*commute=*/1, &op);
-  // In chunks, so that no message exceeds an int's count.
-  const size_t chunk = size_t(1) << 20;
-  for (size_t off = 0; off < n; off += chunk) {
-    int len = int(std::min(chunk, n - off));
-    MPI_Reduce(send.data() + off, d.rank == 0 ? recv.data() + off : nullptr, len, type, op, 0, MPI_COMM_WORLD);
-  }
-  MPI_Op_free(&op);
-  MPI_Type_free(&type);
-  if (d.rank != 0) return;
-  for (size_t i = 0; i < n; ++i) {
-    FilmPixel& p = film.pixels()[i];
-    for (int c = 0; c < 3; ++c)
-      p.sum[c].v = int128_t((uint128_t(recv[i].words[2 * c + 1]) << 64) | recv[i].words[2 * c]);
-    p.count = recv[i].count;
-    p.sum_sq = recv[i].sum_sq;
-  }
+  if (!accounts) return;
+  std::vector<uint128_t> sums(accounts->sums().size());
+  for (size_t i = 0; i < sums.size(); ++i) sums[i] = uint128_t(accounts->sums()[i].v);
+  reduce_to_root(d, sums);
+  if (d.rank == 0)
+    for (size_t i = 0; i < sums.size(); ++i) accounts->sums()[i].v = int128_t(sums[i]);
 }
 
 uint64_t reduce_sum(const Distributed& d, uint64_t v) {
@@ -121,7 +126,7 @@ bool built_with_mpi() { return false; }
 Distributed distributed_init(int*, char***) { return {}; }
 void distributed_finalize() {}
 bool all_ranks_agree(const Distributed&, uint64_t) { return true; }
-void reduce_films(const Distributed&, Film&) {}
+void reduce_films(const Distributed&, Film&, AovFilm*) {}
 uint64_t reduce_sum(const Distributed&, uint64_t v) { return v; }
 
 #endif

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "render/aov_film.h"
 #include "render/film.h"
 
 namespace tray {
@@ -28,8 +29,9 @@ void split_samples(uint64_t begin, uint64_t end, int rank, int size, uint64_t& m
 // True when every rank passed the same value (a scene hash, say).
 bool all_ranks_agree(const Distributed& d, uint64_t value);
 
-// Adds every rank's film into rank 0's; other ranks' films are left as they were.
-void reduce_films(const Distributed& d, Film& film);
+// Adds every rank's film (and, when given, its separate accounts) into rank 0's; other ranks'
+// films are left as they were.
+void reduce_films(const Distributed& d, Film& film, AovFilm* accounts = nullptr);
 
 // Sums a counter over the ranks (to rank 0).
 uint64_t reduce_sum(const Distributed& d, uint64_t v);

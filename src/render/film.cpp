@@ -9,7 +9,7 @@ void Film::merge(const Film& other) {
   for (size_t i = 0; i < m_pixels.size(); ++i) {
     for (int c = 0; c < 3; ++c) m_pixels[i].sum[c].add(other.m_pixels[i].sum[c]);
     m_pixels[i].count += other.m_pixels[i].count;
-    m_pixels[i].sum_sq += other.m_pixels[i].sum_sq;
+    m_pixels[i].sum_sq.add(other.m_pixels[i].sum_sq);
   }
 }
 

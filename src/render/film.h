@@ -13,7 +13,7 @@ namespace tray {
 struct FilmPixel {
   ExactSum sum[3];
   uint64_t count = 0;
-  double sum_sq = 0;  // sum of squared luminances, for the variance estimate (added in sample order)
+  ExactSum sum_sq;  // sum of squared luminances, for the variance estimate
 };
 
 class Film {
@@ -34,7 +34,7 @@ class Film {
     p.sum[1].add(L.g);
     p.sum[2].add(L.b);
     double lum = L.luminance();
-    p.sum_sq += lum * lum;
+    p.sum_sq.add(lum * lum);
     ++p.count;
   }
   // Adds another film's sums (of the same size) to this one.

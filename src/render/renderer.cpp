@@ -15,7 +15,7 @@ double pixel_relative_error(const FilmPixel& p) {
   if (p.count < 2) return kInfinity;
   double n = double(p.count);
   double mean = (p.sum[0].value() * 0.2126 + p.sum[1].value() * 0.7152 + p.sum[2].value() * 0.0722) / n;
-  double var = std::max(0.0, (p.sum_sq - n * mean * mean) / (n - 1));
+  double var = std::max(0.0, (p.sum_sq.value() - n * mean * mean) / (n - 1));
   return std::sqrt(var / n) / (std::fabs(mean) + 1e-3);
 }
 

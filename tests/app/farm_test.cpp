@@ -58,6 +58,62 @@ TEST_F(Farm, SplitAndMergeEqualsOneRender) {
   EXPECT_FALSE(fs::exists(path("bad.exr")));
 }
 
+// The separate accounts, and the filtered image made from them, survive splits, merges and
+// resumes bit for bit too.
+TEST_F(Farm, AccountsAndFilteredImagesOfSplitMergedAndResumedRendersEqualOneRender) {
+  const std::string opts = " -q --exr-float --spp 4000 --denoise atrous ";
+  auto w = test::run(tray("render " + scene + opts + "--aovs " + path("whole-aovs.exr") + " -o " + path("whole.exr")));
+  ASSERT_EQ(w.status, 0) << w.output;
+  // Split in three parts, merged in another order.
+  const char* ranges[3] = {"0:700", "700:2900", "2900:4000"};
+  for (int k = 0; k < 3; ++k)
+    ASSERT_EQ(test::run(tray("render " + scene + " -q --spp 4000 --spp-range " + ranges[k] + " --aovs " +
+                             path("p" + std::to_string(k) + "-aovs.exr") + " -o " + path("p" + std::to_string(k) + ".exr")))
+                  .status,
+              0);
+  auto m = test::run(tray("merge " + path("p2.exr") + " " + path("p0.exr") + " " + path("p1.exr") +
+                          " --exr-float --denoise atrous --aovs " + path("merged-aovs.exr") + " -o " + path("merged.exr")));
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_EQ(bytes(path("whole.exr")), bytes(path("merged.exr")));
+  EXPECT_EQ(bytes(path("whole.noisy.exr")), bytes(path("merged.noisy.exr")));
+  EXPECT_EQ(bytes(path("whole-aovs.exr")), bytes(path("merged-aovs.exr")));
+
+  // Stopped by a time budget with a checkpoint, then resumed: the checkpoint names the outputs,
+  // the accounts' file and the filter, which the resumed render uses again.
+  std::string ck = path("ck.exr");
+  auto b = test::run(tray("render " + scene + opts + "--time 0.2s --checkpoint " + ck + " --aovs " + path("r-aovs.exr") +
+                          " -o " + path("r.exr")));
+  ASSERT_EQ(b.status, 0) << b.output;
+  FilmInfo info;
+  AovFilm kept;
+  Film part = read_film(ck, info, &kept);
+  EXPECT_TRUE(info.accounts);
+  EXPECT_EQ(kept.width(), part.width());
+  if (part.at(0, 0).count == 4000) GTEST_SKIP() << "the render finished within its time budget";
+  auto r = test::run(tray("render --resume " + ck + " -q --exr-float"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(bytes(path("whole.exr")), bytes(path("r.exr")));
+  EXPECT_EQ(bytes(path("whole.noisy.exr")), bytes(path("r.noisy.exr")));
+  EXPECT_EQ(bytes(path("whole-aovs.exr")), bytes(path("r-aovs.exr")));
+}
+
+TEST_F(Farm, AccountsAreAskedOfFilmsThatKeepThem) {
+  std::string ck = path("plain-ck.exr");
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --spp 4 --checkpoint " + ck + " -o " + path("x.exr"))).status, 0);
+  auto r = test::run(tray("render --resume " + ck + " -q --aovs " + path("a.exr") + " -o " + path("y.exr")));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(ck + ": error: the checkpoint keeps no separate accounts"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("y.exr")));
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --spp 4 --spp-range 0:2 -o " + path("p.exr"))).status, 0);
+  auto m = test::run(tray("merge " + path("p.exr") + " --denoise jensen -o " + path("m.exr")));
+  EXPECT_EQ(m.status, 2) << m.output;
+  EXPECT_NE(m.output.find(path("p.exr") + ": error: the part keeps no separate accounts"), std::string::npos) << m.output;
+  EXPECT_FALSE(fs::exists(path("m.exr")));
+  auto d = test::run(tray("render " + scene + " -q --spp 4 --spp-range 0:2 --denoise atrous -o " + path("q.exr")));
+  EXPECT_EQ(d.status, 2) << d.output;
+  EXPECT_NE(d.output.find("tray merge --denoise"), std::string::npos) << d.output;
+}
+
 TEST_F(Farm, InterruptedAtRandomMomentsAndResumedEqualsOneRender) {
   auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(test::run(tray("render " + scene + " -q --exr-float --spp 2500 -o " + path("whole.exr"))).status, 0);

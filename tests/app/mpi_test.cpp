@@ -46,12 +46,22 @@ TEST(Distributed, MpirunGivesTheBitsOfOneProcess) {
   };
   std::string args = " render " + scene + " -q --exr-float --threads 1 -o ";
   ASSERT_EQ(test::run(test::tray_binary() + args + (dir / "one.exr").string()).status, 0);
+  // The separate accounts and the filtered image too.
+  std::string filtered = " --denoise atrous --aovs ";
+  ASSERT_EQ(test::run(test::tray_binary() + args + (dir / "f1.exr").string() + filtered + (dir / "a1.exr").string()).status, 0);
   std::string mpirun = "mpirun --oversubscribe --allow-run-as-root -np ";
   for (int n : {2, 3}) {
-    auto out = dir / ("n" + std::to_string(n) + ".exr");
-    auto r = test::run(mpirun + std::to_string(n) + " " + test::tray_binary() + args + out.string());
+    std::string k = std::to_string(n);
+    auto out = dir / ("n" + k + ".exr");
+    auto r = test::run(mpirun + k + " " + test::tray_binary() + args + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(read(dir / "one.exr"), read(out)) << n << " ranks";
+    auto f = test::run(mpirun + k + " " + test::tray_binary() + args + (dir / ("f" + k + ".exr")).string() + filtered +
+                       (dir / ("a" + k + ".exr")).string());
+    ASSERT_EQ(f.status, 0) << f.output;
+    EXPECT_EQ(read(dir / "f1.exr"), read(dir / ("f" + k + ".exr"))) << n << " ranks, filtered";
+    EXPECT_EQ(read(dir / "f1.noisy.exr"), read(dir / ("f" + k + ".noisy.exr"))) << n << " ranks, as rendered";
+    EXPECT_EQ(read(dir / "a1.exr"), read(dir / ("a" + k + ".exr"))) << n << " ranks, accounts";
   }
   // Under mpirun, options that need one process are refused clearly.
   auto bad = test::run(mpirun + "2 " + test::tray_binary() + args + (dir / "x.exr").string() + " --time 5s");

@@ -34,7 +34,7 @@ PixelEstimate estimate(const Film& f, int x, int y) {
   const FilmPixel& p = f.at(x, y);
   double n = double(p.count);
   double m = (0.2126 * p.sum[0].value() + 0.7152 * p.sum[1].value() + 0.0722 * p.sum[2].value()) / n;
-  return {m, std::max(0.0, (p.sum_sq - n * m * m) / (n - 1)) / n};
+  return {m, std::max(0.0, (p.sum_sq.value() - n * m * m) / (n - 1)) / n};
 }
 
 // The mean over pixels of (a - b)^2 / (var a + var b): about 1 when the two films estimate the

@@ -1,5 +1,6 @@
 // Films read back: a film with a valid checksum but sums no render makes is refused, so that
-// merging and resuming cannot overflow the exact sums.
+// merging and resuming cannot overflow the exact sums; the separate accounts come back bit for
+// bit; films of the first version are still read.
 #include "io/film_io.h"
 
 #include <gtest/gtest.h>
@@ -42,12 +43,68 @@ TEST(FilmIo, SumsNoRenderMakesAreRefused) {
   f.at(2, 1).count = kMaxFilmSamples + 1;
   EXPECT_EQ(error_of(f, path), path + ": error: the film is damaged: pixel (2, 1) holds sums that no render makes");
   f = film;
-  f.at(2, 1).sum_sq = NAN;
+  f.at(2, 1).sum_sq.v = 2 * int128_t(ExactSum::kMaxValue * ExactSum::kScale + 1);  // more than one sample adds
   EXPECT_EQ(error_of(f, path), path + ": error: the film is damaged: pixel (2, 1) holds sums that no render makes");
   f = film;
-  f.at(0, 1).sum_sq = -1;
+  f.at(0, 1).sum_sq.v = -1;
   EXPECT_EQ(error_of(f, path), path + ": error: the film is damaged: pixel (0, 1) holds sums that no render makes");
   std::filesystem::remove_all(dir);
+}
+
+TEST(FilmIo, AccountsComeBackBitForBit) {
+  auto dir = test::temp_dir("film-io");
+  const std::string path = (dir / "a.exr").string();
+  Film film(4, 3);
+  AovFilm accounts(4, 3);
+  PathAovs a;
+  a.direct = Rgb(0.25f, 3.5f, 1e-7f);
+  a.indirect = Rgb(-0.0f, 2, 7);
+  a.albedo = Rgb(0.8f, 0.1f, 0.5f);
+  a.normal = Vec3(0.6f, -0.8f, 0);
+  a.depth = 12.75f;
+  for (int s = 0; s < 3; ++s) {
+    film.add_sample(1, 2, Rgb(1, 2, 3));
+    accounts.add(1, 2, a);
+  }
+  write_film(path, film, FilmInfo{"s.json", 1, 2, 0, 4, "{}"}, &accounts);
+  FilmInfo info;
+  AovFilm back;
+  Film f = read_film(path, info, &back);
+  EXPECT_TRUE(info.accounts);
+  ASSERT_EQ(back.sums().size(), accounts.sums().size());
+  for (size_t i = 0; i < back.sums().size(); ++i) EXPECT_TRUE(back.sums()[i].v == accounts.sums()[i].v) << i;
+  EXPECT_EQ(f.at(1, 2).count, 3u);
+  EXPECT_DOUBLE_EQ(back.pixel(1, 2)[18].value(), 3 * 12.75);
+  // A film without them says so, and gives none.
+  write_film(path, film, FilmInfo{"s.json", 1, 2, 0, 4, "{}"});
+  read_film(path, info, &back);
+  EXPECT_FALSE(info.accounts);
+  EXPECT_TRUE(back.empty());
+  // Accounts no render makes: more than the pixel's samples can add.
+  accounts.sums()[AovFilm::kChannels * 6 + 4].v = 4 * int128_t(ExactSum::kMaxValue * ExactSum::kScale + 1);
+  write_film(path, film, FilmInfo{"s.json", 1, 2, 0, 4, "{}"}, &accounts);
+  try {
+    read_film(path, info, &back);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": error: the film is damaged: pixel (2, 1) holds sums that no render makes");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(FilmIo, FilmsOfTheFirstVersionAreRead) {
+  // A partial film written by a tray whose squared-luminance sums were doubles.
+  FilmInfo info;
+  Film f = read_film(std::string(TRAY_SOURCE_DIR) + "/tests/bad-input/films/part-a.exr", info);
+  EXPECT_FALSE(info.accounts);
+  uint64_t samples = 0;
+  for (const FilmPixel& p : f.pixels()) {
+    samples += p.count;
+    double mean_y = (p.sum[0].value() * 0.2126 + p.sum[1].value() * 0.7152 + p.sum[2].value() * 0.0722) / double(p.count);
+    // The squares' mean is at least the mean's square.
+    if (p.count > 0) EXPECT_GE(p.sum_sq.value() / double(p.count), mean_y * mean_y * (1 - 1e-9));
+  }
+  EXPECT_GT(samples, 0u);
 }
 
 }  // namespace

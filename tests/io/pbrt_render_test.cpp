@@ -173,7 +173,7 @@ Comparison compare(const Film& f, const Image& ref) {
         const FilmPixel& p = f.at(x, y);
         double k = double(p.count), l = 0.2126 * test::pixel_mean(f, x, y, 0) + 0.7152 * test::pixel_mean(f, x, y, 1) +
                                         0.0722 * test::pixel_mean(f, x, y, 2);
-        double var = k > 1 ? std::max(0.0, p.sum_sq / k - l * l) / (k - 1) : 0;
+        double var = k > 1 ? std::max(0.0, p.sum_sq.value() / k - l * l) / (k - 1) : 0;
         c.noise += var / (b * b + 0.01) / (3 * n);
       }
   c.brightness = (c.ref_mean[0] + c.ref_mean[1] + c.ref_mean[2]) / 3;
