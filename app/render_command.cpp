@@ -81,9 +81,14 @@ uint64_t scene_hash(const std::string& text, const RenderSettings& s) {
   return h;
 }
 
-// The command-line settings that a resumed render must use again.
-std::string settings_json(const RenderArgs& a) {
+// The command-line settings that a resumed render must use again, and (under mpirun) which
+// rank of how many wrote the film.
+std::string settings_json(const RenderArgs& a, const Distributed& dist) {
   nlohmann::json j = nlohmann::json::object();
+  if (dist.active()) {
+    j["rank"] = dist.rank;
+    j["ranks"] = dist.size;
+  }
   if (a.spp) j["spp"] = *a.spp;
   if (a.max_depth) j["max_depth"] = *a.max_depth;
   if (a.seed) j["seed"] = *a.seed;
@@ -96,10 +101,11 @@ std::string settings_json(const RenderArgs& a) {
   if (!a.outputs.empty()) j["outputs"] = a.outputs;
   if (a.aovs) j["aovs"] = *a.aovs;
   if (a.denoise) j["denoise"] = *a.denoise;
+  if (a.exr_float32) j["exr_float"] = true;
   return j.dump();
 }
 
-void apply_settings_json(const std::string& text, RenderArgs& a, const std::string& file) {
+void apply_settings_json(const std::string& text, RenderArgs& a, const std::string& file, Distributed& written_by) {
   try {
     auto j = nlohmann::json::parse(text);
     // The command line's limits hold for settings read back from a checkpoint too.
@@ -121,6 +127,11 @@ void apply_settings_json(const std::string& text, RenderArgs& a, const std::stri
     if (a.outputs.empty() && j.contains("outputs")) a.outputs = j["outputs"].get<std::vector<std::string>>();
     if (!a.aovs && j.contains("aovs")) a.aovs = j["aovs"].get<std::string>();
     if (!a.denoise && j.contains("denoise")) a.denoise = j["denoise"].get<std::string>();
+    if (j.contains("exr_float")) a.exr_float32 = a.exr_float32 || j["exr_float"].get<bool>();
+    if (j.contains("ranks")) {
+      written_by.size = integer("ranks", 2, 1 << 24);
+      written_by.rank = integer("rank", 0, written_by.size - 1);
+    }
   } catch (const InputError&) {
     throw;
   } catch (const std::exception&) {
@@ -203,16 +214,37 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
   // From the start, so that a signal during loading is handled too.
   RenderProgress progress;
   install_interrupt_handlers(&progress.cancel);
+  // Under mpirun, a rank that fails while setting up tells the others at the one collective
+  // call of the set-up (agree_to_start); one that fails while the others render stops them all.
+  enum class Phase { kSetup, kRendering, kDone } phase = Phase::kSetup;
+  auto fail = [&](int status) {
+    remove_interrupt_handlers();
+    if (dist.active() && phase == Phase::kSetup) agree_to_start(dist, false, 0);
+    if (dist.active() && phase == Phase::kRendering) abort_all_ranks(status);
+    return status;
+  };
   try {
-    // A resumed render takes its scene and settings from the checkpoint.
+    // A resumed render takes its scene and settings from the checkpoint; under mpirun each rank
+    // resumes its own file of the set the ranks wrote.
     Film film;
     AovFilm aov_film;
     FilmInfo resumed;
     bool resuming = args.resume.has_value();
+    const std::string resume_file = resuming && dist.active() ? rank_file(*args.resume, dist.rank) : args.resume.value_or("");
     if (resuming) {
-      film = read_film(*args.resume, resumed, &aov_film);
+      film = read_film(resume_file, resumed, &aov_film);
       if (args.scene.empty()) args.scene = resumed.scene;
-      apply_settings_json(resumed.settings, args, *args.resume);
+      Distributed written_by;
+      apply_settings_json(resumed.settings, args, resume_file, written_by);
+      if (written_by.size != dist.size || written_by.rank != dist.rank) {
+        std::string base = resume_file;
+        if (std::string suffix = fmt::format(".rank{}.exr", written_by.rank); base.ends_with(suffix))
+          base = base.substr(0, base.size() - suffix.size()) + ".exr";
+        throw InputError(located(resume_file, 0,
+                                 written_by.size == 1 ? "the checkpoint is of a render on one process: resume it without mpirun"
+                                 : fmt::format("the checkpoint is rank {}'s of a render on {} MPI ranks: resume the set with mpirun -np {} tray render --resume {}",
+                                               written_by.rank, written_by.size, written_by.size, base)));
+      }
     }
     if (args.scene.empty()) throw InputError("tray render: no scene file given");
 
@@ -266,7 +298,13 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
         throw InputError(fmt::format("--spp-range: {} goes past the render's {} samples per pixel (set --spp to the total)", *args.spp_range, s.spp));
     }
     double time_budget = args.time_budget ? parse_duration(*args.time_budget, "--time") : 0;
-    if (time_budget > 0 && !args.spp) end = begin + (1ull << 24);  // the budget decides
+    // The budget decides, up to 2^24 samples; under mpirun the ranks split the scene's
+    // samples per pixel (so that a resumed render's blocks are the same), and the budget stops
+    // them sooner or the samples do.
+    if (time_budget > 0 && !args.spp && !dist.active()) end = begin + (1ull << 24);
+    // Under mpirun, this rank's block of the sample indices.
+    uint64_t rank_begin = begin, rank_end = end;
+    if (dist.active()) split_samples(begin, end, dist.rank, dist.size, rank_begin, rank_end);
     double ckpt_every = args.checkpoint_every ? parse_duration(*args.checkpoint_every, "--checkpoint-every") : 60;
     double preview_every = args.preview_every ? parse_duration(*args.preview_every, "--preview-every") : 0;
 
@@ -278,34 +316,39 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     // render writes (checkpoints, partial films), so that resumed and merged renders have them.
     const bool accounts = args.aovs || denoiser != Denoiser::kNone || (resuming && resumed.accounts);
     if (resuming && accounts && !resumed.accounts)
-      throw InputError(located(*args.resume, 0, "the checkpoint keeps no separate accounts (it was rendered without --aovs or --denoise); resume it without them"));
-    FilmInfo info{args.scene, scene_hash(text, s), s.seed, begin, end, settings_json(args)};
+      throw InputError(located(resume_file, 0, "the checkpoint keeps no separate accounts (it was rendered without --aovs or --denoise); resume it without them"));
+    // A rank's films (checkpoints, partial films) cover its own block.
+    FilmInfo info{args.scene, scene_hash(text, s), s.seed, rank_begin, rank_end, settings_json(args, dist)};
     if (resuming) {
       if (resumed.scene_hash != info.scene_hash || resumed.seed != info.seed)
-        throw InputError(located(*args.resume, 0, "the checkpoint is of another scene or other settings than " + args.scene));
-      if (film.width() != s.width || film.height() != s.height || resumed.sample_begin != begin)
-        throw InputError(located(*args.resume, 0, "the checkpoint does not match the render's resolution or sample range"));
+        throw InputError(located(resume_file, 0, "the checkpoint is of another scene or other settings than " + args.scene));
+      if (film.width() != s.width || film.height() != s.height || resumed.sample_begin != rank_begin)
+        throw InputError(located(resume_file, 0, "the checkpoint does not match the render's resolution or sample range"));
     } else {
       film = Film(s.width, s.height);
     }
     if (args.noise && !(*args.noise > 0 && *args.noise < 1)) throw InputError("--noise: expected a relative error in (0, 1), e.g. 0.01");
-    if (dist.active()) {
-      if (args.noise) throw InputError("tray render: --noise works on one process, not under mpirun");
-      if (resuming || args.checkpoint || args.time_budget || args.preview_every)
-        throw InputError("tray render: --resume, --checkpoint, --time and --preview-every work on one process, not under mpirun");
-      if (!all_ranks_agree(dist, info.scene_hash ^ mix64(info.seed)))
+    if (dist.active() && (args.noise || args.preview_every))
+      throw InputError("tray render: --noise and --preview-every work on one process, not under mpirun");
+    // Under mpirun every rank keeps its own checkpoint of the set (rank_file).
+    const std::string checkpoint = args.checkpoint.value_or(resuming ? *args.resume : default_checkpoint(outputs[0]));
+    const std::string my_checkpoint = dist.active() ? rank_file(checkpoint, dist.rank) : checkpoint;
+    if (dist.rank == 0)
+      for (const auto& o : outputs) check_writable(o);
+    if (args.checkpoint) check_writable(my_checkpoint);
+    scene.prepare();
+    switch (agree_to_start(dist, true, info.scene_hash ^ mix64(info.seed))) {
+      case Agreement::kStart: break;
+      case Agreement::kFailed: phase = Phase::kDone; return fail(2);  // the rank that failed says why
+      case Agreement::kDiffer:
+        phase = Phase::kDone;
         throw std::runtime_error(fmt::format("the MPI ranks loaded different scenes or settings from {}", args.scene));
     }
-    std::string checkpoint = args.checkpoint.value_or(resuming ? *args.resume : default_checkpoint(outputs[0]));
-    for (const auto& o : outputs) check_writable(o);
-    if (args.checkpoint) check_writable(checkpoint);
-    scene.prepare();
+    phase = Phase::kRendering;
 
     RenderOptions opt;
     opt.threads = args.threads.value_or(0);
-    opt.sample_begin = begin;
-    uint64_t rank_end = end;
-    if (dist.active()) split_samples(begin, end, dist.rank, dist.size, opt.sample_begin, rank_end);
+    opt.sample_begin = rank_begin;
     if (accounts) {
       if (!resuming) aov_film = AovFilm(s.width, s.height);
       opt.aovs = &aov_film;
@@ -368,8 +411,8 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
           target = std::clamp(target, 0.05, 2.0);
           pass_spp = std::max<uint64_t>(1, uint64_t(target / seconds_per_spp));
         }
-        if (args.checkpoint && seconds_since(last_ckpt) >= ckpt_every && level < end) {
-          write_film(checkpoint, film, info, kept);
+        if (args.checkpoint && seconds_since(last_ckpt) >= ckpt_every && level < rank_end) {
+          write_film(my_checkpoint, film, info, kept);
           last_ckpt = Clock::now();
         }
         if (preview_every > 0 && seconds_since(last_preview) >= preview_every && level < end) {
@@ -380,19 +423,38 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
       }
     }
     if (dist.active()) {
+      // Every rank saves its own block before the films are added (rank 0's becomes the sum).
+      const int sig = interrupt_signal();
+      if (args.checkpoint || sig != 0) write_film(my_checkpoint, film, info, kept);
+      if (sig != 0) {
+        // No collective call after a signal: mpirun ends the ranks a moment after it.
+        phase = Phase::kDone;
+        remove_interrupt_handlers();
+        if (dist.rank == 0) {
+          std::string set = rank_file(checkpoint, 0);
+          set.replace(set.rfind(".rank0"), 6, ".rank*");
+          fmt::print(stderr, "tray: interrupted; every rank saved its samples so far in {}\n", set);
+          fmt::print(stderr, "tray: continue with: mpirun -np {} tray render --resume {}\n", dist.size, checkpoint);
+          fmt::print(stderr, "tray: the image so far: tray merge {} -o IMAGE.exr\n", set);
+        }
+        return sig == SIGTERM ? 143 : 130;
+      }
       reduce_films(dist, film, accounts ? &aov_film : nullptr);
       total.rays = reduce_sum(dist, total.rays);
       total.rejected = reduce_sum(dist, total.rejected);
+      phase = Phase::kDone;
       if (dist.rank != 0) {
         remove_interrupt_handlers();
         return 0;
       }
     }
+    phase = Phase::kDone;
     total.seconds = seconds_since(start);
     // The handlers stay until every file is written, so that a signal now still saves the work.
     write_outputs(outputs, film, kept, partial ? &info : nullptr, denoiser, args.aovs, args.exr_float32);
-    int sig = interrupt_signal();
-    if (args.checkpoint || sig != 0) write_film(checkpoint, film, info, kept);
+    // Under mpirun the ranks' checkpoints are written; a signal now comes after the work is done.
+    int sig = dist.active() ? 0 : interrupt_signal();
+    if ((args.checkpoint || sig != 0) && !dist.active()) write_film(checkpoint, film, info, kept);
     remove_interrupt_handlers();
     if (sig != 0) {
       fmt::print(stderr, "tray: interrupted after {} of every pixel's samples; the work so far is in {}\n",
@@ -414,13 +476,11 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     for (const auto& o : outputs) fmt::print(stderr, "tray: wrote {}\n", o);
     return 0;
   } catch (const InputError& e) {
-    remove_interrupt_handlers();
     fmt::print(stderr, "{}\n", e.what());
-    return 2;
+    return fail(2);
   } catch (const std::exception& e) {
-    remove_interrupt_handlers();
     fmt::print(stderr, "tray: error: {}\n", e.what());
-    return 1;
+    return fail(1);
   }
 }
 

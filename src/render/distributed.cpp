@@ -1,7 +1,10 @@
 #include "render/distributed.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 #ifdef TRAY_HAVE_MPI
@@ -9,6 +12,11 @@
 #endif
 
 namespace tray {
+
+std::string rank_file(const std::string& path, int rank) {
+  std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + ".rank" + std::to_string(rank) + p.extension().string())).string();
+}
 
 void split_samples(uint64_t begin, uint64_t end, int rank, int size, uint64_t& b, uint64_t& e) {
   uint64_t n = end - begin, base = n / uint64_t(size), extra = n % uint64_t(size);
@@ -76,12 +84,20 @@ void distributed_finalize() {
   if (inited && !finalized) MPI_Finalize();
 }
 
-bool all_ranks_agree(const Distributed& d, uint64_t value) {
-  if (!d.active()) return true;
-  uint64_t lo = value, hi = value, mn, mx;
-  MPI_Allreduce(&lo, &mn, 1, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(&hi, &mx, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
-  return mn == mx;
+Agreement agree_to_start(const Distributed& d, bool ok, uint64_t value) {
+  if (!d.active()) return ok ? Agreement::kStart : Agreement::kFailed;
+  // MIN of (value, ok) and MAX of (value, !ok): a failure anywhere shows in the maximum.
+  uint64_t lo[2] = {value, ok ? 1u : 0u}, hi[2] = {value, ok ? 0u : 1u}, mn[2], mx[2];
+  MPI_Allreduce(lo, mn, 2, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(hi, mx, 2, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+  if (mx[1] != 0) return Agreement::kFailed;
+  return mn[0] == mx[0] ? Agreement::kStart : Agreement::kDiffer;
+}
+
+void abort_all_ranks(int status) {
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, status);
+  std::abort();  // MPI_Abort does not return
 }
 
 void reduce_films(const Distributed& d, Film& film, AovFilm* accounts) {
@@ -125,7 +141,8 @@ uint64_t reduce_sum(const Distributed& d, uint64_t v) {
 bool built_with_mpi() { return false; }
 Distributed distributed_init(int*, char***) { return {}; }
 void distributed_finalize() {}
-bool all_ranks_agree(const Distributed&, uint64_t) { return true; }
+Agreement agree_to_start(const Distributed&, bool ok, uint64_t) { return ok ? Agreement::kStart : Agreement::kFailed; }
+void abort_all_ranks(int status) { std::exit(status); }
 void reduce_films(const Distributed&, Film&, AovFilm*) {}
 uint64_t reduce_sum(const Distributed&, uint64_t v) { return v; }
 

@@ -26,8 +26,20 @@ bool built_with_mpi();
 // order, and differ in length by at most one sample.
 void split_samples(uint64_t begin, uint64_t end, int rank, int size, uint64_t& my_begin, uint64_t& my_end);
 
-// True when every rank passed the same value (a scene hash, say).
-bool all_ranks_agree(const Distributed& d, uint64_t value);
+// Called once by every rank when its set-up has ended, well (ok) or not: kStart when every
+// rank's set-up succeeded and all passed the same value (a scene hash, say), kFailed when one
+// failed (it reports why), kDiffer when the values differ. Being the only collective call
+// before rendering, it lets ranks that fail alone (a damaged checkpoint of their own) stop
+// every rank instead of leaving them waiting.
+enum class Agreement { kStart, kFailed, kDiffer };
+Agreement agree_to_start(const Distributed& d, bool ok, uint64_t value);
+
+// Ends the processes of every rank with `status`: for a failure on one rank once the others
+// have gone on to where they wait for it.
+[[noreturn]] void abort_all_ranks(int status);
+
+// The file of `rank` in a set of per-rank files named after `path`: "ck.exr" -> "ck.rank2.exr".
+std::string rank_file(const std::string& path, int rank);
 
 // Adds every rank's film (and, when given, its separate accounts) into rank 0's; other ranks'
 // films are left as they were.
