@@ -175,11 +175,12 @@ Denoiser denoiser_of(const std::optional<std::string>& name) {
   }
 }
 
-void check_aovs_path(const std::optional<std::string>& aovs) {
+// The accounts' file: its type, and (where it is written) that it can be.
+void check_aovs_path(const std::optional<std::string>& aovs, bool writes) {
   if (!aovs) return;
   std::string ext = fs::path(*aovs).extension().string();
   if (ext != ".exr" && ext != ".pfm") throw InputError(fmt::format("{}: error: --aovs writes .exr or .pfm", *aovs));
-  check_writable(*aovs);
+  if (writes) check_writable(*aovs);
 }
 
 uint64_t min_count(const Film& f) {
@@ -308,7 +309,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     double ckpt_every = args.checkpoint_every ? parse_duration(*args.checkpoint_every, "--checkpoint-every") : 60;
     double preview_every = args.preview_every ? parse_duration(*args.preview_every, "--preview-every") : 0;
 
-    check_aovs_path(args.aovs);
+    check_aovs_path(args.aovs, dist.rank == 0);  // rank 0 writes every output
     const Denoiser denoiser = denoiser_of(args.denoise);
     if (denoiser != Denoiser::kNone && partial)
       throw InputError("--denoise: a partial render (--spp-range) is filtered when its parts are merged: tray merge --denoise");
@@ -491,7 +492,7 @@ int run_merge(const MergeArgs& args) {
     if (parts.empty()) throw InputError("tray merge: no partial films given");
     if (outputs.empty()) throw InputError("tray merge: no output given (-o)");
     for (const auto& o : outputs) image_format_for(o);
-    check_aovs_path(args.aovs);
+    check_aovs_path(args.aovs, true);
     const Denoiser denoiser = denoiser_of(args.denoise);
     const bool accounts = args.aovs || denoiser != Denoiser::kNone;
     // Every part must keep the accounts that the outputs need.
