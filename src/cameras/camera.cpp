@@ -1,40 +1,69 @@
 #include "cameras/camera.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tray {
 
-Camera::Camera(const Transform& c2w, float fov_deg, int width, int height, float lens_radius, float focus_distance)
-    : m_width(width), m_height(height), m_lens_radius(lens_radius), m_focus_distance(focus_distance) {
+Camera::Camera(const CameraDesc& desc, int width, int height)
+    : m_projection(desc.projection), m_mapping(desc.mapping), m_width(width), m_height(height),
+      m_lens_radius(desc.projection == Projection::kSpherical ? 0 : desc.lens_radius), m_focus_distance(desc.focus_distance) {
+  const Transform& c2w = desc.camera_to_world;
   m_origin = c2w.point(Vec3(0, 0, 0));
   m_right = normalize(c2w.vector(Vec3(1, 0, 0)));
   m_up = normalize(c2w.vector(Vec3(0, 1, 0)));
   m_forward = normalize(c2w.vector(Vec3(0, 0, 1)));
-  float t = std::tan(radians(fov_deg) * 0.5f);
+  float half = desc.projection == Projection::kOrthographic ? 0.5f * desc.view_size : std::tan(radians(desc.fov) * 0.5f);
   float aspect = float(width) / float(height);
   if (aspect >= 1) {
-    m_scale_y = t;
-    m_scale_x = t * aspect;
+    m_scale_y = half;
+    m_scale_x = half * aspect;
   } else {
-    m_scale_x = t;
-    m_scale_y = t / aspect;
+    m_scale_x = half;
+    m_scale_y = half / aspect;
   }
 }
 
 Ray Camera::generate_ray(float fx, float fy, Vec2 u_lens) const {
+  if (m_projection == Projection::kSpherical) return spherical_ray(fx, fy);
   float x = (2.0f * fx / float(m_width) - 1.0f) * m_scale_x;
   float y = (1.0f - 2.0f * fy / float(m_height)) * m_scale_y;
-  Vec3 d_cam(x, y, 1.0f);  // camera-space direction, not normalised
-  Vec3 o_cam(0, 0, 0);
+  // Camera-space origin and direction (not normalised): from the eye through the image plane at
+  // z = 1, or from the window's point straight ahead.
+  const bool ortho = m_projection == Projection::kOrthographic;
+  Vec3 o_cam = ortho ? Vec3(x, y, 0) : Vec3(0, 0, 0);
+  Vec3 d_cam = ortho ? Vec3(0, 0, 1) : Vec3(x, y, 1);
   if (m_lens_radius > 0) {
     Vec2 l = square_to_disc_concentric(u_lens) * m_lens_radius;
-    Vec3 focus = d_cam * m_focus_distance;  // the point on the plane of focus (z = focus_distance)
-    o_cam = Vec3(l.x, l.y, 0);
+    // The point on the plane of focus (z = focus_distance).
+    Vec3 focus = ortho ? o_cam + d_cam * m_focus_distance : d_cam * m_focus_distance;
+    o_cam = o_cam + Vec3(l.x, l.y, 0);
     d_cam = focus - o_cam;
   }
   Vec3 o = m_origin + m_right * o_cam.x + m_up * o_cam.y;
   Vec3 d = normalize(m_right * d_cam.x + m_up * d_cam.y + m_forward * d_cam.z);
   return Ray{o, d, kInfinity};
+}
+
+Ray Camera::spherical_ray(float fx, float fy) const {
+  const float u = std::clamp(fx / float(m_width), 0.0f, 1.0f), v = std::clamp(fy / float(m_height), 0.0f, 1.0f);
+  Vec3 c;  // camera space
+  if (m_mapping == SphericalMapping::kEqualArea) {
+    Vec3 s = square_to_sphere_equal_area(Vec2(u, v));
+    c = Vec3(s.x, s.z, s.y);  // the square's pole is the camera's up (pbrt-v4 swaps y and z)
+  } else {
+    // theta from up (top row) to down (bottom row); phi across the image.
+    const float theta = kPi * v, sin_theta = std::sin(theta), cos_theta = std::cos(theta);
+    if (m_mapping == SphericalMapping::kEquirectangular) {
+      const float phi = 2 * kPi * u;  // from +x toward +z
+      c = Vec3(sin_theta * std::cos(phi), cos_theta, sin_theta * std::sin(phi));
+    } else {
+      const float phi = 2 * kPi * (u - 0.5f);  // from forward toward the right
+      c = Vec3(sin_theta * std::sin(phi), cos_theta, sin_theta * std::cos(phi));
+    }
+  }
+  Vec3 d = normalize(m_right * c.x + m_up * c.y + m_forward * c.z);
+  return Ray{m_origin, d, kInfinity};
 }
 
 }  // namespace tray

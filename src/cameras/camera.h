@@ -1,25 +1,46 @@
-// Perspective camera: a pinhole (lens_radius 0) or a thin lens focused at focus_distance
-// (Kolb, Mitchell, Hanrahan 1995; pbrt-v4 sec. 5.2.3).
+// The camera: perspective (a pinhole, or a thin lens focused at focus_distance: Kolb, Mitchell,
+// Hanrahan 1995; pbrt-v4 sec. 5.2.3), orthographic (parallel rays from a window, optionally
+// through a thin lens, pbrt-v4 sec. 5.2.1) or spherical (every direction around one point,
+// pbrt-v4 sec. 5.3).
 //
-// Camera space: +x right, +y up, +z forward (the viewing direction). The field of view spans
-// the shorter image side. Pixel (0, 0) is the top-left corner of the image.
+// Camera space: +x right, +y up, +z forward (the viewing direction). The field of view and the
+// orthographic window span the shorter image side. Pixel (0, 0) is the top-left corner.
 #pragma once
-#include "core/transform.h"
+#include <cstdint>
+
 #include "core/ray.h"
+#include "core/transform.h"
 #include "core/warp.h"
 
 namespace tray {
 
+enum class Projection : uint8_t { kPerspective, kOrthographic, kSpherical };
+
+// How a spherical camera lays the sphere out on the image.
+enum class SphericalMapping : uint8_t {
+  kPanorama,         // latitude-longitude: forward at the centre, up at the top, turning right across
+  kEquirectangular,  // pbrt-v4's latitude-longitude layout: +x at the left edge, +z a quarter across
+  kEqualArea,        // pbrt-v4's equal-area octahedral square: up at the centre, down at the corners
+};
+
+// What a scene says of its camera.
+struct CameraDesc {
+  Transform camera_to_world;
+  Projection projection = Projection::kPerspective;
+  float fov = 40;              // perspective: degrees across the shorter image side
+  float view_size = 2;         // orthographic: the window's extent across the shorter side (scene units)
+  float lens_radius = 0;       // perspective and orthographic; 0 is a pinhole
+  float focus_distance = 1;
+  SphericalMapping mapping = SphericalMapping::kPanorama;
+};
+
 class Camera {
  public:
   Camera() = default;
-  // camera_to_world maps camera space (as above) to the world; fov_deg is the full field of view
-  // across the shorter image side.
-  Camera(const Transform& camera_to_world, float fov_deg, int width, int height, float lens_radius = 0,
-         float focus_distance = 1);
+  Camera(const CameraDesc& desc, int width, int height);
 
   // The ray through film position (fx, fy) in pixels (continuous, in [0, width] x [0, height]),
-  // through lens position u in [0,1)^2 (ignored by a pinhole).
+  // through lens position u in [0,1)^2 (ignored without a lens).
   Ray generate_ray(float fx, float fy, Vec2 u_lens) const;
 
   int width() const { return m_width; }
@@ -27,8 +48,12 @@ class Camera {
   bool has_lens() const { return m_lens_radius > 0; }
 
  private:
+  Ray spherical_ray(float fx, float fy) const;
+
+  Projection m_projection = Projection::kPerspective;
+  SphericalMapping m_mapping = SphericalMapping::kPanorama;
   Vec3 m_origin, m_right, m_up, m_forward;  // world-space camera frame (unit vectors)
-  float m_scale_x = 1, m_scale_y = 1;       // tan(fov/2) per axis, scaled by the aspect
+  float m_scale_x = 1, m_scale_y = 1;       // half the view per axis: tan(fov/2) or half the window, by the aspect
   int m_width = 1, m_height = 1;
   float m_lens_radius = 0, m_focus_distance = 1;
 };

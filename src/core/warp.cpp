@@ -1,5 +1,7 @@
 #include "core/warp.h"
 
+#include <algorithm>
+
 namespace tray {
 
 Vec3 square_to_uniform_sphere(Vec2 u) {
@@ -34,6 +36,36 @@ Vec2 square_to_triangle(Vec2 u) {
     b0 = u.x - b1;
   }
   return {b0, b1};
+}
+
+Vec3 square_to_sphere_equal_area(Vec2 u) {
+  // |x'| + |y'| = r are the square's diamonds, each the circle at height z = +-(1 - r^2) (the
+  // outer ones, r > 1, mirrored to the lower hemisphere); the angle along a diamond is linear.
+  float x = 2 * u.x - 1, y = 2 * u.y - 1;
+  float a = std::fabs(x), b = std::fabs(y);
+  float signed_distance = 1 - (a + b);
+  float r = 1 - std::fabs(signed_distance);
+  float phi = (r == 0 ? 1 : (b - a) / r + 1) * (kPi / 4);
+  float z = std::copysign(1 - r * r, signed_distance);
+  float s = r * safe_sqrt(2 - r * r);
+  return {std::copysign(std::cos(phi), x) * s, std::copysign(std::sin(phi), y) * s, z};
+}
+
+Vec2 sphere_to_square_equal_area(Vec3 d) {
+  float x = std::fabs(d.x), y = std::fabs(d.y), z = std::fabs(d.z);
+  float r = safe_sqrt(1 - z);
+  float a = std::max(x, y), b = std::min(x, y);
+  float phi = a == 0 ? 0 : std::atan(b / a) * (2 / kPi);  // the angle within the octant, in [0, 1/2]
+  if (x < y) phi = 1 - phi;
+  float v = phi * r, u = r - v;
+  if (d.z < 0) {
+    std::swap(u, v);
+    u = 1 - u;
+    v = 1 - v;
+  }
+  u = std::copysign(u, d.x);
+  v = std::copysign(v, d.y);
+  return {0.5f * (u + 1), 0.5f * (v + 1)};
 }
 
 }  // namespace tray

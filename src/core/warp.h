@@ -58,6 +58,13 @@ inline float uniform_hemisphere_pdf(Vec3 w) { return w.z > 0 ? kInv2Pi : 0.0f; }
 Vec3 square_to_uniform_cone(Vec2 u, float cos_max);
 inline float uniform_cone_pdf(float cos_max) { return 1.0f / (2.0f * kPi * (1.0f - cos_max)); }
 
+// The equal-area octahedral map between the unit square and the sphere (Clarberg 2008, "Fast
+// Equal-Area Mapping of the (Hemi)Sphere using SIMD"), as pbrt-v4 uses it for environment maps
+// and its spherical camera: the square's centre is +z, its corners -z, the diamond between its
+// edges' midpoints the equator; uniform density 1/(4 pi). sphere_to_square is its inverse.
+Vec3 square_to_sphere_equal_area(Vec2 u);
+Vec2 sphere_to_square_equal_area(Vec3 d);
+
 // Uniform barycentrics (b0, b1) on a triangle (Heitz 2019's low-distortion map); the density is
 // 1/area in the triangle's own measure.
 Vec2 square_to_triangle(Vec2 u);

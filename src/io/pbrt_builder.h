@@ -203,6 +203,7 @@ class PbrtBuilder : public PbrtTarget {
     std::string type = "perspective";
     Transform camera_to_world;
     float fov = 90, lens_radius = 0, focal_distance = 1e6f;
+    SphericalMapping mapping = SphericalMapping::kEqualArea;
     std::optional<std::array<float, 4>> screen_window;
     float shutter_open = 0, shutter_close = 1;
     FileLoc loc;

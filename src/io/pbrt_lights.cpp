@@ -14,29 +14,12 @@
 #include <cmath>
 
 #include "core/math.h"
+#include "core/warp.h"
 #include "io/pbrt_builder.h"
 
 namespace tray {
 
 namespace {
-
-// The point of the unit square [0, 1]^2 that the equal-area octahedral map sends direction d to.
-Vec2 equal_area_sphere_to_square(Vec3 d) {
-  float x = std::fabs(d.x), y = std::fabs(d.y), z = std::fabs(d.z);
-  float r = safe_sqrt(1 - z);
-  float a = std::max(x, y), b = std::min(x, y);
-  float phi = a == 0 ? 0 : std::atan(b / a) * (2 / kPi);  // the angle within the octant, in [0, 1/2]
-  if (x < y) phi = 1 - phi;
-  float v = phi * r, u = r - v;
-  if (d.z < 0) {
-    std::swap(u, v);
-    u = 1 - u;
-    v = 1 - v;
-  }
-  u = std::copysign(u, d.x);
-  v = std::copysign(v, d.y);
-  return {0.5f * (u + 1), 0.5f * (v + 1)};
-}
 
 // Bilinear lookup of an image at (s, t) in [0, 1]^2, (0, 0) the top-left corner; clamped.
 Rgb bilinear(const Image& img, Vec2 st) {
@@ -130,7 +113,7 @@ void PbrtBuilder::light_source(Directive& d) {
           Vec3 dir = EnvironmentLight::uv_to_direction(Vec2((float(x) + 0.5f) / float(w), (float(y) + 0.5f) / float(h)));
           Vec2 st;
           if (octahedral) {
-            st = equal_area_sphere_to_square(dir);
+            st = sphere_to_square_equal_area(dir);
           } else {
             float phi = std::atan2(dir.y, dir.x);
             if (phi < 0) phi += 2 * kPi;

@@ -57,7 +57,14 @@ void PbrtBuilder::camera(Directive& d) {
     }
     if (const Param* f = p.find("frameaspectratio"))
       m_diag.warn(f->loc, fmt::format("{}: frameaspectratio is not supported; the image's own aspect ratio is used", what));
-  } else if (type == "realistic" || type == "spherical") {
+  } else if (type == "spherical") {
+    std::string m = p.get_string("mapping", "equalarea");
+    if (m != "equalarea" && m != "equirectangular")
+      pbrt_error(p.find("mapping")->loc, fmt::format("{}: unknown mapping \"{}\" (expected equalarea or equirectangular)", what, m));
+    c.mapping = m == "equalarea" ? SphericalMapping::kEqualArea : SphericalMapping::kEquirectangular;
+    // pbrt reads these for every camera; a spherical one has no lens and no window.
+    for (const char* unused : {"lensradius", "focaldistance", "screenwindow", "frameaspectratio"}) p.find(unused);
+  } else if (type == "realistic") {
     m_diag.warn(d.loc, fmt::format("{} is not supported; it is approximated by a perspective camera with a 90 degree field of view", what));
     for (const Param& q : p.params) q.used = true;
     c.type = "perspective";
@@ -92,15 +99,19 @@ void PbrtBuilder::finish_camera() {
   cd.camera_to_world = c.camera_to_world;
   cd.lens_radius = c.lens_radius;
   cd.focus_distance = c.focal_distance;
+  if (c.type == "spherical") {
+    cd.projection = Projection::kSpherical;
+    cd.mapping = c.mapping;
+    return;
+  }
   if (c.type == "orthographic") {
-    // A perspective camera far behind the plane of the view, with a field of view that spans
-    // the same window there: parallel rays within a part in a thousand.
-    constexpr float kDistance = 1000;
-    m_diag.warn(c.loc, "Camera \"orthographic\" is approximated by a distant perspective camera with a narrow field of view "
-                       "(objects behind the camera plane can come into view)");
-    cd.camera_to_world = c.camera_to_world * Transform::translate(Vec3(0, 0, -kDistance * half_short));
-    cd.fov = 2.0f * degrees(std::atan(1.0f / kDistance));
-    cd.lens_radius = 0;
+    // The window is in camera space, whose unit the camera transform may scale.
+    double scale = 1;
+    c.camera_to_world.is_similarity(scale, 1e-4);
+    cd.projection = Projection::kOrthographic;
+    cd.view_size = float(2 * half_short * scale);
+    cd.lens_radius = float(c.lens_radius * scale);
+    cd.focus_distance = float(c.focal_distance * scale);
     return;
   }
   cd.fov = c.fov;

@@ -86,9 +86,19 @@ struct Loader {
   void camera(const Json& j, const JsonPath& at) {
     JsonObject o(j, at);
     std::string type = o.string("type", "pinhole");
-    if (type != "pinhole" && type != "thin_lens") o.at("type").fail("expected \"pinhole\" or \"thin_lens\"");
+    if (type != "pinhole" && type != "thin_lens" && type != "orthographic" && type != "spherical")
+      o.at("type").fail("expected \"pinhole\", \"thin_lens\", \"orthographic\" or \"spherical\"");
     CameraDesc& c = scene.camera_desc;
-    c.fov = float(o.number("fov", 40, 1e-3, 179.9));
+    const bool perspective = type == "pinhole" || type == "thin_lens", lens = type == "thin_lens" || type == "orthographic";
+    // The fields of the other kinds of camera are errors that say so.
+    for (const char* key : {"fov", "aperture_radius", "focus_distance", "view_size"}) {
+      const std::string k = key;
+      bool applies = k == "fov" ? perspective : k == "view_size" ? type == "orthographic" : lens;
+      if (o.has(k) && !applies) o.at(k).fail(fmt::format("not used by a camera of type \"{}\"", type));
+    }
+    c.projection = perspective ? Projection::kPerspective : type == "orthographic" ? Projection::kOrthographic : Projection::kSpherical;
+    if (perspective) c.fov = float(o.number("fov", 40, 1e-3, 179.9));
+    if (type == "orthographic") c.view_size = float(o.number("view_size", 2, 1e-20, 1e30));
     const Json* la = o.optional("look_at");
     const Json* tr = o.optional("transform");
     float target_distance = 1;
@@ -111,7 +121,7 @@ struct Loader {
     }
     if (!within_limit(c.camera_to_world.point(Vec3(0.0f))))
       at.fail("the camera lies beyond the coordinate limit of 1e30");
-    if (type == "thin_lens") {
+    if (lens) {
       c.lens_radius = float(o.number("aperture_radius", 0, 0, 1e30));
       c.focus_distance = float(o.number("focus_distance", target_distance, 1e-6, 1e30));
     }

@@ -3,8 +3,7 @@
 namespace tray {
 
 void Scene::prepare() {
-  camera = Camera(camera_desc.camera_to_world, camera_desc.fov, settings.width, settings.height,
-                  camera_desc.lens_radius, camera_desc.focus_distance);
+  camera = Camera(camera_desc, settings.width, settings.height);
   geometry = SceneGeometry(shapes, meshes, materials, textures);
   accel.build(geometry, settings.accel);
   Bounds3 b = geometry.bounds();

@@ -33,13 +33,6 @@ struct RenderSettings {
 };
 
 // How the camera was placed; the Camera itself is made once the resolution is final.
-struct CameraDesc {
-  Transform camera_to_world;
-  float fov = 40;
-  float lens_radius = 0;
-  float focus_distance = 1;
-};
-
 struct Scene {
   CameraDesc camera_desc;
   Camera camera;

@@ -8,7 +8,7 @@ namespace tray {
 namespace {
 
 // Chi-square runs in this file, for the Sidak correction.
-constexpr int kRuns = 7;
+constexpr int kRuns = 8;
 const double kSignificance = stats::sidak(0.01, kRuns);
 
 stats::SphereGridOptions options() {
@@ -28,6 +28,24 @@ TEST(ChiSquare, UniformSphere) {
   auto r = stats::chi2_sphere([](Vec2 u, float) { return std::optional<Vec3>(square_to_uniform_sphere(u)); },
                               [](Vec3) { return double(uniform_sphere_pdf()); }, options());
   EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST(ChiSquare, EqualAreaSquareToSphere) {
+  auto r = stats::chi2_sphere([](Vec2 u, float) { return std::optional<Vec3>(square_to_sphere_equal_area(u)); },
+                              [](Vec3) { return double(uniform_sphere_pdf()); }, options());
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST(Warp, EqualAreaMapsAreInverses) {
+  Pcg32 rng(11, 12);
+  for (int i = 0; i < 10000; ++i) {
+    Vec2 u(rng.next_float(), rng.next_float());
+    Vec3 d = square_to_sphere_equal_area(u);
+    EXPECT_NEAR(length(d), 1.0f, 1e-5f);
+    Vec2 back = sphere_to_square_equal_area(d);
+    EXPECT_NEAR(back.x, u.x, 2e-4f) << u.x << " " << u.y;
+    EXPECT_NEAR(back.y, u.y, 2e-4f) << u.x << " " << u.y;
+  }
 }
 
 TEST(ChiSquare, UniformHemisphere) {

@@ -248,14 +248,23 @@ WorldBegin)");
   EXPECT_NE(error("Film \"rgb\" \"integer xresolution\" 0\nWorldBegin"), "");
 }
 
-TEST_F(PbrtScene, OrthographicCameraIsAFarPerspectiveOne) {
-  PbrtLoad l = load("Camera \"orthographic\" \"float screenwindow\" [-2 2 -2 2]\nFilm \"rgb\" \"integer xresolution\" 64 \"integer yresolution\" 64\nWorldBegin");
+TEST_F(PbrtScene, OrthographicAndSphericalCameras) {
+  // The window spans [-2, 2] in camera space, which the camera transform scales by 3.
+  PbrtLoad l = load("Scale 3 3 3\nCamera \"orthographic\" \"float screenwindow\" [-2 2 -2 2] \"float lensradius\" 0.1\n"
+                    "Film \"rgb\" \"integer xresolution\" 64 \"integer yresolution\" 64\nWorldBegin");
   const CameraDesc& c = l.scene.camera_desc;
-  // The view spans [-2, 2] at the camera's plane.
-  Vec3 eye = c.camera_to_world.point(Vec3(0.0f));
-  EXPECT_NEAR(eye.z, -2000.0f, 1e-2f);
-  EXPECT_NEAR(-eye.z * std::tan(radians(c.fov) / 2), 2.0f, 1e-3f);
-  EXPECT_NE(warning(l, "orthographic\" is approximated"), "");
+  EXPECT_EQ(c.projection, Projection::kOrthographic);
+  EXPECT_NEAR(c.view_size, 4.0f / 3, 1e-5f);
+  EXPECT_NEAR(c.lens_radius, 0.1f / 3, 1e-6f);
+  EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
+  PbrtLoad s = load("Camera \"spherical\"\nWorldBegin");
+  EXPECT_EQ(s.scene.camera_desc.projection, Projection::kSpherical);
+  EXPECT_EQ(s.scene.camera_desc.mapping, SphericalMapping::kEqualArea);  // pbrt's default
+  EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+  PbrtLoad e = load("Camera \"spherical\" \"string mapping\" \"equirectangular\"\nWorldBegin");
+  EXPECT_EQ(e.scene.camera_desc.mapping, SphericalMapping::kEquirectangular);
+  EXPECT_NE(error("Camera \"spherical\" \"string mapping\" \"cube\"\nWorldBegin").find("unknown mapping \"cube\""), std::string::npos);
+  EXPECT_NE(warning(load("Camera \"realistic\"\nWorldBegin"), "realistic\" is not supported"), "");
 }
 
 TEST_F(PbrtScene, ExposureScalesTheLights) {
