@@ -1,0 +1,158 @@
+// Every JSON example in the user documentation (docs/scene-format.md, docs/materials.md) is
+// a scene, a material or a camera that tray accepts: whole scenes are loaded as they are,
+// materials and cameras within a small scene; the files they name are made beside them.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "io/image_io.h"
+#include "io/scene_json.h"
+#include "test_util.h"
+
+namespace tray {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The ```json blocks of a Markdown file.
+std::vector<std::string> json_blocks(const std::string& md) {
+  std::vector<std::string> blocks;
+  std::istringstream in(md);
+  std::string line, block;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (!inside && line.rfind("```json", 0) == 0) {
+      inside = true;
+      block.clear();
+    } else if (inside && line.rfind("```", 0) == 0) {
+      inside = false;
+      blocks.push_back(block);
+    } else if (inside) {
+      block += line + "\n";
+    }
+  }
+  return blocks;
+}
+
+// The JSON values of a block: one document, several objects one after another, or lines of
+// "key": value members (each becomes an object of one member).
+std::vector<json> values_of(const std::string& block) {
+  std::vector<json> out;
+  size_t start = block.find_first_not_of(" \n");
+  if (start != std::string::npos && block[start] == '"') {
+    std::istringstream in(block);
+    std::string line;
+    while (std::getline(in, line))
+      if (line.find_first_not_of(' ') != std::string::npos) out.push_back(json::parse("{" + line + "}"));
+    return out;
+  }
+  int depth = 0;
+  size_t begin = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < block.size(); ++i) {
+    char c = block[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{') {
+      if (depth++ == 0) begin = i;
+    } else if (c == '}' && --depth == 0) {
+      out.push_back(json::parse(block.substr(begin, i - begin + 1)));
+    }
+  }
+  return out;
+}
+
+// Makes every "file" the value names, in dir: meshes of one triangle, 2x2 images.
+void make_files(const json& j, const fs::path& dir) {
+  if (j.is_object() || j.is_array())
+    for (const auto& [key, v] : j.items()) {
+      if (key == "file" && v.is_string()) {
+        fs::path p = dir / v.get<std::string>();
+        fs::create_directories(p.parent_path());
+        std::string ext = p.extension().string();
+        if (ext == ".ply")
+          std::ofstream(p) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                              "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+        else if (ext == ".obj")
+          std::ofstream(p) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        else
+          write_image(p.string(), Image{2, 2, std::vector<float>(12, 0.5f)});
+      } else {
+        make_files(v, dir);
+      }
+    }
+}
+
+const char* kBase = R"({
+  "render": {"resolution": [4, 3], "spp": 1},
+  "camera": {"fov": 40, "look_at": {"eye": [0, 1, 4], "target": [0, 0, 0]}},
+  "materials": [{"name": "base", "type": "lambertian"}],
+  "shapes": [{"type": "quad", "corner": [-1, 0, 1], "edge_u": [2, 0, 0], "edge_v": [0, 0, -2], "material": "base"}],
+  "lights": [{"type": "infinite", "radiance": 1}]
+})";
+
+TEST(DocsExamples, EveryJsonExampleIsAccepted) {
+  auto dir = test::temp_dir("docs-examples");
+  int scenes = 0, materials = 0, cameras = 0;
+  for (const char* doc : {"docs/scene-format.md", "docs/materials.md"}) {
+    const auto blocks = json_blocks(read(fs::path(TRAY_SOURCE_DIR) / doc));
+    ASSERT_FALSE(blocks.empty()) << doc;
+    for (const std::string& block : blocks) {
+      std::vector<json> values;
+      try {
+        values = values_of(block);
+      } catch (const json::exception& e) {
+        ADD_FAILURE() << doc << ": not JSON: " << e.what() << "\n" << block;
+        continue;
+      }
+      EXPECT_FALSE(values.empty()) << doc << "\n" << block;
+      for (const json& v : values) {
+        json scene;
+        if (v.contains("camera") && v.contains("shapes")) {
+          scene = v;
+          ++scenes;
+        } else if (v.contains("camera")) {
+          scene = json::parse(kBase);
+          scene["camera"] = v["camera"];
+          ++cameras;
+        } else {
+          scene = json::parse(kBase);
+          scene["materials"].push_back(v);
+          scene["shapes"][0]["material"] = v.value("name", "");
+          ++materials;
+        }
+        make_files(scene, dir);
+        const std::string file = (dir / "example.json").string();
+        try {
+          Scene s = parse_scene_json(scene.dump(), file);
+          s.prepare();
+        } catch (const InputError& e) {
+          ADD_FAILURE() << doc << ": " << e.what() << "\n" << v.dump();
+        }
+      }
+    }
+  }
+  EXPECT_GE(scenes, 1);
+  EXPECT_GE(materials, 10);
+  EXPECT_GE(cameras, 2);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tray
