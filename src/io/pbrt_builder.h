@@ -136,6 +136,13 @@ class PbrtBuilder : public PbrtTarget {
   // The scene texture of a "texture" parameter that names an image or checkerboard texture
   // (which is then bound, not averaged), or nullopt.
   std::optional<uint32_t> scene_texture(const ParamList& params, const std::string& name);
+  // A float parameter given by a float texture that tray evaluates per hit (an image or a
+  // checkerboard): its scene texture and its average.
+  struct FloatTexture {
+    uint32_t texture;
+    float average;
+  };
+  std::optional<FloatTexture> float_scene_texture(const ParamList& params, const std::string& name);
   // One warning for each textured parameter that was replaced by its average.
   void report_unbound_textures(const std::string& what);
   // A linear RGB image (pbrt's "encoding": sRGB, linear or "gamma g") for textures and lights.

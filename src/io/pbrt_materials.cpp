@@ -50,14 +50,40 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     }
   }
   // A microfacet distribution from roughness or uroughness/vroughness (with pbrt's remapping
-  // alpha = sqrt(roughness) unless remaproughness is false).
+  // alpha = sqrt(roughness) unless remaproughness is false). Roughness textures that tray
+  // evaluates per hit are left in `roughness_bindings` for the component the distribution
+  // goes to (bind_roughness); the distribution holds their averages.
+  const bool remap = p.get_bool("remaproughness", true);
+  std::vector<TextureBinding> roughness_bindings;
   auto distribution = [&](const std::string& prefix) {
-    float r = float_value(p, prefix + "roughness", what).value_or(0.0f);
-    float u = float_value(p, prefix + "uroughness", what).value_or(r);
-    float v = float_value(p, prefix + "vroughness", what).value_or(r);
-    bool remap = p.get_bool("remaproughness", true);
+    roughness_bindings.clear();
+    // The value of one width's parameter, and its texture (UINT32_MAX: none).
+    struct Width {
+      float value;
+      uint32_t texture = UINT32_MAX;
+    };
+    auto width = [&](const std::string& name, Width def) -> Width {
+      if (auto t = float_scene_texture(p, name)) return {t->average, t->texture};
+      if (auto v = float_value(p, name, what)) return {*v};
+      return def;
+    };
+    Width r = width(prefix + "roughness", {0.0f});
+    Width u = width(prefix + "uroughness", r), v = width(prefix + "vroughness", r);
+    if (u.texture != UINT32_MAX && u.texture == v.texture) {
+      roughness_bindings.push_back({0, TextureBinding::kRoughness, u.texture, remap});
+    } else {
+      if (u.texture != UINT32_MAX) roughness_bindings.push_back({0, TextureBinding::kRoughnessX, u.texture, remap});
+      if (v.texture != UINT32_MAX) roughness_bindings.push_back({0, TextureBinding::kRoughnessY, v.texture, remap});
+    }
     auto alpha = [&](float x) { return remap ? TrowbridgeReitz::roughness_to_alpha(x) : std::max(x, 0.0f); };
-    return TrowbridgeReitz{alpha(u), alpha(v)};
+    return TrowbridgeReitz{alpha(u.value), alpha(v.value)};
+  };
+  // Binds the roughness textures of the last distribution to component c.
+  auto bind_roughness = [&](Material& m, int c, const std::vector<TextureBinding>& bindings) {
+    for (TextureBinding b : bindings) {
+      b.component = uint8_t(c);
+      m.bind(b);
+    }
   };
   auto eta_of = [&](const std::string& name, float def) {
     const Param* q = p.find(name);
@@ -119,10 +145,15 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     if (spectrum_or(p, "albedo", Rgb(0.0f), SpectrumUse::kAlbedo, what).max() > 0 || p.get_float("g", 0) != 0)
       approx("a medium between the coating and the base is not supported");
     Material m(Plastic(rho, eta, d));
+    bind_roughness(m, 0, roughness_bindings);
     bind(m, 0, TextureBinding::kAlbedo, "reflectance");
     return add(m);
   }
-  if (type == "conductor") return add(Material(conductor("")));
+  if (type == "conductor") {
+    Material m(conductor(""));
+    bind_roughness(m, 0, roughness_bindings);
+    return add(m);
+  }
   if (type == "coatedconductor") {
     // The coating's Fresnel reflection (a conductor with k = 0 reflects exactly as the
     // dielectric does) over the metal seen through it: indices relative to the coating's, and
@@ -130,7 +161,9 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     float eta = eta_of("interface.eta", 1.5f);
     if (!(eta > 0)) pbrt_error(loc, fmt::format("{}: interface.eta must be positive", what));
     Conductor coat{Rgb(eta), Rgb(0.0f), distribution("interface.")};
+    const std::vector<TextureBinding> coat_roughness = roughness_bindings;
     Conductor metal = conductor("conductor.");
+    const std::vector<TextureBinding> metal_roughness = roughness_bindings;
     if (!p.find("conductor.reflectance")) {
       metal.eta = metal.eta / eta;
       metal.k = metal.k / eta;
@@ -138,6 +171,8 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     float f0 = sqr((eta - 1) / (eta + 1));
     Material m(coat);
     m.add(Rgb(sqr(1 - f0)), metal);
+    bind_roughness(m, 0, coat_roughness);
+    bind_roughness(m, 1, metal_roughness);
     for (const char* q : {"thickness", "maxdepth", "nsamples"}) p.find(q);
     if (spectrum_or(p, "albedo", Rgb(0.0f), SpectrumUse::kAlbedo, what).max() > 0 || p.get_float("g", 0) != 0)
       approx("a medium between the coating and the conductor is not supported");
@@ -149,8 +184,10 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     if (!(eta > 0)) pbrt_error(loc, fmt::format("{}: eta must be positive", what));
     if (type == "thindielectric") return add(Material(Dielectric{eta, true}));
     TrowbridgeReitz d = distribution("");
-    if (d.is_smooth()) return add(Material(Dielectric{eta, false}));
-    return add(Material(RoughDielectric{eta, d}));
+    if (d.is_smooth() && roughness_bindings.empty()) return add(Material(Dielectric{eta, false}));
+    Material m(RoughDielectric{eta, d});
+    bind_roughness(m, 0, roughness_bindings);
+    return add(m);
   }
   if (type == "diffusetransmission") {
     Rgb r = spectrum_or(p, "reflectance", Rgb(0.25f), SpectrumUse::kAlbedo, what);

@@ -174,6 +174,14 @@ std::optional<uint32_t> PbrtBuilder::scene_texture(const ParamList& params, cons
   return uint32_t(it->second.scene_texture);
 }
 
+std::optional<PbrtBuilder::FloatTexture> PbrtBuilder::float_scene_texture(const ParamList& params, const std::string& name) {
+  const Param* p = params.find(name);
+  if (!p || p->type != ParamType::kTexture) return std::nullopt;
+  auto it = m_float_textures.find(p->strings.at(0));
+  if (it == m_float_textures.end() || it->second.scene_texture < 0) return std::nullopt;
+  return FloatTexture{uint32_t(it->second.scene_texture), it->second.average.average()};
+}
+
 void PbrtBuilder::report_unbound_textures(const std::string& what) {
   for (const auto& [loc, text] : m_unbound) m_diag.warn(loc, fmt::format("{}: the {} is replaced by its average", what, text));
   m_unbound.clear();

@@ -279,19 +279,24 @@ struct Loader {
     texture_ids[name] = id;
   }
 
-  // Colour fields given as textures ({"texture": "name"} or an inline texture object) become
-  // bindings; the field is replaced by a placeholder so the BRDF reader sees a plain colour.
+  // Colour and roughness fields given as textures ({"texture": "name"} or an inline texture
+  // object) become bindings; the field is replaced by a placeholder so the BRDF reader sees a
+  // plain value (a roughness of 0.5, so that the model has a rough lobe). Inline images of
+  // roughness are read as data unless "srgb" says otherwise.
   Json bind_textures(const Json& j, const JsonPath& at, uint8_t component, std::vector<TextureBinding>& out) {
     Json patched = j;
     if (!j.is_object()) return patched;
     const std::pair<const char*, TextureBinding::Param> params[] = {
-        {"albedo", TextureBinding::kAlbedo}, {"reflectance", TextureBinding::kReflectance},
-        {"specular", TextureBinding::kSpecular}, {"weight", TextureBinding::kWeight}};
+        {"albedo", TextureBinding::kAlbedo},       {"reflectance", TextureBinding::kReflectance},
+        {"specular", TextureBinding::kSpecular},   {"weight", TextureBinding::kWeight},
+        {"roughness", TextureBinding::kRoughness}, {"roughness_u", TextureBinding::kRoughnessX},
+        {"roughness_v", TextureBinding::kRoughnessY}};
     for (auto [key, param] : params) {
       auto it = j.find(key);
       if (it == j.end() || !it->is_object()) continue;
-      out.push_back({component, param, texture_field(*it, at.key(key))});
-      patched[key] = 1.0;
+      const bool roughness = param >= TextureBinding::kRoughness;
+      out.push_back({component, param, texture_field(*it, at.key(key), !roughness)});
+      patched[key] = roughness ? 0.5 : 1.0;
     }
     return patched;
   }

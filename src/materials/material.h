@@ -19,13 +19,16 @@ struct MaterialComponent {
   Brdf brdf;
 };
 
-// A texture that sets one colour parameter of one component at each surface point: the
-// component's weight, or its BRDF's colour (the member named albedo, reflectance or specular).
+// A texture that sets one parameter of one component at each surface point: the component's
+// weight, its BRDF's colour (the member named albedo, reflectance or specular), or the widths
+// of its microfacet distribution (both, or the one along x or y) from the texture's value (the
+// average of its colour) as a roughness (alpha = sqrt(roughness), with remap) or as alpha.
 struct TextureBinding {
-  enum Param : uint8_t { kWeight, kAlbedo, kReflectance, kSpecular };
+  enum Param : uint8_t { kWeight, kAlbedo, kReflectance, kSpecular, kRoughness, kRoughnessX, kRoughnessY };
   uint8_t component = 0;
   Param param = kAlbedo;
   uint32_t texture = 0;
+  bool remap = true;  // roughness params: the value is a roughness, not alpha
 };
 
 class Material {
@@ -172,6 +175,25 @@ bool set_colour(M& m, TextureBinding::Param p, Rgb v) {
   return false;
 }
 
+// Sets the widths of a BRDF model's microfacet distribution, when the model has one.
+template <typename M>
+bool set_roughness(M& m, TextureBinding::Param p, float alpha) {
+  auto apply = [&](TrowbridgeReitz& d) {
+    if (p != TextureBinding::kRoughnessY) d.alpha_x = alpha;
+    if (p != TextureBinding::kRoughnessX) d.alpha_y = alpha;
+  };
+  if constexpr (requires { m.distribution.alpha_x; }) {
+    apply(m.distribution);
+    return true;
+  } else if constexpr (requires { m.set_distribution(m.distribution()); }) {
+    TrowbridgeReitz d = m.distribution();
+    apply(d);
+    m.set_distribution(d);
+    return true;
+  }
+  return false;
+}
+
 template <typename Textures>
 Material Material::at(Vec2 uv, const Textures& textures) const {
   Material m = *this;
@@ -180,10 +202,15 @@ Material Material::at(Vec2 uv, const Textures& textures) const {
     const TextureBinding& b = m_bindings[i];
     Rgb v = eval_texture(textures[b.texture], uv);
     MaterialComponent& c = m.m_components[b.component];
-    if (b.param == TextureBinding::kWeight)
+    if (b.param == TextureBinding::kWeight) {
       c.weight = v;
-    else
+    } else if (b.param >= TextureBinding::kRoughness) {
+      const float r = std::clamp(v.average(), 0.0f, 1.0f);
+      const float alpha = b.remap ? TrowbridgeReitz::roughness_to_alpha(r) : r;
+      std::visit([&](auto& model) { set_roughness(model, b.param, alpha); }, c.brdf);
+    } else {
       std::visit([&](auto& model) { set_colour(model, b.param, v); }, c.brdf);
+    }
   }
   m.update_selection();
   return m;

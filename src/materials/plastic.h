@@ -56,6 +56,8 @@ class Plastic {
   }
   float eta() const { return m_eta; }
   const TrowbridgeReitz& distribution() const { return m_distribution; }
+  // Changes the coating's roughness (a texture's value at a hit, say).
+  void set_distribution(TrowbridgeReitz d) { m_distribution = d; }
   // Internal diffuse reflectance of the coating, F_dr.
   float internal_reflectance() const { return m_internal; }
 

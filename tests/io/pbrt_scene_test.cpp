@@ -524,6 +524,46 @@ Shape "sphere"
   EXPECT_NE(error("WorldBegin\nMaterial \"diffuse\" \"texture reflectance\" \"none\"").find("no texture named \"none\""), std::string::npos);
 }
 
+TEST_F(PbrtScene, RoughnessTextures) {
+  PbrtLoad l = load(R"(WorldBegin
+Texture "r" "float" "checkerboard" "float tex1" 0.04 "float tex2" 0.25
+Material "conductor" "texture roughness" "r"
+Shape "sphere"
+Material "conductor" "texture uroughness" "r" "float vroughness" 0.09 "bool remaproughness" false
+Shape "sphere"
+Material "dielectric" "texture roughness" "r"
+Shape "sphere"
+Material "coateddiffuse" "texture roughness" "r"
+Shape "sphere"
+Material "coatedconductor" "texture conductor.roughness" "r"
+Shape "sphere"
+)");
+  // No texture is replaced by its average (the one warning is the coated conductor's model).
+  ASSERT_EQ(l.warnings.size(), 1u);
+  EXPECT_NE(l.warnings[0].find("the coated conductor is approximated"), std::string::npos) << l.warnings[0];
+  // The check of (u, v) = (0.25, 0.25) holds tex1, its neighbour along u tex2.
+  auto widths = [&](size_t shape, Vec2 uv, int component = 0) {
+    const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
+    return std::visit(
+        [](const auto& b) -> std::pair<float, float> {
+          if constexpr (requires { b.distribution.alpha_x; }) return {b.distribution.alpha_x, b.distribution.alpha_y};
+          else if constexpr (requires { b.distribution(); }) return {b.distribution().alpha_x, b.distribution().alpha_y};
+          else return {-1.0f, -1.0f};
+        },
+        m.component(component).brdf);
+  };
+  const Vec2 a(0.25f, 0.25f), b(1.25f, 0.25f);
+  EXPECT_EQ(widths(0, a), std::make_pair(0.2f, 0.2f));  // alpha = sqrt(roughness)
+  EXPECT_EQ(widths(0, b), std::make_pair(0.5f, 0.5f));
+  EXPECT_EQ(widths(1, a), std::make_pair(0.04f, 0.09f));  // not remapped; v stays
+  EXPECT_EQ(widths(1, b), std::make_pair(0.25f, 0.09f));
+  EXPECT_TRUE(std::holds_alternative<RoughDielectric>(l.scene.materials[l.scene.shapes[2].material].component(0).brdf));
+  EXPECT_EQ(widths(2, b), std::make_pair(0.5f, 0.5f));
+  EXPECT_EQ(widths(3, a), std::make_pair(0.2f, 0.2f));
+  EXPECT_EQ(widths(4, b, 1), std::make_pair(0.5f, 0.5f));  // the conductor under the coating
+  EXPECT_EQ(widths(4, b, 0), std::make_pair(0.0f, 0.0f));  // the coating stays smooth
+}
+
 TEST_F(PbrtScene, Lights) {
   PbrtLoad l = load(R"(WorldBegin
 LightSource "point" "rgb I" [1 2 3] "point3 from" [0 4 0] "float scale" 2

@@ -81,6 +81,41 @@ TEST(Texture, CheckerboardAlbedoInARender) {
   EXPECT_NEAR(d.mean, 0.1, 5 * d.se + 1e-4);
 }
 
+// A textured roughness gives, where the texture holds r, the bits of a material of roughness
+// r: the plane's metal under a sky and a lamp, whose reflections never meet the plane again.
+TEST(Texture, TexturedRoughnessIsTheRoughnessOfEachCheck) {
+  auto scene_with = [](const std::string& roughness) {
+    return fmt::format(R"({{
+      "render": {{"resolution": [48, 48], "spp": 4, "max_depth": 3, "seed": 5}},
+      "camera": {{"fov": 50, "look_at": {{"eye": [0, 3, 3], "target": [0, 0, 0]}}}},
+      "textures": [{{"name": "rough", "type": "checkerboard", "colors": [0.02, 0.4], "scale": 3}}],
+      "materials": [{{"name": "metal", "type": "conductor", "metal": "Au", "roughness": {}}}],
+      "shapes": [
+        {{"type": "quad", "corner": [-2, 0, 2], "edge_u": [4, 0, 0], "edge_v": [0, 0, -4], "material": "metal"}},
+        {{"type": "sphere", "center": [0, 2, -3], "radius": 0.8, "emission": {{"radiance": 6}}}}
+      ],
+      "lights": [{{"type": "infinite", "radiance": [0.2, 0.3, 0.5]}}]
+    }})", roughness);
+  };
+  Film textured = test::render_json(scene_with(R"({"texture": "rough"})"));
+  Film smooth = test::render_json(scene_with("0.02")), rough = test::render_json(scene_with("0.4"));
+  int as_smooth = 0, as_rough = 0, differ = 0;
+  const int n = 48 * 48;
+  for (int i = 0; i < n; ++i) {
+    const FilmPixel &t = textured.pixels()[i], &a = smooth.pixels()[i], &b = rough.pixels()[i];
+    auto same = [&](const FilmPixel& q) { return t.sum[0].v == q.sum[0].v && t.sum[1].v == q.sum[1].v && t.sum[2].v == q.sum[2].v; };
+    as_smooth += same(a);
+    as_rough += same(b);
+    differ += !(a.sum[0].v == b.sum[0].v);
+  }
+  // Every pixel whose samples all fall in one check is that check's material; those on the
+  // checks' edges (and beyond the plane) are neither or both.
+  EXPECT_GT(differ, n / 2) << "the two roughnesses must give different images for the test to mean something";
+  EXPECT_GT(as_smooth, n / 4);
+  EXPECT_GT(as_rough, n / 4);
+  EXPECT_GT(as_smooth + as_rough, n * 3 / 4);
+}
+
 TEST(Texture, ImageTextureFromAFileAndErrors) {
   auto dir = test::temp_dir("tex");
   std::vector<float> px{0.25f, 0.5f, 1.0f};
