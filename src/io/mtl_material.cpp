@@ -15,10 +15,12 @@ bool is_mirror(int illum) { return illum == 3 || illum == 5 || illum == 8; }
 
 }  // namespace
 
-MtlMaterial mtl_material(const ObjMaterial& m, bool textured) {
+MtlMaterial mtl_material(const ObjMaterial& m, bool textured, bool roughness_map) {
   MtlMaterial out;
   const Rgb kd = clamp01(m.kd), ks = clamp01(m.ks);
-  const float rough = std::clamp(m.roughness, 0.0f, 1.0f), metal = std::clamp(m.metallic, 0.0f, 1.0f);
+  // With a roughness map, Pr only says that the rough lobes exist; the map sets their width.
+  const float rough = roughness_map && m.roughness <= 0 ? 0.5f : std::clamp(m.roughness, 0.0f, 1.0f);
+  const float metal = std::clamp(m.metallic, 0.0f, 1.0f);
   const float alpha = TrowbridgeReitz::roughness_to_alpha(rough);
   const TrowbridgeReitz dist{alpha, alpha};
   auto note = [&](std::string s) { out.notes.push_back(fmt::format("material \"{}\": {}", m.name, s)); };
@@ -38,10 +40,12 @@ MtlMaterial mtl_material(const ObjMaterial& m, bool textured) {
       eta = 10;
     }
     if (!m.tf.is_black() && m.tf != Rgb(1.0f)) note("Tf (a tint of the transmitted light) is not supported; the glass is clear");
-    if (rough > 0)
+    if (rough > 0) {
       out.material = Material(RoughDielectric{eta, dist});
-    else
+      out.rough.push_back(0);
+    } else {
       out.material = Material(Dielectric{eta});
+    }
     if (textured) note("map_Kd does not apply to glass");
     return out;
   }
@@ -85,19 +89,23 @@ MtlMaterial mtl_material(const ObjMaterial& m, bool textured) {
       mat.add(kd * (scale * base), Lambertian{Rgb(1.0f)});
     }
     if (specular) {
-      if (!mirror)
+      if (!mirror) {
         mat.add(Rgb(scale * base), Phong{ks, ns});
-      else if (rough > 0)
+      } else if (rough > 0) {
+        out.rough.push_back(mat.size());
         mat.add(Rgb(scale * base), Conductor{Rgb(1.0f), conductor_k_of_reflectance(ks), dist});
-      else
+      } else {
         mat.add(Rgb(scale * base), Mirror{ks});
+      }
     }
   }
   if (metal > 0) {
     Rgb r = ks.is_black() ? kd : ks;
+    out.rough.push_back(mat.size());
     mat.add(Rgb(metal), Conductor{Rgb(1.0f), conductor_k_of_reflectance(r), dist});
   }
-  if (rough > 0 && metal == 0 && !mirror) note("Pr applies to metals (Pm), mirrors (illum 3, 5, 8) and glass; here it is not used");
+  if (rough > 0 && metal == 0 && !mirror)
+    note(fmt::format("{} applies to metals (Pm), mirrors (illum 3, 5, 8) and glass; here it is not used", roughness_map ? "map_Pr" : "Pr"));
   if (out.cut_out && m.dissolve > 0 && m.dissolve < 1) mat.set_alpha(m.dissolve);
   return out;
 }

@@ -10,6 +10,9 @@
 //   Pm > 0 (metalness)              that material with weight 1 - Pm, plus with weight Pm a
 //                                   rough conductor of reflectance Ks (Kd when Ks is black) and
 //                                   roughness Pr
+//   map_Pr                          the roughness of the rough lobes above at every hit, in
+//                                   place of Pr (which then only decides that they exist: a
+//                                   map without Pr > 0 counts as Pr 0.5)
 //   d (or 1 - Tr) in (0, 1), map_d  the opacity of a cut-out (Material::set_alpha), except
 //                                   for glass and emitters; d 0 without map_d is taken as
 //                                   opaque (a note), as the exporters that write it mean
@@ -31,6 +34,8 @@ struct MtlMaterial {
   // The component whose Lambertian albedo a map_Kd texture sets (its weight carries Kd, which
   // the texture multiplies), or -1 when the material has none.
   int diffuse = -1;
+  // The components whose microfacet roughness a map_Pr texture sets.
+  std::vector<int> rough;
   // Whether a map_d mask may cut the material out: not for glass (transparent by its BRDF)
   // and not for emitters. A partial d has already set the material's alpha.
   bool cut_out = false;
@@ -39,6 +44,7 @@ struct MtlMaterial {
 };
 
 // `textured` says that map_Kd will be bound to the diffuse component.
-MtlMaterial mtl_material(const ObjMaterial& m, bool textured = false);
+// `roughness_map`: the material's map_Pr texture will be bound to the components in `rough`.
+MtlMaterial mtl_material(const ObjMaterial& m, bool textured = false, bool roughness_map = false);
 
 }  // namespace tray

@@ -515,9 +515,12 @@ struct Loader {
       // The OBJ's own materials (io/mtl_material.h), Ke as emission.
       std::vector<uint32_t> ids;
       for (const ObjMaterial& fm : file_materials) {
-        std::optional<uint32_t> texture;
+        std::optional<uint32_t> texture, roughness;
         if (!fm.map_kd.empty()) texture = mtl_texture(fm, MtlMap::kDiffuse, !m.geom.uvs.empty(), o.at("file"));
-        MtlMaterial mm = mtl_material(fm, texture.has_value());
+        if (!fm.map_pr.empty()) roughness = mtl_texture(fm, MtlMap::kRoughness, !m.geom.uvs.empty(), o.at("file"));
+        MtlMaterial mm = mtl_material(fm, texture.has_value(), roughness.has_value());
+        if (roughness)
+          for (int c : mm.rough) mm.material.bind({uint8_t(c), TextureBinding::kRoughness, *roughness});
         for (const std::string& n : mm.notes) warn(fm.mtl_file, fm.line, n);
         if (texture && mm.diffuse >= 0)
           mm.material.bind({uint8_t(mm.diffuse), TextureBinding::kAlbedo, *texture});
@@ -596,14 +599,25 @@ struct Loader {
   // The texture of an MTL map (map_Kd, decoded from sRGB unless -colorspace linear; map_d, a
   // mask, and norm, a normal map, read as data), shared by the materials that name the same
   // file with the same options.
-  enum class MtlMap { kDiffuse, kMask, kNormal, kBump };
+  enum class MtlMap { kDiffuse, kMask, kNormal, kBump, kRoughness };
   std::optional<uint32_t> mtl_texture(const ObjMaterial& fm, MtlMap map, bool mesh_has_uvs, const JsonPath& at) {
-    const char* key_name = map == MtlMap::kDiffuse ? "map_Kd" : map == MtlMap::kMask ? "map_d" : map == MtlMap::kNormal ? "norm" : "bump";
-    const std::string& file = map == MtlMap::kDiffuse ? fm.map_kd : map == MtlMap::kMask ? fm.map_d : map == MtlMap::kNormal ? fm.norm : fm.bump;
+    const char* key_name = map == MtlMap::kDiffuse  ? "map_Kd"
+                           : map == MtlMap::kMask   ? "map_d"
+                           : map == MtlMap::kNormal ? "norm"
+                           : map == MtlMap::kBump   ? "bump"
+                                                    : "map_Pr";
+    const std::string& file = map == MtlMap::kDiffuse  ? fm.map_kd
+                              : map == MtlMap::kMask   ? fm.map_d
+                              : map == MtlMap::kNormal ? fm.norm
+                              : map == MtlMap::kBump   ? fm.bump
+                                                       : fm.map_pr;
     fs::path tex(file);
     std::string path = (tex.is_absolute() ? tex : fs::path(fm.mtl_file).parent_path() / tex).lexically_normal().string();
     auto note = [&](const std::string& why) {
-      const char* fallback = map == MtlMap::kDiffuse ? "Kd is used" : map == MtlMap::kMask ? "the surface is opaque" : "the normals are not mapped";
+      const char* fallback = map == MtlMap::kDiffuse ? "Kd is used"
+                             : map == MtlMap::kMask ? "the surface is opaque"
+                             : map == MtlMap::kRoughness ? "Pr is used"
+                                                         : "the normals are not mapped";
       warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": {} {} {}; {}", fm.name, key_name, file, why, fallback));
       return std::nullopt;
     };
@@ -614,7 +628,8 @@ struct Loader {
     const UvTransform uv = map == MtlMap::kDiffuse  ? UvTransform{fm.map_kd_scale, fm.map_kd_offset}
                            : map == MtlMap::kMask   ? UvTransform{fm.map_d_scale, fm.map_d_offset}
                            : map == MtlMap::kNormal ? UvTransform{fm.norm_scale, fm.norm_offset}
-                                                    : UvTransform{fm.bump_scale, fm.bump_offset};
+                           : map == MtlMap::kBump   ? UvTransform{fm.bump_scale, fm.bump_offset}
+                                                    : UvTransform{fm.map_pr_scale, fm.map_pr_offset};
     const std::string key = fmt::format("{} {} {} {} {} {}", path, uv.scale.x, uv.scale.y, uv.offset.x, uv.offset.y, srgb);
     if (auto it = mtl_textures.find(key); it != mtl_textures.end()) return it->second;
     scene.textures.push_back(image_texture(path, srgb, uv, at, fmt::format("{}: material \"{}\": {}", at.path, fm.name, key_name)));

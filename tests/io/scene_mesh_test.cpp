@@ -202,6 +202,39 @@ TEST_F(SceneMesh, MtlDissolveAndMasksMakeCutOuts) {
   EXPECT_FALSE(s.geometry.has_alpha(2));
 }
 
+// map_Pr (the PBR extension's roughness map, read as data) sets the roughness of the rough
+// lobes at every hit: a metal's and rough glass's; without Pr it still makes them rough.
+TEST_F(SceneMesh, MtlRoughnessMapsSetTheRoughLobes) {
+  Image map;
+  map.width = 2, map.height = 1;
+  map.rgb = {0.04f, 0.04f, 0.04f, 0.64f, 0.64f, 0.64f};  // roughness 0.04 on the left, 0.64 on the right
+  write_image((dir / "rough.exr").string(), map, /*exr_float32=*/true);
+  write("rough.mtl",
+        "newmtl metal\nKd 0.8 0.6 0.2\nPm 1\nPr 0.3\nmap_Pr rough.exr\n"
+        "newmtl glass\nillum 7\nNi 1.5\nmap_Pr rough.exr\n"
+        "newmtl plain\nKd 0.5 0.5 0.5\nmap_Pr rough.exr\n");
+  write("rough.obj", "mtllib rough.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
+                     "usemtl metal\nf 1/1 2/2 3/3\nusemtl glass\nf 1/1 2/2 3/3\nusemtl plain\nf 1/1 2/2 3/3\n");
+  Scene s = load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "shapes": [{"type": "mesh", "file": "rough.obj"}]})");
+  auto mat = [&](int f) -> const Material& { return s.materials[s.meshes[0].face_material[size_t(f)]]; };
+  auto alpha = [&](int f, float u) {
+    const Material m = mat(f).at(Vec2(u, 0.5f), s.textures);
+    return std::visit(
+        [](const auto& b) -> float {
+          if constexpr (requires { b.distribution.alpha_x; }) return b.distribution.alpha_x;
+          else return -1;
+        },
+        m.component(m.size() - 1).brdf);
+  };
+  ASSERT_TRUE(mat(0).textured());
+  EXPECT_NEAR(alpha(0, 0.25f), 0.2f, 1e-6f);  // alpha = sqrt(roughness)
+  EXPECT_NEAR(alpha(0, 0.75f), 0.8f, 1e-6f);
+  ASSERT_TRUE(std::holds_alternative<RoughDielectric>(mat(1).component(0).brdf));
+  EXPECT_NEAR(alpha(1, 0.75f), 0.8f, 1e-6f);
+  EXPECT_FALSE(mat(2).textured());  // a Lambertian has no rough lobe (a warning says so)
+}
+
 TEST_F(SceneMesh, BadMeshReferences) {
   auto expect_error = [&](const std::string& json, const std::string& what) {
     write("scene.json", json);
