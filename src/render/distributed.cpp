@@ -1,6 +1,7 @@
 #include "render/distributed.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -40,28 +41,27 @@ void add_words(void* in, void* inout, int* len, MPI_Datatype*) {
   }
 }
 
-// Adds every rank's values into rank 0's.
-void reduce_to_root(const Distributed& d, std::vector<uint128_t>& values) {
-  std::vector<uint64_t> send(2 * values.size()), recv(d.rank == 0 ? send.size() : 0);
-  for (size_t i = 0; i < values.size(); ++i) {
-    send[2 * i] = uint64_t(values[i]);
-    send[2 * i + 1] = uint64_t(values[i] >> 64);
-  }
+// Adds every rank's n values into rank 0's, in place. A 128-bit integer is, on x86-64, its low
+// word then its high word: the layout add_words reads.
+static_assert(std::endian::native == std::endian::little && sizeof(uint128_t) == 16 && sizeof(ExactSum) == 16);
+void reduce_to_root(const Distributed& d, void* values, size_t n) {
   MPI_Datatype type;
   MPI_Type_contiguous(16, MPI_BYTE, &type);
   MPI_Type_commit(&type);
   MPI_Op op;
   MPI_Op_create(&add_words, /*commute=*/1, &op);
-  // In chunks, so that no message exceeds an int's count.
+  // In chunks (64 MiB), so that no message exceeds an int's count and the receiving buffer
+  // stays small.
   const size_t chunk = size_t(1) << 22;
-  for (size_t off = 0; off < values.size(); off += chunk) {
-    int len = int(std::min(chunk, values.size() - off));
-    MPI_Reduce(send.data() + 2 * off, d.rank == 0 ? recv.data() + 2 * off : nullptr, len, type, op, 0, MPI_COMM_WORLD);
+  std::vector<uint64_t> recv(d.rank == 0 ? 2 * std::min(chunk, n) : 0);
+  auto* words = static_cast<uint64_t*>(values);
+  for (size_t off = 0; off < n; off += chunk) {
+    const size_t len = std::min(chunk, n - off);
+    MPI_Reduce(words + 2 * off, d.rank == 0 ? recv.data() : nullptr, int(len), type, op, 0, MPI_COMM_WORLD);
+    if (d.rank == 0) std::memcpy(words + 2 * off, recv.data(), 16 * len);
   }
   MPI_Op_free(&op);
   MPI_Type_free(&type);
-  if (d.rank != 0) return;
-  for (size_t i = 0; i < values.size(); ++i) values[i] = (uint128_t(recv[2 * i + 1]) << 64) | recv[2 * i];
 }
 }  // namespace
 
@@ -112,7 +112,7 @@ void reduce_films(const Distributed& d, Film& film, AovFilm* accounts) {
     values[i * kValues + 3] = uint128_t(p.sum_sq.v);
     values[i * kValues + 4] = p.count;
   }
-  reduce_to_root(d, values);
+  reduce_to_root(d, values.data(), values.size());
   if (d.rank == 0) {
     for (size_t i = 0; i < n; ++i) {
       FilmPixel& p = film.pixels()[i];
@@ -121,12 +121,8 @@ void reduce_films(const Distributed& d, Film& film, AovFilm* accounts) {
       p.count = uint64_t(values[i * kValues + 4]);
     }
   }
-  if (!accounts) return;
-  std::vector<uint128_t> sums(accounts->sums().size());
-  for (size_t i = 0; i < sums.size(); ++i) sums[i] = uint128_t(accounts->sums()[i].v);
-  reduce_to_root(d, sums);
-  if (d.rank == 0)
-    for (size_t i = 0; i < sums.size(); ++i) accounts->sums()[i].v = int128_t(sums[i]);
+  // The accounts' sums are 128-bit integers already: reduced where they lie.
+  if (accounts) reduce_to_root(d, accounts->sums().data(), accounts->sums().size());
 }
 
 uint64_t reduce_sum(const Distributed& d, uint64_t v) {
