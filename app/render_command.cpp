@@ -232,6 +232,14 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     FilmInfo resumed;
     bool resuming = args.resume.has_value();
     const std::string resume_file = resuming && dist.active() ? rank_file(*args.resume, dist.rank) : args.resume.value_or("");
+    if (resuming && dist.active()) {
+      // One rank's file named instead of the set's: say which name to give.
+      const std::string stem = fs::path(*args.resume).stem().string();
+      const size_t dot = stem.rfind(".rank");
+      if (dot != std::string::npos && dot + 5 < stem.size() && stem.find_first_not_of("0123456789", dot + 5) == std::string::npos)
+        throw InputError(located(*args.resume, 0, fmt::format("under mpirun, --resume takes the name of the set of checkpoints: {}",
+                                                              (fs::path(*args.resume).parent_path() / (stem.substr(0, dot) + fs::path(*args.resume).extension().string())).string())));
+    }
     if (resuming) {
       film = read_film(resume_file, resumed, &aov_film);
       if (args.scene.empty()) args.scene = resumed.scene;

@@ -96,22 +96,22 @@ void PbrtBuilder::finish_camera() {
       m_diag.warn(c.loc, "screenwindow: only a window centred on the view with the image's aspect ratio is supported; "
                          "its size on the shorter side is used");
   }
+  // Lengths in camera space (the lens, the focus, an orthographic window) are scaled by the
+  // camera transform, whose axes tray keeps as unit vectors.
+  double scale = 1;
+  c.camera_to_world.is_similarity(scale, 1e-4);
+  if (!(scale > 0) || !std::isfinite(scale)) scale = 1;
   cd.camera_to_world = c.camera_to_world;
-  cd.lens_radius = c.lens_radius;
-  cd.focus_distance = c.focal_distance;
+  cd.lens_radius = float(c.lens_radius * scale);
+  cd.focus_distance = float(c.focal_distance * scale);
   if (c.type == "spherical") {
     cd.projection = Projection::kSpherical;
     cd.mapping = c.mapping;
     return;
   }
   if (c.type == "orthographic") {
-    // The window is in camera space, whose unit the camera transform may scale.
-    double scale = 1;
-    c.camera_to_world.is_similarity(scale, 1e-4);
     cd.projection = Projection::kOrthographic;
     cd.view_size = float(2 * half_short * scale);
-    cd.lens_radius = float(c.lens_radius * scale);
-    cd.focus_distance = float(c.focal_distance * scale);
     return;
   }
   cd.fov = c.fov;

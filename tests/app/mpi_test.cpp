@@ -107,6 +107,9 @@ TEST(Distributed, StoppedRanksResumeToTheBitsOfOneProcess) {
   auto three = test::run(kMpirun + "3" + tray + "--resume " + at("ck.exr") + " -q");
   EXPECT_EQ(three.status, 2);
   EXPECT_NE(three.output.find("resume the set with mpirun -np 2 tray render --resume " + at("ck.exr")), std::string::npos) << three.output;
+  auto one_of = test::run(kMpirun + "2" + tray + "--resume " + at("ck.rank0.exr") + " -q");
+  EXPECT_EQ(one_of.status, 2);
+  EXPECT_NE(one_of.output.find("--resume takes the name of the set of checkpoints: " + at("ck.exr")), std::string::npos) << one_of.output;
   auto alone = test::run(test::tray_binary() + " render --resume " + at("ck.rank1.exr") + " -q");
   EXPECT_EQ(alone.status, 2);
   EXPECT_NE(alone.output.find(at("ck.rank1.exr") + ": error: the checkpoint is rank 1's of a render on 2 MPI ranks"), std::string::npos)

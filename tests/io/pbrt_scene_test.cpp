@@ -257,6 +257,10 @@ TEST_F(PbrtScene, OrthographicAndSphericalCameras) {
   EXPECT_NEAR(c.view_size, 4.0f / 3, 1e-5f);
   EXPECT_NEAR(c.lens_radius, 0.1f / 3, 1e-6f);
   EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
+  // A perspective camera's lens and focus distance are scaled alike.
+  PbrtLoad p = load("Scale 2 2 2\nCamera \"perspective\" \"float lensradius\" 0.1 \"float focaldistance\" 5\nWorldBegin");
+  EXPECT_NEAR(p.scene.camera_desc.lens_radius, 0.05f, 1e-6f);
+  EXPECT_NEAR(p.scene.camera_desc.focus_distance, 2.5f, 1e-5f);
   PbrtLoad s = load("Camera \"spherical\"\nWorldBegin");
   EXPECT_EQ(s.scene.camera_desc.projection, Projection::kSpherical);
   EXPECT_EQ(s.scene.camera_desc.mapping, SphericalMapping::kEqualArea);  // pbrt's default
