@@ -43,9 +43,9 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   render->add_option("--light-selection", ra.light_selection,
                      "How each shadow ray picks its light: bvh (default), power, uniform or all");
   render->add_option("--spp-range", ra.spp_range, "Render sample indices A..B-1 only, as a partial film (.exr) for tray merge");
-  render->add_option("--checkpoint", ra.checkpoint, "Save the render's state to this file periodically and at the end");
+  render->add_option("--checkpoint", ra.checkpoint, "Save the render's state to this file periodically and at the end (under mpirun, one file per rank: FILE.rankN.exr)");
   render->add_option("--checkpoint-every", ra.checkpoint_every, "Checkpoint interval (default 60s)");
-  render->add_option("--resume", ra.resume, "Continue the render saved in this checkpoint");
+  render->add_option("--resume", ra.resume, "Continue the render saved in this checkpoint (under mpirun, the set's name FILE.exr)");
   render->add_option("--time", ra.time_budget, "Render whole passes until this much time has passed (90s, 5m, 1h)");
   render->add_option("--noise", ra.noise, "Adaptive sampling: stop sampling pixels whose estimated relative error is below this (e.g. 0.01); --spp is the most any pixel gets");
   render->add_option("--preview-every", ra.preview_every, "Rewrite the output images with the samples so far this often");

@@ -232,23 +232,16 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     FilmInfo resumed;
     bool resuming = args.resume.has_value();
     const std::string resume_file = resuming && dist.active() ? rank_file(*args.resume, dist.rank) : args.resume.value_or("");
-    if (resuming && dist.active()) {
-      // One rank's file named instead of the set's: say which name to give.
-      const std::string stem = fs::path(*args.resume).stem().string();
-      const size_t dot = stem.rfind(".rank");
-      if (dot != std::string::npos && dot + 5 < stem.size() && stem.find_first_not_of("0123456789", dot + 5) == std::string::npos)
-        throw InputError(located(*args.resume, 0, fmt::format("under mpirun, --resume takes the name of the set of checkpoints: {}",
-                                                              (fs::path(*args.resume).parent_path() / (stem.substr(0, dot) + fs::path(*args.resume).extension().string())).string())));
-    }
+    // One rank's file named instead of the set's: say which name to give.
+    if (resuming && dist.active() && !rank_set_of(*args.resume).empty())
+      throw InputError(located(*args.resume, 0, "under mpirun, --resume takes the name of the set of checkpoints: " + rank_set_of(*args.resume)));
     if (resuming) {
       film = read_film(resume_file, resumed, &aov_film);
       if (args.scene.empty()) args.scene = resumed.scene;
       Distributed written_by;
       apply_settings_json(resumed.settings, args, resume_file, written_by);
       if (written_by.size != dist.size || written_by.rank != dist.rank) {
-        std::string base = resume_file;
-        if (std::string suffix = fmt::format(".rank{}.exr", written_by.rank); base.ends_with(suffix))
-          base = base.substr(0, base.size() - suffix.size()) + ".exr";
+        const std::string set = rank_set_of(resume_file), base = set.empty() ? resume_file : set;
         throw InputError(located(resume_file, 0,
                                  written_by.size == 1 ? "the checkpoint is of a render on one process: resume it without mpirun"
                                  : fmt::format("the checkpoint is rank {}'s of a render on {} MPI ranks: resume the set with mpirun -np {} tray render --resume {}",
@@ -451,7 +444,6 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
       reduce_films(dist, film, accounts ? &aov_film : nullptr);
       total.rays = reduce_sum(dist, total.rays);
       total.rejected = reduce_sum(dist, total.rejected);
-      phase = Phase::kDone;
       if (dist.rank != 0) {
         remove_interrupt_handlers();
         return 0;
@@ -462,8 +454,8 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     // The handlers stay until every file is written, so that a signal now still saves the work.
     write_outputs(outputs, film, kept, partial ? &info : nullptr, denoiser, args.aovs, args.exr_float32);
     // Under mpirun the ranks' checkpoints are written; a signal now comes after the work is done.
-    int sig = dist.active() ? 0 : interrupt_signal();
-    if ((args.checkpoint || sig != 0) && !dist.active()) write_film(checkpoint, film, info, kept);
+    const int sig = dist.active() ? 0 : interrupt_signal();
+    if (!dist.active() && (args.checkpoint || sig != 0)) write_film(checkpoint, film, info, kept);
     remove_interrupt_handlers();
     if (sig != 0) {
       fmt::print(stderr, "tray: interrupted after {} of every pixel's samples; the work so far is in {}\n",

@@ -19,6 +19,15 @@ std::string rank_file(const std::string& path, int rank) {
   return (p.parent_path() / (p.stem().string() + ".rank" + std::to_string(rank) + p.extension().string())).string();
 }
 
+std::string rank_set_of(const std::string& path) {
+  std::filesystem::path p(path);
+  const std::string stem = p.stem().string();
+  const size_t dot = stem.rfind(".rank");
+  if (dot == std::string::npos || dot + 5 == stem.size() || stem.find_first_not_of("0123456789", dot + 5) != std::string::npos)
+    return "";
+  return (p.parent_path() / (stem.substr(0, dot) + p.extension().string())).string();
+}
+
 void split_samples(uint64_t begin, uint64_t end, int rank, int size, uint64_t& b, uint64_t& e) {
   uint64_t n = end - begin, base = n / uint64_t(size), extra = n % uint64_t(size);
   uint64_t r = uint64_t(rank);

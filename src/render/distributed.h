@@ -40,6 +40,8 @@ Agreement agree_to_start(const Distributed& d, bool ok, uint64_t value);
 
 // The file of `rank` in a set of per-rank files named after `path`: "ck.exr" -> "ck.rank2.exr".
 std::string rank_file(const std::string& path, int rank);
+// The set's name when `path` names a rank's file ("ck.rank2.exr" -> "ck.exr"), else empty.
+std::string rank_set_of(const std::string& path);
 
 // Adds every rank's film (and, when given, its separate accounts) into rank 0's; other ranks'
 // films are left as they were.

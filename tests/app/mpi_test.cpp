@@ -51,6 +51,13 @@ const std::string kMpirun = "mpirun --oversubscribe --allow-run-as-root -np ";
   if (!built_with_mpi()) GTEST_SKIP() << "tray is built without MPI";                        \
   if (test::run("command -v mpirun").status != 0) GTEST_SKIP() << "mpirun is not installed"
 
+TEST(Distributed, RankFilesAreNamedAfterTheirSet) {
+  EXPECT_EQ(rank_file("out/ck.exr", 2), "out/ck.rank2.exr");
+  EXPECT_EQ(rank_set_of("out/ck.rank2.exr"), "out/ck.exr");
+  EXPECT_EQ(rank_set_of(rank_file("a.b.exr", 17)), "a.b.exr");
+  for (const char* not_a_rank : {"ck.exr", "ck.rank.exr", "ck.rankx.exr", "ck.rank2b.exr"}) EXPECT_EQ(rank_set_of(not_a_rank), "") << not_a_rank;
+}
+
 TEST(Distributed, MpirunGivesTheBitsOfOneProcess) {
   SKIP_WITHOUT_MPI();
   auto dir = test::temp_dir("mpi");
