@@ -8,6 +8,7 @@
 #include <ImfStringAttribute.h>
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -69,9 +70,10 @@ bool unpack(const uint32_t* in, bool v1, FilmPixel& p) {
   uint64_t bits = uint64_t(in[14]) | (uint64_t(in[15]) << 32);
   double sq;
   std::memcpy(&sq, &bits, 8);
-  if (!std::isfinite(sq) || sq < 0 || sq > double(p.count) * ExactSum::kMaxValue) return false;
-  p.sum_sq = ExactSum{};
-  p.sum_sq.add(sq);
+  if (!std::isfinite(sq) || sq < 0) return false;
+  // Samples beyond the exact sum's range are clamped, as a render now clamps them.
+  sq = std::min(sq, double(p.count) * ExactSum::kMaxValue);
+  p.sum_sq.v = int128_t(std::nearbyint(sq * ExactSum::kScale));
   return true;
 }
 

@@ -13,7 +13,7 @@ namespace tray {
 struct FilmPixel {
   ExactSum sum[3];
   uint64_t count = 0;
-  ExactSum sum_sq;  // sum of squared luminances, for the variance estimate
+  ExactSum sum_sq;  // sum of squared luminances, for the variance estimate (each square clamped as a sample is)
 };
 
 class Film {
