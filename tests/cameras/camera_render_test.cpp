@@ -5,27 +5,16 @@
 
 #include <cmath>
 
-#include "io/scene_json.h"
-#include "render/renderer.h"
+#include "test_util.h"
 
 namespace tray {
 namespace {
-
-Film render_json(const std::string& json) {
-  Scene scene = parse_scene_json(json, "camera.json");
-  scene.prepare();
-  Film film(scene.settings.width, scene.settings.height);
-  RenderOptions opt;
-  opt.sample_end = uint64_t(scene.settings.spp);
-  render(scene, film, opt);
-  return film;
-}
 
 // The mean over the image of the red channel, and over all samples of it as a Bernoulli
 // variable's: its standard error.
 TEST(CameraRender, OrthographicSilhouetteHasTheProjectedArea) {
   const int n = 64, spp = 16;
-  Film film = render_json(R"({
+  Film film = test::render_json(R"({
     "render": {"resolution": [64, 64], "spp": 16, "max_depth": 1},
     "camera": {"type": "orthographic", "view_size": 4, "look_at": {"eye": [0, 0, 2], "target": [0, 0, 0]}},
     "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "emission": {"radiance": 1}}]
@@ -43,7 +32,7 @@ TEST(CameraRender, PanoramaShowsAnEmitterWhereItIsAndAsLargeAsItLooks) {
   const int w = 256, h = 128;
   // A sphere of radius 1 at distance 10 to the camera's right (looking along +z with +y up,
   // right is -x).
-  Film film = render_json(R"({
+  Film film = test::render_json(R"({
     "render": {"resolution": [256, 128], "spp": 16, "max_depth": 1},
     "camera": {"type": "spherical", "look_at": {"eye": [0, 0, 0], "target": [0, 0, 1]}},
     "shapes": [{"type": "sphere", "center": [-10, 0, 0], "radius": 1, "emission": {"radiance": 1}}]
