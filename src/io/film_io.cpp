@@ -41,6 +41,15 @@ constexpr long kMaxSide = 16384, kMaxPixels = 1l << 27, kMaxPixelsPerByte = 64, 
 std::string word_channel(int w) { return fmt::format("tray.w{:02}", w); }
 std::string account_channel(int w) { return fmt::format("tray.a{:02}", w); }
 
+// Adds `count` UINT channels, named by `name(k)`, to a frame buffer whose pixels hold `count`
+// interleaved words each, rows of `width` pixels.
+template <typename Name>
+void insert_words(Imf::FrameBuffer& fb, std::vector<uint32_t>& words, int count, long width, Name name) {
+  char* base = reinterpret_cast<char*>(words.data());
+  const size_t stride = size_t(count) * sizeof(uint32_t);
+  for (int k = 0; k < count; ++k) fb.insert(name(k), Imf::Slice(Imf::UINT, base + k * sizeof(uint32_t), stride, stride * size_t(width)));
+}
+
 void pack_sum(const ExactSum& s, uint32_t* out) {
   uint128_t v = static_cast<uint128_t>(s.v);
   for (int k = 0; k < 4; ++k) out[k] = uint32_t(v >> (32 * k));
@@ -153,15 +162,8 @@ void write_film(const std::string& path, const Film& film, const FilmInfo& info,
     char* base = reinterpret_cast<char*>(rgb.data());
     for (int c = 0; c < 3; ++c)
       fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), 3 * sizeof(float), 3 * sizeof(float) * size_t(w)));
-    char* wb = reinterpret_cast<char*>(words.data());
-    for (int k = 0; k < kWords; ++k)
-      fb.insert(word_channel(k), Imf::Slice(Imf::UINT, wb + k * sizeof(uint32_t), kWords * sizeof(uint32_t),
-                                            kWords * sizeof(uint32_t) * size_t(w)));
-    char* ab = reinterpret_cast<char*>(account_words.data());
-    if (accounts)
-      for (int k = 0; k < kAccountWords; ++k)
-        fb.insert(account_channel(k), Imf::Slice(Imf::UINT, ab + k * sizeof(uint32_t), kAccountWords * sizeof(uint32_t),
-                                                 kAccountWords * sizeof(uint32_t) * size_t(w)));
+    insert_words(fb, words, kWords, w, word_channel);
+    if (accounts) insert_words(fb, account_words, kAccountWords, w, account_channel);
     file.setFrameBuffer(fb);
     file.writePixels(h);
   } catch (const std::exception& e) {
@@ -222,15 +224,8 @@ Film read_film(const std::string& path, FilmInfo& info, AovFilm* accounts) {
                                                     std::filesystem::file_size(path), w, h)));
     std::vector<uint32_t> words(n * size_t(nwords)), account_words(read_accounts ? n * kAccountWords : 0);
     Imf::FrameBuffer fb;
-    char* wb = reinterpret_cast<char*>(words.data());
-    for (int k = 0; k < nwords; ++k)
-      fb.insert(word_channel(k), Imf::Slice(Imf::UINT, wb + k * sizeof(uint32_t), nwords * sizeof(uint32_t),
-                                            nwords * sizeof(uint32_t) * size_t(w)));
-    char* ab = reinterpret_cast<char*>(account_words.data());
-    if (read_accounts)
-      for (int k = 0; k < kAccountWords; ++k)
-        fb.insert(account_channel(k), Imf::Slice(Imf::UINT, ab + k * sizeof(uint32_t), kAccountWords * sizeof(uint32_t),
-                                                 kAccountWords * sizeof(uint32_t) * size_t(w)));
+    insert_words(fb, words, nwords, w, word_channel);
+    if (read_accounts) insert_words(fb, account_words, kAccountWords, w, account_channel);
     file.setFrameBuffer(fb);
     file.readPixels(0, int(h) - 1);
     if (checksum(account_words, checksum(words)) != expected)
