@@ -5,6 +5,7 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfRgbaFile.h>
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -651,6 +652,44 @@ void check_exr_header(const std::string& path, long max_side, long max_pixels, l
   }
 }
 
+namespace {
+
+// Alpha is a coverage: clamped to [0, 1] (NaN to 0), and dropped when it is 1 everywhere.
+Image finish_alpha(Image img) {
+  bool opaque = true;
+  for (float& a : img.alpha) {
+    a = a >= 1 ? 1.0f : a > 0 ? a : 0.0f;
+    opaque = opaque && a == 1;
+  }
+  if (opaque) img.alpha.clear();
+  return img;
+}
+
+// Luminance and subsampled chroma (Y, RY, BY: OpenEXR's "YC" images, always halves): OpenEXR's
+// RGBA interface turns them back into RGB with the file's chromaticities, filtering the chroma.
+void read_exr_luminance_chroma(const std::string& path, Image& img) {
+  Imf::RgbaInputFile file(path.c_str());
+  Imath::Box2i dw = file.dataWindow();
+  const size_t w = size_t(img.width);
+  std::vector<Imf::Rgba> px(w * size_t(img.height));
+  // The buffer's origin is the data window's (0, 0): moved in integer arithmetic, as
+  // Slice::Make does, since the window may start anywhere.
+  const intptr_t origin = intptr_t(dw.min.x) + intptr_t(dw.min.y) * intptr_t(w);
+  auto* base = reinterpret_cast<Imf::Rgba*>(reinterpret_cast<uintptr_t>(px.data()) - uintptr_t(origin) * sizeof(Imf::Rgba));
+  file.setFrameBuffer(base, 1, w);
+  file.readPixels(dw.min.y, dw.max.y);
+  const bool has_alpha = file.channels() & Imf::WRITE_A;
+  if (has_alpha) img.alpha.assign(px.size(), 1.0f);
+  for (size_t i = 0; i < px.size(); ++i) {
+    img.rgb[3 * i] = float(px[i].r);
+    img.rgb[3 * i + 1] = float(px[i].g);
+    img.rgb[3 * i + 2] = float(px[i].b);
+    if (has_alpha) img.alpha[i] = float(px[i].a);
+  }
+}
+
+}  // namespace
+
 Image read_exr(const std::string& path) {
   // A Y channel of halves at deflate's best (1032:1) packs about 500 pixels into a byte.
   check_exr_header(path, 65536, 1l << 28, 2048);
@@ -666,6 +705,10 @@ Image read_exr(const std::string& path) {
     bool has_rgb = ch.findChannel("R") && ch.findChannel("G") && ch.findChannel("B");
     bool has_y = ch.findChannel("Y") != nullptr;
     if (!has_rgb && !has_y) throw InputError(fmt::format("{}: error: the image has no R, G, B or Y channels", path));
+    if (!has_rgb && (ch.findChannel("RY") || ch.findChannel("BY"))) {
+      read_exr_luminance_chroma(path, img);
+      return finish_alpha(std::move(img));
+    }
     Imf::FrameBuffer fb;
     size_t xs = 3 * sizeof(float), ys = xs * size_t(w);
     // Slice::Make shifts the buffer to the data window's origin in integer arithmetic: the
@@ -686,14 +729,7 @@ Image read_exr(const std::string& path) {
     file.readPixels(dw.min.y, dw.max.y);
     if (!has_rgb)
       for (size_t i = 0; i < size_t(w * h); ++i) img.rgb[3 * i + 1] = img.rgb[3 * i + 2] = img.rgb[3 * i];
-    // Alpha is a coverage: clamped to [0, 1] (NaN to 0), and dropped when it is 1 everywhere.
-    bool opaque = true;
-    for (float& a : img.alpha) {
-      a = a >= 1 ? 1.0f : a > 0 ? a : 0.0f;
-      opaque = opaque && a == 1;
-    }
-    if (opaque) img.alpha.clear();
-    return img;
+    return finish_alpha(std::move(img));
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {

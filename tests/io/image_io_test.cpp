@@ -1,5 +1,5 @@
 // Images read back. OpenEXR: the data window may start anywhere (negative, or far from the
-// origin), and a Y-only image becomes grey RGB. JPEG: baseline, progressive, grey and CMYK
+// origin), a Y-only image becomes grey RGB, and a luminance-chroma image its colours. JPEG: baseline, progressive, grey and CMYK
 // files decode to the colours written, and damaged files are errors. 16-bit PNG and PGM keep
 // every bit of their samples.
 #include "io/image_io.h"
@@ -10,6 +10,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
+#include <ImfRgbaFile.h>
 
 #include <stb_image_write.h>
 #include <turbojpeg.h>
@@ -79,6 +80,46 @@ TEST(ImageIo, ExrDataWindowsAwayFromTheOriginAreReadFromTheirCorner) {
           for (int c = 0; c < 3; ++c)
             EXPECT_EQ(img.rgb[(size_t(y) * 4 + x) * 3 + c], float(100 * y + 10 * x + (grey ? 0 : c)));
     }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// OpenEXR's luminance-chroma images (Y, RY, BY, chroma at half resolution) come back as the
+// colours written: a red and a blue half, each constant, read away from where they meet (the
+// chroma filter reaches 13 pixels to each side); and their alpha. The Y channel alone would
+// give grey.
+TEST(ImageIo, ExrLuminanceChromaImagesKeepTheirColours) {
+  auto dir = test::temp_dir("image-yc");
+  const std::string path = (dir / "yc.exr").string();
+  const int w = 96, h = 8;
+  const Imf::Rgba red(0.8f, 0.2f, 0.1f, 0.5f), blue(0.1f, 0.3f, 0.9f, 0.5f);
+  std::vector<Imf::Rgba> px(size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) px[size_t(y) * w + x] = x < w / 2 ? red : blue;
+  for (int corner : {0, -6}) {  // chroma at half resolution needs even corners
+    SCOPED_TRACE(testing::Message() << "data window at " << corner);
+    {
+      Imath::Box2i window(Imath::V2i(corner, corner), Imath::V2i(corner + w - 1, corner + h - 1));
+      Imf::RgbaOutputFile file(path.c_str(), Imf::Header(window, window), Imf::WRITE_YCA);
+      // The buffer's origin is the window's corner; the file reads pixel (x, y) at base + x + y w.
+      file.setFrameBuffer(px.data() - corner - ptrdiff_t(corner) * w, 1, w);
+      file.writePixels(h);
+    }
+    Image img = read_exr(path);
+    ASSERT_EQ(img.width, w);
+    ASSERT_EQ(img.height, h);
+    ASSERT_EQ(img.alpha.size(), size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (std::abs(x - w / 2) < 16) continue;
+        const Imf::Rgba& want = x < w / 2 ? red : blue;
+        const float* got = &img.rgb[(size_t(y) * w + x) * 3];
+        // Halves, and luminance and chroma rounded to halves again: a few parts in 1000.
+        EXPECT_NEAR(got[0], float(want.r), 0.01f) << x << ", " << y;
+        EXPECT_NEAR(got[1], float(want.g), 0.01f) << x << ", " << y;
+        EXPECT_NEAR(got[2], float(want.b), 0.01f) << x << ", " << y;
+        EXPECT_NEAR(img.alpha[size_t(y) * w + x], 0.5f, 1e-3f);
+      }
   }
   std::filesystem::remove_all(dir);
 }
