@@ -5,6 +5,7 @@
 // Primitives whose material is a cut-out (Material::has_alpha) are tested through intersect
 // too, which applies the alpha test: is_triangle is false for them.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -47,9 +48,14 @@ class SceneGeometry {
   // Which mesh and triangle a primitive past the shapes is.
   std::pair<uint32_t, uint32_t> mesh_triangle(uint32_t prim) const {
     uint32_t local = prim - shape_count();
-    // Few meshes in most scenes: a linear scan of the offsets beats a binary search there.
     uint32_t m = 0;
-    while (m + 1 < m_mesh_offsets.size() && local >= m_mesh_offsets[m + 1]) ++m;
+    if (m_mesh_offsets.size() <= 8) {
+      // Few meshes in most scenes: a linear scan of the offsets beats a binary search there.
+      while (m + 1 < m_mesh_offsets.size() && local >= m_mesh_offsets[m + 1]) ++m;
+    } else {
+      // Imported scenes may hold thousands (every instance of an object is a mesh).
+      m = uint32_t(std::upper_bound(m_mesh_offsets.begin(), m_mesh_offsets.end(), local) - m_mesh_offsets.begin()) - 1;
+    }
     return {m, local - m_mesh_offsets[m]};
   }
   Bounds3 bounds(uint32_t prim) const;

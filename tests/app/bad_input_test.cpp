@@ -63,7 +63,12 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
   return files;
 }
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string quoted(const fs::path& p) {
+  std::string q = p.string();
+  q.insert(q.begin(), '\'');
+  q.push_back('\'');
+  return q;
+}
 
 TEST(BadInput, EveryCaseIsRefusedAndNamesTheFileAndTheProblem) {
   const fs::path source = fs::path(TRAY_SOURCE_DIR) / "tests" / "bad-input";

@@ -1,5 +1,6 @@
 // Renders that are split, merged, interrupted, resumed and budgeted give the same bits as one
 // uninterrupted render, and damaged or foreign checkpoints are refused.
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -123,7 +124,8 @@ TEST_F(Farm, InterruptedAtRandomMomentsAndResumedEqualsOneRender) {
   Pcg32 rng(17, 1);
   int interrupted = 0;
   for (int k = 0; k < 4; ++k) {
-    std::string ck = path("ck" + std::to_string(k) + ".exr"), out = path("r" + std::to_string(k) + ".exr");
+    const std::string n = std::to_string(k);
+    std::string ck = path(fmt::format("ck{}.exr", n)), out = path(fmt::format("r{}.exr", n));
     // In the first half: the uninterrupted render may have been slowed by other tests.
     double delay = whole * (0.1 + 0.4 * rng.next_float());
     auto r = test::run("timeout --preserve-status -s INT " + std::to_string(delay) + " " +

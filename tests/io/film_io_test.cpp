@@ -102,7 +102,9 @@ TEST(FilmIo, FilmsOfTheFirstVersionAreRead) {
     samples += p.count;
     double mean_y = (p.sum[0].value() * 0.2126 + p.sum[1].value() * 0.7152 + p.sum[2].value() * 0.0722) / double(p.count);
     // The squares' mean is at least the mean's square.
-    if (p.count > 0) EXPECT_GE(p.sum_sq.value() / double(p.count), mean_y * mean_y * (1 - 1e-9));
+    if (p.count > 0) {
+      EXPECT_GE(p.sum_sq.value() / double(p.count), mean_y * mean_y * (1 - 1e-9));
+    }
   }
   EXPECT_GT(samples, 0u);
 }
