@@ -349,6 +349,7 @@ Scene PbrtBuilder::finish(const FileLoc& end) {
     m_diag.warn(end, fmt::format("{} AttributeBegin without AttributeEnd at the end of the scene", m_stack.size()));
   if (m_current_object) m_diag.warn(end, fmt::format("the definition of object \"{}\" is not closed by ObjectEnd", *m_current_object));
   finish_camera();
+  flush_curves();
   return std::move(m_scene);
 }
 

@@ -168,6 +168,16 @@ class PbrtBuilder : public PbrtTarget {
   void add_mesh(TriangleMesh m, std::vector<float> power_area, const ShapeTarget& t, const FileLoc& loc,
                 const std::string& what);
 
+  // Curves (tessellated): the curves of each material that do not emit gather in one mesh,
+  // added at the end, so that a head of hair is one mesh and not thousands.
+  void add_curve(Directive& d, const ShapeTarget& t, const Transform& ctm, bool reverse);
+  struct CurveBatch {
+    TriangleMesh mesh;
+    FileLoc loc;  // of its first curve
+  };
+  std::map<uint32_t, CurveBatch> m_curves;
+  void flush_curves();
+
   // The scene material `material` with pbrt's shape alpha (Material::set_alpha), made once.
   uint32_t cut_out_material(uint32_t material, float alpha, int32_t texture);
   std::map<std::tuple<uint32_t, float, int32_t>, uint32_t> m_cut_out_materials;

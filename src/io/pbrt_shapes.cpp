@@ -7,13 +7,15 @@
 // transformed object normal both for ReverseOrientation and for a mirroring transform.
 //
 // Spheres and discs stay analytic under similarity transforms; other transforms, partial
-// spheres and discs, annuli and cylinders become triangle meshes with smooth normals.
+// spheres and discs, annuli and cylinders become triangle meshes with smooth normals, and so
+// do curves (geometry/curve.h).
 #include <fmt/core.h>
 
 #include <cmath>
 #include <limits>
 
 #include "core/math.h"
+#include "geometry/curve.h"
 #include "io/pbrt_builder.h"
 #include "io/pbrt_loop_subdiv.h"
 #include "io/ply.h"
@@ -420,6 +422,8 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
         add_triangles(std::move(m), {});
       }
     }
+  } else if (type == "curve") {
+    add_curve(d, target, ctm, ro);
   } else if (type == "plymesh") {
     std::string file = p.get_string("filename", "");
     if (file.empty()) pbrt_error(d.loc, fmt::format("{}: \"string filename\" is required", what));
@@ -432,6 +436,80 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
     return;
   }
   p.report_unused(m_diag, what);
+}
+
+void PbrtBuilder::add_curve(Directive& d, const ShapeTarget& t, const Transform& ctm, bool reverse) {
+  const ParamList& p = d.params;
+  const std::string what = "Shape \"curve\"";
+  auto fail_at = [&](const char* name, const std::string& msg) {
+    const Param* q = p.find(name);
+    pbrt_error(q ? q->loc : d.loc, fmt::format("{}: {}", what, msg));
+  };
+  const std::vector<Vec3> points = p.get_vec3s("P");
+  if (points.empty()) pbrt_error(d.loc, fmt::format("{}: \"point3 P\" is required", what));
+  const std::string basis = p.get_string("basis", "bezier"), type = p.get_string("type", "flat");
+  if (basis != "bezier" && basis != "bspline") fail_at("basis", fmt::format("unknown basis \"{}\" (expected \"bezier\" or \"bspline\")", basis));
+  if (type != "flat" && type != "ribbon" && type != "cylinder")
+    fail_at("type", fmt::format("unknown type \"{}\" (expected \"flat\", \"ribbon\" or \"cylinder\")", type));
+  const int degree = p.get_int("degree", 3);
+  if (degree != 2 && degree != 3) fail_at("degree", fmt::format("degree {} is not supported (2 or 3)", degree));
+  const bool bspline = basis == "bspline";
+  const size_t segments = curve_segment_count(points.size(), bspline, degree);
+  if (segments == 0)
+    fail_at("P", bspline ? fmt::format("{} control points are too few for a B-spline of degree {} (at least {})", points.size(), degree, degree + 1)
+                         : fmt::format("{} control points do not make Bézier segments of degree {} ({} + {} n are needed, n >= 1)",
+                                       points.size(), degree, 1, degree));
+  CurveDesc c;
+  c.bezier = cubic_bezier_points(points, bspline, degree);
+  const double width = p.get_float("width", 1);
+  c.width0 = float(p.get_float("width0", width));
+  c.width1 = float(p.get_float("width1", width));
+  if (!(c.width0 > 0) || !(c.width1 > 0) || !std::isfinite(c.width0) || !std::isfinite(c.width1))
+    fail_at(p.find("width0") ? "width0" : p.find("width1") ? "width1" : "width", "the widths must be positive");
+  c.ribbon = type == "ribbon";
+  std::vector<Vec3> normals = p.get_vec3s("N");
+  if (c.ribbon) {
+    if (normals.size() != segments + 1)
+      fail_at("N", fmt::format("a ribbon of {} segments needs {} normals \"N\" (one at each end of each segment), not {}", segments, segments + 1,
+                               normals.size()));
+    for (Vec3& n : normals) {
+      const float l = length(n);
+      if (!(l > 0) || !std::isfinite(l)) fail_at("N", "a normal has no direction");
+      n = n / l;
+    }
+    c.normals = std::move(normals);
+  } else if (!normals.empty()) {
+    m_diag.warn(p.find("N")->loc, fmt::format("{}: normals \"N\" only orient ribbons; ignored for type \"{}\"", what, type));
+  }
+  p.find("splitdepth");  // pbrt's refinement for its intersection test: no use to a mesh
+
+  const std::vector<CurveRing> rings = curve_rings(c);
+  const size_t triangles = curve_triangle_count(c, rings.size());
+  count_primitives(triangles, d.loc);  // before the memory is taken
+  m_diag.warn(d.loc, c.ribbon ? fmt::format("{}: tray has no curves; each ribbon becomes a strip of triangles", what)
+                              : fmt::format("{}: tray has no curves; each {} curve becomes a tube of {} sides", what, type, kCurveTubeSides));
+  TriangleMesh m = tessellate_curve(c, rings);
+  to_world(m, ctm, false, reverse);
+  if (t.light) {
+    m_primitives -= triangles;  // add_mesh counts them
+    add_mesh(std::move(m), {}, t, d.loc, what);
+    return;
+  }
+  CurveBatch& batch = m_curves[t.material];
+  if (batch.mesh.positions.empty()) batch.loc = d.loc;
+  const uint32_t base = uint32_t(batch.mesh.positions.size());
+  batch.mesh.positions.insert(batch.mesh.positions.end(), m.positions.begin(), m.positions.end());
+  batch.mesh.normals.insert(batch.mesh.normals.end(), m.normals.begin(), m.normals.end());
+  batch.mesh.uvs.insert(batch.mesh.uvs.end(), m.uvs.begin(), m.uvs.end());
+  for (uint32_t i : m.indices) batch.mesh.indices.push_back(base + i);
+}
+
+void PbrtBuilder::flush_curves() {
+  for (auto& [material, batch] : m_curves) {
+    m_primitives -= batch.mesh.triangle_count();  // counted as each curve came; add_mesh counts them again
+    add_mesh(std::move(batch.mesh), {}, ShapeTarget{material, nullptr}, batch.loc, "Shape \"curve\"");
+  }
+  m_curves.clear();
 }
 
 uint32_t PbrtBuilder::cut_out_material(uint32_t material, float alpha, int32_t texture) {

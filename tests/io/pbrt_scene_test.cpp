@@ -197,9 +197,9 @@ TEST_F(PbrtScene, DirectivesInTheWrongBlockAreErrors) {
 }
 
 TEST_F(PbrtScene, UnknownAndUnusedThingsAreWarningsWithTheirLine) {
-  PbrtLoad l = load("WorldBegin\nShape \"sphere\"\n  \"float radius\" 1 \"float wobble\" 2\nShape \"curve\" \"point3 P\" [0 0 0]\n");
+  PbrtLoad l = load("WorldBegin\nShape \"sphere\"\n  \"float radius\" 1 \"float wobble\" 2\nShape \"hyperboloid\" \"point3 p1\" [0 0 0]\n");
   EXPECT_EQ(warning(l, "wobble"), path("scene.pbrt") + ":3: warning: Shape \"sphere\": parameter \"float wobble\" is not supported and was ignored");
-  EXPECT_EQ(warning(l, "curve"), path("scene.pbrt") + ":4: warning: Shape \"curve\" is not supported and was left out");
+  EXPECT_EQ(warning(l, "hyperboloid"), path("scene.pbrt") + ":4: warning: Shape \"hyperboloid\" is not supported and was left out");
   EXPECT_EQ(l.scene.shapes.size(), 1u);
 }
 
@@ -325,6 +325,100 @@ TEST_F(PbrtScene, TessellatedSphereKeepsItsSizeAndFacesOutward) {
     m.vertices(f, a, b, c);
     EXPECT_GT(dot(cross(b - a, c - a), a + b + c), 0) << "triangle " << f << " faces inward";
   }
+}
+
+// Curves become tubes (flat and cylinder) and ribbons, the curves of one material one mesh;
+// emitting curves keep meshes of their own. Their parameters are checked as pbrt checks them.
+TEST_F(PbrtScene, CurvesBecomeMeshes) {
+  PbrtLoad l = load(R"(WorldBegin
+Material "diffuse"
+Shape "curve" "point3 P" [0 0 0  1 0 0  2 0 0  3 0 0] "float width" 0.5
+Shape "curve" "string type" "cylinder" "string basis" "bspline" "integer degree" 2 "point3 P" [0 0 1  1 0 1  2 1 1  3 0 1] "float width0" 0.2 "float width1" 0.1
+Shape "curve" "string type" "ribbon" "point3 P" [0 0 2  1 0 2  2 0 2  3 0 2] "normal N" [0 0 1  0 1 0] "integer splitdepth" 5
+Material "conductor"
+Translate 0 5 0
+Shape "curve" "point3 P" [0 0 0  1 0 0  2 0 0  3 0 0]
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [1 1 1]
+  Shape "curve" "point3 P" [0 0 0  1 0 0  2 0 0  3 0 0]
+AttributeEnd
+)");
+  ASSERT_EQ(l.scene.meshes.size(), 3u) << "one mesh per material, and the emitter's own";
+  ASSERT_EQ(l.scene.lights.size(), 1u);
+  // Added as they come for emitters, at the end for the others (by material).
+  const Mesh& light = l.scene.meshes[0];
+  const Mesh& diffuse = l.scene.meshes[1];
+  const Mesh& conductor = l.scene.meshes[2];
+  EXPECT_EQ(light.light, 0);
+  EXPECT_NE(diffuse.material, conductor.material);
+  // A straight tube is one piece of 12 triangles; the bent B-spline more; the ribbon's
+  // straight segment turns its normal, not its tangent: one piece, 2 triangles.
+  EXPECT_EQ(conductor.geom.triangle_count(), 12u);
+  EXPECT_GT(diffuse.geom.triangle_count(), 12u + 12u + 2u);
+  // Width 1 by default: the hexagon's corners at 0.5 (pi / 6) / sin(pi / 6) from the axis,
+  // which the transform moved to y = 5.
+  for (Vec3 p : conductor.geom.positions) EXPECT_NEAR(std::hypot(p.y - 5, p.z), 0.5f * 1.0471976f, 1e-4f);
+  EXPECT_NE(warning(l, "each flat curve becomes a tube of 6 sides"), "");
+  EXPECT_NE(warning(l, "each ribbon becomes a strip"), "");
+  EXPECT_EQ(warning(l, "splitdepth"), "") << "read, not reported unused";
+
+  EXPECT_NE(error("WorldBegin\nShape \"curve\"").find("\"point3 P\" is required"), std::string::npos);
+  EXPECT_NE(error("WorldBegin\nShape \"curve\" \"point3 P\" [0 0 0 1 0 0 2 0 0 3 0 0 4 0 0]").find("5 control points do not make Bézier segments of degree 3"),
+            std::string::npos);
+  EXPECT_NE(error("WorldBegin\nShape \"curve\" \"string basis\" \"bspline\" \"point3 P\" [0 0 0 1 0 0 2 0 0]").find("too few for a B-spline of degree 3"),
+            std::string::npos);
+  EXPECT_NE(error("WorldBegin\nShape \"curve\" \"integer degree\" 4 \"point3 P\" [0 0 0 1 0 0 2 0 0 3 0 0 4 0 0]").find("scene.pbrt:2:15: error: Shape \"curve\": degree 4 is not supported"),
+            std::string::npos);
+  EXPECT_NE(error("WorldBegin\nShape \"curve\" \"string type\" \"tube\" \"point3 P\" [0 0 0 1 0 0 2 0 0 3 0 0]").find("unknown type \"tube\""),
+            std::string::npos);
+  EXPECT_NE(error("WorldBegin\nShape \"curve\" \"string basis\" \"hermite\" \"point3 P\" [0 0 0 1 0 0 2 0 0 3 0 0]").find("unknown basis \"hermite\""),
+            std::string::npos);
+  EXPECT_NE(error("WorldBegin\nShape \"curve\" \"float width\" -1 \"point3 P\" [0 0 0 1 0 0 2 0 0 3 0 0]").find("the widths must be positive"),
+            std::string::npos);
+  EXPECT_NE(error("WorldBegin\nShape \"curve\" \"string type\" \"ribbon\" \"point3 P\" [0 0 0 1 0 0 2 0 0 3 0 0]").find("needs 2 normals \"N\""),
+            std::string::npos);
+  EXPECT_NE(error("WorldBegin\nShape \"curve\" \"string type\" \"ribbon\" \"point3 P\" [0 0 0 1 0 0 2 0 0 3 0 0] \"normal N\" [0 0 0 0 0 1]")
+                .find("a normal has no direction"),
+            std::string::npos);
+  PbrtLoad n = load("WorldBegin\nShape \"curve\" \"point3 P\" [0 0 0 1 0 0 2 0 0 3 0 0] \"normal N\" [0 0 1 0 0 1]");
+  EXPECT_NE(warning(n, "normals \"N\" only orient ribbons"), "");
+}
+
+// Hair: its colour (given, or that of its absorption, given or made of melanin) under a
+// rough coat; pbrt's mapping from colour to absorption (Chiang et al. 2016, eq. 9) undoes it.
+TEST_F(PbrtScene, HairIsItsColourUnderACoat) {
+  PbrtLoad l = load(R"(WorldBegin
+Material "hair"
+Shape "sphere"
+Material "hair" "rgb reflectance" [0.6 0.4 0.2] "float beta_m" 0.5
+Shape "sphere"
+Material "hair" "rgb sigma_a" [0.2 0.5 1.5] "float beta_n" 0.6
+Shape "sphere"
+Material "hair" "float pheomelanin" 0.5
+Shape "sphere"
+Material "hair" "float eumelanin" 0
+Shape "sphere"
+)");
+  ASSERT_EQ(l.scene.materials.size(), 5u);
+  auto plastic = [&](int i) { return std::get<Plastic>(l.scene.materials[size_t(i)].component(0).brdf); };
+  auto absorption = [](Rgb c, float b) {  // pbrt's SigmaAFromReflectance
+    const float d = 5.969f - 0.215f * b + 2.532f * b * b - 10.73f * b * b * b + 5.574f * b * b * b * b + 0.245f * b * b * b * b * b;
+    return Rgb(std::pow(std::log(c.r) / d, 2.0f), std::pow(std::log(c.g) / d, 2.0f), std::pow(std::log(c.b) / d, 2.0f));
+  };
+  auto expect_rgb = [](Rgb a, Rgb b, float tol) {
+    EXPECT_NEAR(a.r, b.r, tol);
+    EXPECT_NEAR(a.g, b.g, tol);
+    EXPECT_NEAR(a.b, b.b, tol);
+  };
+  expect_rgb(absorption(plastic(0).albedo(), 0.3f), Rgb(0.419f, 0.697f, 1.37f) * 1.3f, 1e-4f);  // pbrt's default eumelanin
+  EXPECT_LT(plastic(0).albedo().max(), 0.05f) << "dark brown";
+  EXPECT_NEAR(plastic(0).eta(), 1.55f, 1e-6f);
+  expect_rgb(plastic(1).albedo(), Rgb(0.6f, 0.4f, 0.2f), 1e-6f);
+  EXPECT_NEAR(plastic(1).distribution().alpha_x, 0.5f, 1e-6f);
+  expect_rgb(absorption(plastic(2).albedo(), 0.6f), Rgb(0.2f, 0.5f, 1.5f), 1e-4f);
+  expect_rgb(absorption(plastic(3).albedo(), 0.3f), Rgb(0.187f, 0.4f, 1.05f) * 0.5f, 1e-4f);
+  expect_rgb(plastic(4).albedo(), Rgb(1.0f), 1e-6f);  // no melanin: white
+  EXPECT_NE(warning(l, "the hair model is approximated"), "");
 }
 
 TEST_F(PbrtScene, MeshErrorsAndWarnings) {
