@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/math.h"
@@ -201,23 +202,65 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
   if (type == "mix") {
     auto names = p.get_strings("materials");
     if (names.size() != 2) pbrt_error(loc, fmt::format("{}: \"materials\" must name two materials", what));
-    float amount = std::clamp(float_value(p, "amount", what).value_or(0.5f), 0.0f, 1.0f);
-    Material m;
+    // A textured amount that tray evaluates per hit scales the two materials' weights at every
+    // hit (by 1 - amount and amount); otherwise the amount is a constant (or an average).
+    int32_t amount_texture = -1;
+    if (const Param* q = p.find("amount"); q && q->type == ParamType::kTexture) {
+      auto named = m_float_textures.find(q->strings.at(0));
+      if (named != m_float_textures.end() && named->second.scene_texture >= 0) amount_texture = named->second.scene_texture;
+    }
+    // Texture bindings: the parts' own (pbrt's materials set no weights, which a mix's constant
+    // scale would not survive), and one per BRDF for a textured amount. Past tray's limit, the
+    // amount is averaged first, then the parts' textures that do not fit.
+    std::array<const Material*, 2> parts{};
+    size_t needed = 0;
     for (int i = 0; i < 2; ++i) {
       auto it = m_named_materials.find(names[size_t(i)]);
       if (it == m_named_materials.end()) pbrt_error(p.find("materials")->loc, fmt::format("{}: no material named \"{}\"", what, names[size_t(i)]));
-      float w = i == 0 ? 1 - amount : amount;
-      if (it->second.interface) {
+      if (it->second.interface) continue;
+      parts[size_t(i)] = &m_scene.materials[material_index(it->second)];
+      needed += size_t(parts[size_t(i)]->binding_count()) + (amount_texture >= 0 ? size_t(parts[size_t(i)]->size()) : 0);
+    }
+    if (amount_texture >= 0 && needed > size_t(Material::kMaxBindings)) {
+      approx(fmt::format("the mix would need more than {} textures; its amount is replaced by its average", Material::kMaxBindings));
+      amount_texture = -1;
+    }
+    const float amount = amount_texture >= 0 ? 0.5f : std::clamp(float_value(p, "amount", what).value_or(0.5f), 0.0f, 1.0f);
+    Material m;
+    std::vector<TextureBinding> bindings;
+    bool dropped_textures = false;
+    for (int i = 0; i < 2; ++i) {
+      const float w = amount_texture >= 0 ? 1.0f : i == 0 ? 1 - amount : amount;
+      if (!parts[size_t(i)]) {
         approx("mixing with \"interface\" is not supported; that part absorbs instead of letting light through");
         continue;
       }
-      const Material& src = m_scene.materials[material_index(it->second)];
-      if (src.textured()) approx(fmt::format("the textures of \"{}\" are replaced by their averages in the mix", names[size_t(i)]));
-      for (int c = 0; c < src.size(); ++c) {
-        if (m.size() == Material::kMaxComponents) pbrt_error(loc, fmt::format("{}: the mix has more than {} BRDFs", what, Material::kMaxComponents));
-        if (w > 0) m.add(src.component(c).weight * w, src.component(c).brdf);
+      if (w == 0) continue;
+      const Material& src = *parts[size_t(i)];
+      const int first = m.size();
+      if (first + src.size() > Material::kMaxComponents)
+        pbrt_error(loc, fmt::format("{}: the mix has more than {} BRDFs", what, Material::kMaxComponents));
+      for (int c = 0; c < src.size(); ++c) m.add(src.component(c).weight * w, src.component(c).brdf);
+      // The mixed material's own textures, then the amount's, on its components.
+      std::vector<TextureBinding> own;
+      for (int b = 0; b < src.binding_count(); ++b) {
+        TextureBinding t = src.binding(b);
+        t.component = uint8_t(t.component + first);
+        own.push_back(t);
+      }
+      if (amount_texture >= 0)
+        for (int c = 0; c < src.size(); ++c)
+          own.push_back(TextureBinding{uint8_t(first + c), TextureBinding::kWeightScale, uint32_t(amount_texture), false, i == 0});
+      if (bindings.size() + own.size() <= size_t(Material::kMaxBindings)) {
+        bindings.insert(bindings.end(), own.begin(), own.end());
+      } else {
+        dropped_textures = true;
       }
     }
+    if (dropped_textures)
+      approx(fmt::format("the mix would need more than {} textures; the textures of \"{}\" are replaced by their averages",
+                         Material::kMaxBindings, names[1]));
+    for (const TextureBinding& b : bindings) m.bind(b);
     return add(m);
   }
   // tray's own types, for scenes written for tray.

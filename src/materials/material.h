@@ -22,13 +22,15 @@ struct MaterialComponent {
 // A texture that sets one parameter of one component at each surface point: the component's
 // weight, its BRDF's colour (the member named albedo, reflectance or specular), or the widths
 // of its microfacet distribution (both, or the one along x or y) from the texture's value (the
-// average of its colour) as a roughness (alpha = sqrt(roughness), with remap) or as alpha.
+// average of its colour) as a roughness (alpha = sqrt(roughness), with remap) or as alpha; or
+// it scales the weight by the value's average a in [0, 1], or by 1 - a (a mix's amount).
 struct TextureBinding {
-  enum Param : uint8_t { kWeight, kAlbedo, kReflectance, kSpecular, kRoughness, kRoughnessX, kRoughnessY };
+  enum Param : uint8_t { kWeight, kAlbedo, kReflectance, kSpecular, kRoughness, kRoughnessX, kRoughnessY, kWeightScale };
   uint8_t component = 0;
   Param param = kAlbedo;
   uint32_t texture = 0;
-  bool remap = true;  // roughness params: the value is a roughness, not alpha
+  bool remap = true;        // roughness params: the value is a roughness, not alpha
+  bool complement = false;  // kWeightScale: the weight times 1 - a
 };
 
 class Material {
@@ -89,6 +91,8 @@ class Material {
   // Throws std::length_error past kMaxBindings.
   void bind(TextureBinding b);
   bool textured() const { return m_binding_count > 0; }
+  int binding_count() const { return m_binding_count; }
+  const TextureBinding& binding(int i) const { return m_bindings[i]; }
   // This material with its textured parameters set to the textures' values at uv.
   template <typename Textures>
   Material at(Vec2 uv, const Textures& textures) const;
@@ -204,6 +208,9 @@ Material Material::at(Vec2 uv, const Textures& textures) const {
     MaterialComponent& c = m.m_components[b.component];
     if (b.param == TextureBinding::kWeight) {
       c.weight = v;
+    } else if (b.param == TextureBinding::kWeightScale) {
+      const float a = std::clamp(v.average(), 0.0f, 1.0f);
+      c.weight = c.weight * (b.complement ? 1 - a : a);
     } else if (b.param >= TextureBinding::kRoughness) {
       const float r = std::clamp(v.average(), 0.0f, 1.0f);
       const float alpha = b.remap ? TrowbridgeReitz::roughness_to_alpha(r) : r;

@@ -662,6 +662,44 @@ Shape "sphere"
   EXPECT_EQ(widths(4, b, 0), std::make_pair(0.0f, 0.0f));  // the coating stays smooth
 }
 
+// A mix with a textured amount weighs its two materials by 1 - amount and amount at every hit,
+// and keeps the mixed materials' own textures: at each check, the BRDF of the constant mix.
+TEST_F(PbrtScene, MixAmountTextures) {
+  PbrtLoad l = load(R"(WorldBegin
+Texture "amount" "float" "checkerboard" "float tex1" 0.25 "float tex2" 1
+Texture "c" "spectrum" "checkerboard" "rgb tex1" [0.9 0.9 0.1] "rgb tex2" [0.1 0.9 0.9]
+MakeNamedMaterial "red" "string type" "diffuse" "rgb reflectance" [0.8 0.1 0.1]
+MakeNamedMaterial "shiny" "string type" "conductor" "float roughness" 0.1
+MakeNamedMaterial "painted" "string type" "diffuse" "texture reflectance" "c"
+MakeNamedMaterial "m" "string type" "mix" "string materials" ["red" "shiny"] "texture amount" "amount"
+NamedMaterial "m"
+Shape "sphere"
+MakeNamedMaterial "p" "string type" "mix" "string materials" ["painted" "red"] "float amount" 0.5
+NamedMaterial "p"
+Shape "sphere"
+Material "mix" "string materials" ["red" "shiny"] "float amount" 0.25
+Shape "sphere"
+)");
+  EXPECT_EQ(warning(l, "average"), "") << "nothing is averaged";
+  const Vec3 wo = normalize(Vec3(0.3f, 0.2f, 1)), wi = normalize(Vec3(-0.2f, -0.1f, 1));
+  auto f = [&](size_t shape, Vec2 uv) {
+    const Material& m = l.scene.materials[l.scene.shapes[shape].material];
+    return (m.textured() ? m.at(uv, l.scene.textures) : m).eval(wo, wi);
+  };
+  auto expect_rgb = [](Rgb a, Rgb b) {
+    EXPECT_NEAR(a.r, b.r, 1e-5f * std::max(1.0f, b.r));
+    EXPECT_NEAR(a.g, b.g, 1e-5f * std::max(1.0f, b.g));
+    EXPECT_NEAR(a.b, b.b, 1e-5f * std::max(1.0f, b.b));
+  };
+  // The check of (u, v) = (0.25, 0.25) holds tex1, its neighbour along u tex2.
+  const Vec2 a(0.25f, 0.25f), b(1.25f, 0.25f);
+  expect_rgb(f(0, a), f(2, a));  // amount 0.25: the constant mix of a quarter of the conductor
+  const Rgb conductor = f(0, b);  // amount 1: the conductor alone
+  expect_rgb(f(2, a), Rgb(0.8f, 0.1f, 0.1f) * (0.75f / kPi) + conductor * 0.25f);
+  expect_rgb(f(1, a), (Rgb(0.9f, 0.9f, 0.1f) + Rgb(0.8f, 0.1f, 0.1f)) * (0.5f / kPi));
+  expect_rgb(f(1, b), (Rgb(0.1f, 0.9f, 0.9f) + Rgb(0.8f, 0.1f, 0.1f)) * (0.5f / kPi));
+}
+
 TEST_F(PbrtScene, Lights) {
   PbrtLoad l = load(R"(WorldBegin
 LightSource "point" "rgb I" [1 2 3] "point3 from" [0 4 0] "float scale" 2
