@@ -64,7 +64,9 @@ struct Disc {
 
   AreaSample sample_area(Vec2 u) const {
     Vec2 d = square_to_disc_concentric(u);
-    return {c + frame.s * (d.x * r) + frame.t * (d.y * r), frame.n, 1.0f / area()};
+    float phi = std::atan2(d.y, d.x);
+    if (phi < 0) phi += 2 * kPi;
+    return {c + frame.s * (d.x * r) + frame.t * (d.y * r), frame.n, 1.0f / area(), Vec2(std::sqrt(d.x * d.x + d.y * d.y), phi * kInv2Pi)};
   }
 };
 

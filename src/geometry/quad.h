@@ -57,7 +57,7 @@ struct Quad {
   Vec3 dpdu(const Hit&) const { return eu; }
   Vec3 dpdv(const Hit&) const { return ev; }
 
-  AreaSample sample_area(Vec2 u) const { return {p + eu * u.x + ev * u.y, n, 1.0f / area_}; }
+  AreaSample sample_area(Vec2 u) const { return {p + eu * u.x + ev * u.y, n, 1.0f / area_, u}; }
 };
 
 }  // namespace tray

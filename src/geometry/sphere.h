@@ -71,7 +71,7 @@ struct Sphere {
 
   AreaSample sample_area(Vec2 u) const {
     Vec3 n = square_to_uniform_sphere(u);
-    return {c + n * r, flip ? -n : n, 1.0f / area()};
+    return {c + n * r, flip ? -n : n, 1.0f / area(), param(c + n * r)};
   }
 };
 

@@ -25,6 +25,7 @@ struct AreaSample {
   Vec3 p;
   Vec3 n;
   float pdf_area;
+  Vec2 uv{0, 0};  // the point's surface coordinates, as SurfacePoint::uv
 };
 
 }  // namespace tray

@@ -65,7 +65,7 @@ struct Triangle {
   AreaSample sample_area(Vec2 u) const {
     Vec2 b = square_to_triangle(u);
     Vec3 q = p[0] * (1 - b.x - b.y) + p[1] * b.x + p[2] * b.y;
-    return {q, normalize(face_normal()), 1.0f / area()};
+    return {q, normalize(face_normal()), 1.0f / area(), t[0] * (1 - b.x - b.y) + t[1] * b.x + t[2] * b.y};
   }
 };
 

@@ -201,7 +201,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     }
     if (light >= 0) {
       const Light& l = scene.lights[size_t(light)];
-      Rgb Le = surface_emitted(l, tri, sp.ng, wo);
+      Rgb Le = surface_emitted(l, tri, sp.ng, wo, sp.uv);
       if (!Le.is_black()) {
         if (specular) {
           add(beta * Le, depth, diffuse);

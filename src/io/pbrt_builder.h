@@ -36,6 +36,8 @@ struct PbrtAreaLight {
   Rgb L{1.0f};          // radiance before `power` normalisation
   float power = -1;     // > 0: total power each shape emits (pbrt's normalisation)
   bool two_sided = false;
+  int32_t texture = -1;  // the scene texture of its "filename" image, which multiplies L
+  Rgb texture_mean{1.0f}, texture_max{1.0f};
   FileLoc loc;
 };
 

@@ -167,14 +167,22 @@ void PbrtBuilder::area_light_source(Directive& d) {
   a.L = spectrum_or(p, "L", Rgb(1.0f), SpectrumUse::kIlluminant, what);
   std::string file = p.get_string("filename", "");
   if (!file.empty()) {
-    Image img = read_pbrt_image(file, p.find("filename")->loc, "sRGB");
-    Rgb sum(0.0f);
-    for (size_t i = 0; i + 2 < img.rgb.size(); i += 3) sum += Rgb(img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]);
-    a.L = sum / float(std::max<size_t>(1, img.rgb.size() / 3));
-    m_diag.warn(d.loc, fmt::format("{}: textured emission is not supported; \"{}\" is replaced by its average", what, file));
+    // An emission image: its RGB (negative values as 0) is the radiance at each (u, v), as
+    // an imagemap texture maps it; "power" then counts with its mean luminance, as in pbrt.
+    if (p.find("L")) pbrt_error(p.find("L")->loc, fmt::format("{}: give either \"L\" or \"filename\", not both", what));
+    const Image img = read_pbrt_image(file, p.find("filename")->loc, "sRGB");
+    auto texels = std::make_shared<std::vector<Rgb>>(size_t(img.width) * size_t(img.height));
+    for (size_t i = 0; i < texels->size(); ++i)
+      (*texels)[i] = Rgb(std::max(img.rgb[3 * i], 0.0f), std::max(img.rgb[3 * i + 1], 0.0f), std::max(img.rgb[3 * i + 2], 0.0f));
+    ImageTexture tex{img.width, img.height, texels, UvTransform{}};
+    a.texture_mean = texture_mean(tex);
+    a.texture_max = Rgb(0.0f);
+    for (const Rgb& c : *texels) a.texture_max = Rgb(std::max(a.texture_max.r, c.r), std::max(a.texture_max.g, c.g), std::max(a.texture_max.b, c.b));
+    a.texture = int32_t(m_scene.textures.size());
+    m_scene.textures.push_back(std::move(tex));
   }
   a.L = a.L * (light_scale(p, what) * m_emission_scale);
-  check_emission(a.L, d.loc, what);
+  check_emission(a.L * a.texture_max, d.loc, what);
   a.two_sided = p.get_bool("twosided", false);
   a.power = float(p.get_float("power", -1));
   p.report_unused(m_diag, what);

@@ -103,6 +103,12 @@ float triangle_area(const TriangleMesh& m, size_t f) {
   return 0.5f * length(cross(b - a, c - a));
 }
 
+// pbrt's "power" counts the emission image's mean luminance (1 without an image).
+float power_norm(const PbrtAreaLight& a) {
+  const float y = a.texture_mean.luminance();
+  return a.texture >= 0 && y > 0 ? y : 1.0f;
+}
+
 constexpr size_t kMaxPrimitives = size_t(1) << 27;
 // Loop subdivision keeps its topology in hash maps: a few hundred bytes a triangle.
 constexpr size_t kMaxSubdividedTriangles = size_t(1) << 22;
@@ -137,13 +143,14 @@ void PbrtBuilder::add_geometry(const ShapeGeometry& g, float area, const ShapeTa
     // the choice among lights: both must be finite.
     if (!t.light->L.is_black() && !(area >= std::numeric_limits<float>::min()))
       pbrt_error(loc, fmt::format("the area light has zero area ({})", area));
-    Rgb Le = t.light->L;
-    if (t.light->power > 0) Le = Le * (t.light->power / ((t.light->two_sided ? 2 : 1) * area * kPi));
-    if (!Le.is_finite() || !std::isfinite(Le.max() * area * 2 * kPi))
-      pbrt_error(t.light->loc, "AreaLightSource: the emitted light is beyond the range of 32-bit floats for this shape");
-    if (!Le.is_black()) {
+    const PbrtAreaLight& a = *t.light;
+    Rgb Le = a.L;
+    if (a.power > 0) Le = Le * (a.power / ((a.two_sided ? 2 : 1) * area * kPi * power_norm(a)));
+    if (!Le.is_finite() || !std::isfinite((Le * a.texture_max).max() * area * 2 * kPi))
+      pbrt_error(a.loc, "AreaLightSource: the emitted light is beyond the range of 32-bit floats for this shape");
+    if (!(Le * a.texture_max).is_black()) {
       s.light = int32_t(m_scene.lights.size());
-      m_scene.lights.push_back(AreaLight{g, Le, t.light->two_sided});
+      m_scene.lights.push_back(AreaLight{g, Le, a.two_sided, a.texture, a.texture_mean});
     }
   }
   m_scene.shapes.push_back(s);
@@ -192,15 +199,19 @@ void PbrtBuilder::add_mesh(TriangleMesh m, std::vector<float> power_area, const 
       Rgb Le = t.light->L;
       if (t.light->power > 0) {
         float a = power_area.empty() ? triangle_area(m, f) : power_area[f];
-        Le = Le * (t.light->power / ((t.light->two_sided ? 2 : 1) * a * kPi));
+        Le = Le * (t.light->power / ((t.light->two_sided ? 2 : 1) * a * kPi * power_norm(*t.light)));
       }
-      if (!Le.is_finite() || !std::isfinite(Le.max() * triangle_area(m, f) * 2 * kPi))
+      if (!Le.is_finite() || !std::isfinite((Le * t.light->texture_max).max() * triangle_area(m, f) * 2 * kPi))
         pbrt_error(t.light->loc, fmt::format("AreaLightSource: the emitted light is beyond the range of 32-bit floats for triangle {} of the {} at {}",
                                              f, what, loc.str()));
       light.triangles.push_back(f);
       light.radiance.push_back(Le);
+      if (t.light->texture >= 0) {
+        light.texture.push_back(t.light->texture);
+        light.texture_mean.push_back(t.light->texture_mean);
+      }
     }
-    if (!t.light->L.is_black()) {
+    if (!(t.light->L * t.light->texture_max).is_black()) {
       mesh.light = int32_t(m_scene.lights.size());
       m_scene.lights.push_back(std::move(light));
     }

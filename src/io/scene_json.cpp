@@ -312,6 +312,30 @@ struct Loader {
     return t->second;
   }
 
+  // A shape's "emission": radiance (a colour, or 1 with a texture), optionally times a texture
+  // at each point's (u, v), from one side or both.
+  struct Emission {
+    Rgb Le;
+    bool two_sided = false;
+    int32_t texture = -1;
+    Rgb mean{1.0f}, max{1.0f};  // of the texture
+  };
+  Emission emission(const Json& j, const JsonPath& at) {
+    JsonObject e(j, at);
+    Emission out;
+    if (const Json* t = e.optional("texture")) {
+      out.texture = int32_t(texture_field(*t, at.key("texture")));
+      out.mean = texture_mean(scene.textures[size_t(out.texture)]);
+      out.max = texture_max(scene.textures[size_t(out.texture)]);
+      out.Le = e.rgb("radiance", Rgb(1.0f), 0, 1e30f);
+    } else {
+      out.Le = e.rgb("radiance", 0, 1e30f);
+    }
+    out.two_sided = e.boolean("two_sided", false);
+    e.finish();
+    return out;
+  }
+
   void material(const Json& j_in, const JsonPath& at) {
     std::vector<TextureBinding> bindings;
     Json j = bind_textures(j_in, at, 0, bindings);
@@ -504,6 +528,8 @@ struct Loader {
 
     const Json* em = o.optional("emission");
     const Json* mat = o.optional("material");
+    Rgb texture_peak(1.0f);       // of the emission's texture
+    std::vector<Rgb> entry_peak;  // or per emitting triangle, of the MTL's map_Ke
     uint32_t mesh_index = uint32_t(scene.meshes.size());
     MeshLight light;
     light.mesh = mesh_index;
@@ -512,9 +538,18 @@ struct Loader {
     } else if (em) {
       m.material = black_material();
     } else if (!file_materials.empty() && !m.geom.face_material.empty()) {
-      // The OBJ's own materials (io/mtl_material.h), Ke as emission.
+      // The OBJ's own materials (io/mtl_material.h), Ke (times map_Ke) as emission.
       std::vector<uint32_t> ids;
+      std::vector<int32_t> ke_textures;
       for (const ObjMaterial& fm : file_materials) {
+        std::optional<uint32_t> ke;
+        if (!fm.map_ke.empty()) {
+          if (fm.ke.is_black())
+            warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": map_Ke multiplies Ke, which is 0: the surface does not emit", fm.name));
+          else
+            ke = mtl_texture(fm, MtlMap::kEmission, !m.geom.uvs.empty(), o.at("file"));
+        }
+        ke_textures.push_back(ke ? int32_t(*ke) : -1);
         std::optional<uint32_t> texture, roughness;
         if (!fm.map_kd.empty()) texture = mtl_texture(fm, MtlMap::kDiffuse, !m.geom.uvs.empty(), o.at("file"));
         if (!fm.map_pr.empty()) roughness = mtl_texture(fm, MtlMap::kRoughness, !m.geom.uvs.empty(), o.at("file"));
@@ -558,7 +593,14 @@ struct Loader {
           light.slot[f] = int32_t(light.triangles.size());
           light.triangles.push_back(uint32_t(f));
           light.radiance.push_back(file_materials[size_t(id)].ke);
+          light.texture.push_back(ke_textures[size_t(id)]);
         }
+      }
+      // Emission textures: their means, and their peaks for the range check below.
+      if (std::all_of(light.texture.begin(), light.texture.end(), [](int32_t t) { return t < 0; })) light.texture.clear();
+      for (int32_t t : light.texture) {
+        light.texture_mean.push_back(t < 0 ? Rgb(1.0f) : texture_mean(scene.textures[size_t(t)]));
+        entry_peak.push_back(t < 0 ? Rgb(1.0f) : texture_max(scene.textures[size_t(t)]));
       }
     } else {
       at.fail("missing required field \"material\" (the mesh file has no materials)");
@@ -566,23 +608,29 @@ struct Loader {
     if (em && scene.materials[m.material].has_alpha())
       o.at("material").fail("an emitter's material cannot have an opacity below 1 (light would leave the parts that are cut out)");
     if (em) {
-      JsonObject e(*em, o.at("emission"));
-      Rgb Le = e.rgb("radiance", 0, 1e30f);
-      light.two_sided = e.boolean("two_sided", false);
-      e.finish();
+      const Emission e = emission(*em, o.at("emission"));
+      light.two_sided = e.two_sided;
+      texture_peak = e.max;
       light.slot.clear();
       light.triangles.clear();
       light.radiance.clear();
-      if (!Le.is_black())
+      light.texture.clear();
+      light.texture_mean.clear();
+      if (!(e.Le * e.max).is_black())
         for (uint32_t f = 0; f < m.geom.triangle_count(); ++f) {
           light.triangles.push_back(f);
-          light.radiance.push_back(Le);
+          light.radiance.push_back(e.Le);
+          if (e.texture >= 0) {
+            light.texture.push_back(e.texture);
+            light.texture_mean.push_back(e.mean);
+          }
         }
     }
     for (size_t k = 0; k < light.triangles.size(); ++k) {
       const uint32_t* i = &m.geom.indices[3 * size_t(light.triangles[k])];
       Vec3 a = m.geom.positions[i[0]], b = m.geom.positions[i[1]], c = m.geom.positions[i[2]];
-      if (!std::isfinite(light.radiance[k].max() * length(cross(b - a, c - a)) * kPi))
+      const Rgb peak = entry_peak.empty() ? texture_peak : entry_peak[k];
+      if (!std::isfinite((light.radiance[k] * peak).max() * length(cross(b - a, c - a)) * kPi))
         at.fail(fmt::format("the power of emitting triangle {} (radiance times area) is beyond the range of 32-bit floats", light.triangles[k]));
     }
     if (!light.triangles.empty()) {
@@ -599,24 +647,27 @@ struct Loader {
   // The texture of an MTL map (map_Kd, decoded from sRGB unless -colorspace linear; map_d, a
   // mask, and norm, a normal map, read as data), shared by the materials that name the same
   // file with the same options.
-  enum class MtlMap { kDiffuse, kMask, kNormal, kBump, kRoughness };
+  enum class MtlMap { kDiffuse, kMask, kNormal, kBump, kRoughness, kEmission };
   std::optional<uint32_t> mtl_texture(const ObjMaterial& fm, MtlMap map, bool mesh_has_uvs, const JsonPath& at) {
-    const char* key_name = map == MtlMap::kDiffuse  ? "map_Kd"
-                           : map == MtlMap::kMask   ? "map_d"
-                           : map == MtlMap::kNormal ? "norm"
-                           : map == MtlMap::kBump   ? "bump"
-                                                    : "map_Pr";
-    const std::string& file = map == MtlMap::kDiffuse  ? fm.map_kd
-                              : map == MtlMap::kMask   ? fm.map_d
-                              : map == MtlMap::kNormal ? fm.norm
-                              : map == MtlMap::kBump   ? fm.bump
-                                                       : fm.map_pr;
+    const char* key_name = map == MtlMap::kDiffuse     ? "map_Kd"
+                           : map == MtlMap::kMask      ? "map_d"
+                           : map == MtlMap::kNormal    ? "norm"
+                           : map == MtlMap::kBump      ? "bump"
+                           : map == MtlMap::kRoughness ? "map_Pr"
+                                                       : "map_Ke";
+    const std::string& file = map == MtlMap::kDiffuse     ? fm.map_kd
+                              : map == MtlMap::kMask      ? fm.map_d
+                              : map == MtlMap::kNormal    ? fm.norm
+                              : map == MtlMap::kBump      ? fm.bump
+                              : map == MtlMap::kRoughness ? fm.map_pr
+                                                          : fm.map_ke;
     fs::path tex(file);
     std::string path = (tex.is_absolute() ? tex : fs::path(fm.mtl_file).parent_path() / tex).lexically_normal().string();
     auto note = [&](const std::string& why) {
-      const char* fallback = map == MtlMap::kDiffuse ? "Kd is used"
-                             : map == MtlMap::kMask ? "the surface is opaque"
+      const char* fallback = map == MtlMap::kDiffuse     ? "Kd is used"
+                             : map == MtlMap::kMask      ? "the surface is opaque"
                              : map == MtlMap::kRoughness ? "Pr is used"
+                             : map == MtlMap::kEmission  ? "Ke is used"
                                                          : "the normals are not mapped";
       warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": {} {} {}; {}", fm.name, key_name, file, why, fallback));
       return std::nullopt;
@@ -624,12 +675,13 @@ struct Loader {
     if (!mesh_has_uvs) return note("needs texture coordinates, which the mesh has not");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return note(fmt::format("({}) is not a file", path));
-    const bool srgb = map == MtlMap::kDiffuse && !fm.map_kd_linear;
-    const UvTransform uv = map == MtlMap::kDiffuse  ? UvTransform{fm.map_kd_scale, fm.map_kd_offset}
-                           : map == MtlMap::kMask   ? UvTransform{fm.map_d_scale, fm.map_d_offset}
-                           : map == MtlMap::kNormal ? UvTransform{fm.norm_scale, fm.norm_offset}
-                           : map == MtlMap::kBump   ? UvTransform{fm.bump_scale, fm.bump_offset}
-                                                    : UvTransform{fm.map_pr_scale, fm.map_pr_offset};
+    const bool srgb = (map == MtlMap::kDiffuse && !fm.map_kd_linear) || map == MtlMap::kEmission;
+    const UvTransform uv = map == MtlMap::kDiffuse     ? UvTransform{fm.map_kd_scale, fm.map_kd_offset}
+                           : map == MtlMap::kMask      ? UvTransform{fm.map_d_scale, fm.map_d_offset}
+                           : map == MtlMap::kNormal    ? UvTransform{fm.norm_scale, fm.norm_offset}
+                           : map == MtlMap::kBump      ? UvTransform{fm.bump_scale, fm.bump_offset}
+                           : map == MtlMap::kRoughness ? UvTransform{fm.map_pr_scale, fm.map_pr_offset}
+                                                       : UvTransform{fm.map_ke_scale, fm.map_ke_offset};
     const std::string key = fmt::format("{} {} {} {} {} {}", path, uv.scale.x, uv.scale.y, uv.offset.x, uv.offset.y, srgb);
     if (auto it = mtl_textures.find(key); it != mtl_textures.end()) return it->second;
     scene.textures.push_back(image_texture(path, srgb, uv, at, fmt::format("{}: material \"{}\": {}", at.path, fm.name, key_name)));
@@ -681,14 +733,11 @@ struct Loader {
     if (em && scene.materials[s.material].has_alpha())
       o.at("material").fail("an emitter's material cannot have an opacity below 1 (light would leave the parts that are cut out)");
     if (em) {
-      JsonObject e(*em, o.at("emission"));
-      Rgb Le = e.rgb("radiance", 0, 1e30f);
-      bool two_sided = e.boolean("two_sided", false);
-      e.finish();
-      if (!Le.is_black()) {
-        check_emitter(s.area(), Le, at, o.at("emission"));
+      const Emission e = emission(*em, o.at("emission"));
+      if (!(e.Le * e.max).is_black()) {
+        check_emitter(s.area(), e.Le * e.max, at, o.at("emission"));
         s.light = int32_t(scene.lights.size());
-        scene.lights.push_back(AreaLight{s.geometry, Le, two_sided});
+        scene.lights.push_back(AreaLight{s.geometry, e.Le, e.two_sided, e.texture, e.mean});
       }
     }
     o.finish();

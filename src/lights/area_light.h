@@ -1,5 +1,5 @@
-// Diffuse area light: a shape that emits constant radiance Le from its front side (or from
-// both sides). Spheres seen from outside are sampled uniformly in the cone of directions they
+// Diffuse area light: a shape that emits radiance Le from its front side (or from both sides),
+// constant or times a texture at the point's (u, v). Spheres seen from outside are sampled uniformly in the cone of directions they
 // subtend (pbrt-v4 sec. 6.2.4); everything else uniformly by area, converted to solid angle:
 // pdf_w = pdf_A d^2 / |cos_l|.
 #pragma once
@@ -8,6 +8,7 @@
 #include "core/frame.h"
 #include "geometry/shape.h"
 #include "lights/light_sample.h"
+#include "textures/texture.h"
 
 namespace tray {
 
@@ -15,11 +16,18 @@ struct AreaLight {
   ShapeGeometry shape;
   Rgb Le;
   bool two_sided = false;
+  int32_t texture = -1;              // a scene texture that multiplies Le, or -1
+  Rgb texture_mean{1.0f};            // its mean (texture_mean), which weighs the light's choice
+  const Texture* emission = nullptr;  // the texture itself, set by Scene::prepare
 
-  // Emitted radiance leaving a point with normal n in direction w.
-  Rgb emitted(Vec3 n, Vec3 w) const {
-    return (two_sided || dot(n, w) > 0) ? Le : Rgb(0.0f);
+  // Emitted radiance leaving a point with normal n and coordinates uv in direction w.
+  Rgb emitted(Vec3 n, Vec3 w, Vec2 uv) const {
+    if (!faces(n, w)) return Rgb(0.0f);
+    return emission ? Le * eval_texture(*emission, uv) : Le;
   }
+  bool faces(Vec3 n, Vec3 w) const { return two_sided || dot(n, w) > 0; }
+  // The radiance averaged over the surface.
+  Rgb mean_radiance() const { return Le * texture_mean; }
 
   std::optional<LightSample> sample_li(Vec3 ref, Vec2 u) const {
     if (const Sphere* s = std::get_if<Sphere>(&shape)) {
@@ -32,7 +40,7 @@ struct AreaLight {
     Vec3 wi = d / std::sqrt(r2);
     float cos_l = std::fabs(dot(s.n, wi));
     if (cos_l == 0) return std::nullopt;
-    Rgb L = emitted(s.n, -wi);
+    Rgb L = emitted(s.n, -wi, s.uv);
     if (L.is_black()) return std::nullopt;
     return LightSample{L, wi, s.p, s.n, s.pdf_area * r2 / cos_l, false, false};
   }
@@ -56,7 +64,7 @@ struct AreaLight {
     if (!hit) return 0;
     SurfacePoint sp = std::visit([&](const auto& g) { return g.surface(r, Hit{t, 0, uv}); }, shape);
     float cos_l = std::fabs(dot(sp.ng, wi));
-    if (cos_l == 0 || emitted(sp.ng, -wi).is_black()) return 0;
+    if (cos_l == 0 || !faces(sp.ng, -wi)) return 0;
     return t * t / (area() * cos_l);
   }
 
@@ -76,10 +84,11 @@ struct AreaLight {
     Vec3 n = normalize(ref + wi * t - s.c);
     Vec3 p = s.c + n * s.r;
     Vec3 ns = s.flip ? -n : n;
-    return LightSample{Le, wi, p, ns, uniform_cone_pdf(cos_max), false, false};
+    const Rgb L = emission ? Le * eval_texture(*emission, s.param(p)) : Le;
+    return LightSample{L, wi, p, ns, uniform_cone_pdf(cos_max), false, false};
   }
 
-  double power() const { return double(Le.luminance()) * double(area()) * kPiD * (two_sided ? 2 : 1); }
+  double power() const { return double(mean_radiance().luminance()) * double(area()) * kPiD * (two_sided ? 2 : 1); }
 };
 
 }  // namespace tray

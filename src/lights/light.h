@@ -15,10 +15,11 @@ namespace tray {
 using Light = std::variant<PointLight, SpotLight, DirectionalLight, AreaLight, MeshLight, ConstantInfiniteLight,
                            EnvironmentLight>;
 
-// Radiance leaving an emitting surface point (of triangle `tri` for mesh lights) toward w.
-inline Rgb surface_emitted(const Light& l, uint32_t tri, Vec3 ng, Vec3 w) {
-  if (auto* a = std::get_if<AreaLight>(&l)) return a->emitted(ng, w);
-  if (auto* m = std::get_if<MeshLight>(&l)) return m->emitted(tri, ng, w);
+// Radiance leaving an emitting surface point (of triangle `tri` for mesh lights, with surface
+// coordinates uv) toward w.
+inline Rgb surface_emitted(const Light& l, uint32_t tri, Vec3 ng, Vec3 w, Vec2 uv) {
+  if (auto* a = std::get_if<AreaLight>(&l)) return a->emitted(ng, w, uv);
+  if (auto* m = std::get_if<MeshLight>(&l)) return m->emitted(tri, ng, w, uv);
   return Rgb(0.0f);
 }
 

@@ -50,7 +50,7 @@ void light_bounds(const Light& light, uint32_t index, size_t max_triangle_entrie
     b.phi = double(sl->intensity.max());
     out.push_back({index, -1, b});
   } else if (auto* al = std::get_if<AreaLight>(&light)) {
-    const float le = al->Le.max();
+    const float le = al->mean_radiance().max();
     LightBounds b;
     if (auto* s = std::get_if<Sphere>(&al->shape)) {
       b.box = s->bounds();
@@ -74,7 +74,7 @@ void light_bounds(const Light& light, uint32_t index, size_t max_triangle_entrie
         Vec3 a, bv, c;
         ml->geometry->vertices(ml->triangles[i], a, bv, c);
         b.box.expand(a), b.box.expand(bv), b.box.expand(c);
-        b.phi += double(ml->radiance[i].max()) * double(ml->area[i]);
+        b.phi += double(ml->mean_radiance(i).max()) * double(ml->area[i]);
       }
       out.push_back({index, -1, b});
       return;
@@ -97,7 +97,7 @@ void light_bounds(const Light& light, uint32_t index, size_t max_triangle_entrie
         one_side = (s0 > 0 && s1 > 0 && s2 > 0) || (s0 < 0 && s1 < 0 && s2 < 0);
         if (s0 < 0) n = -n;
       }
-      out.push_back({index, int32_t(i), planar_bounds(box, n, ml->radiance[i].max(), ml->area[i], ml->two_sided || !one_side)});
+      out.push_back({index, int32_t(i), planar_bounds(box, n, ml->mean_radiance(i).max(), ml->area[i], ml->two_sided || !one_side)});
     }
     // A small flat panel of one radiance (the usual quad lamp of two triangles) is sampled
     // best as a whole, by area, as a quad light is: its triangles face alike, and telling them

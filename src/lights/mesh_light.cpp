@@ -45,14 +45,15 @@ std::optional<LightSample> MeshLight::sample_point(size_t i, Vec3 ref, Vec2 u, f
   geometry->vertices(triangles[i], a, b, c);
   Vec2 bc = square_to_triangle(u);
   Vec3 p = a * (1 - bc.x - bc.y) + b * bc.x + c * bc.y;
-  Vec3 n = geometry->surface(triangles[i], bc).ng;
+  const SurfacePoint sp = geometry->surface(triangles[i], bc);
+  const Vec3 n = sp.ng;
   Vec3 d = p - ref;
   float r2 = dot(d, d);
   if (r2 == 0) return std::nullopt;
   Vec3 wi = d / std::sqrt(r2);
   float cos_l = std::fabs(dot(n, wi));
   if (cos_l == 0) return std::nullopt;
-  Rgb L = (two_sided || dot(n, -wi) > 0) ? radiance[i] : Rgb(0.0f);
+  Rgb L = (two_sided || dot(n, -wi) > 0) ? radiance_at(i, sp.uv) : Rgb(0.0f);
   if (L.is_black()) return std::nullopt;
   return LightSample{L, wi, p, n, r2 / (cos_l * area_norm), false, false};
 }
@@ -60,7 +61,7 @@ std::optional<LightSample> MeshLight::sample_point(size_t i, Vec3 ref, Vec2 u, f
 double MeshLight::power() const {
   double p = 0;
   for (size_t i = 0; i < triangles.size(); ++i) {
-    p += double(radiance[i].luminance()) * double(area[i]) * kPiD * (two_sided ? 2 : 1);
+    p += double(mean_radiance(i).luminance()) * double(area[i]) * kPiD * (two_sided ? 2 : 1);
   }
   return p;
 }

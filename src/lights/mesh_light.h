@@ -1,4 +1,5 @@
-// The emissive triangles of one mesh as a single light: a triangle is picked with probability
+// The emissive triangles of one mesh as a single light, each of its own radiance (times a
+// texture at the point's (u, v), when the light has one): a triangle is picked with probability
 // proportional to its area, then a point uniformly on it, so the area density is 1 / A_total
 // everywhere on the emitter; converted to solid angle as pdf_w = d^2 / (|cos_l| A_total).
 #pragma once
@@ -7,6 +8,7 @@
 
 #include "lights/light_sample.h"
 #include "scene/mesh.h"
+#include "textures/texture.h"
 
 namespace tray {
 
@@ -20,15 +22,26 @@ struct MeshLight {
   std::vector<float> area;            // per entry of `triangles`
   float total_area = 0;
   bool two_sided = false;
+  // Emission textures: empty, or per entry a scene texture that multiplies its radiance (-1:
+  // none) and that texture's mean, which weighs the entry's choice.
+  std::vector<int32_t> texture;
+  std::vector<Rgb> texture_mean;
+  const std::vector<Texture>* textures = nullptr;  // the scene's, set by Scene::prepare
 
   // Fills cdf and total_area from the mesh (call once the mesh is in world space).
   void finish(const Mesh& m);
 
-  Rgb emitted(uint32_t tri, Vec3 n, Vec3 w) const {
+  Rgb emitted(uint32_t tri, Vec3 n, Vec3 w, Vec2 uv) const {
     int32_t s = slot_of(tri);
-    if (s < 0) return Rgb(0.0f);
-    return (two_sided || dot(n, w) > 0) ? radiance[size_t(s)] : Rgb(0.0f);
+    if (s < 0 || !(two_sided || dot(n, w) > 0)) return Rgb(0.0f);
+    return radiance_at(size_t(s), uv);
   }
+  Rgb radiance_at(size_t s, Vec2 uv) const {
+    if (texture.empty() || texture[s] < 0) return radiance[s];
+    return radiance[s] * eval_texture((*textures)[size_t(texture[s])], uv);
+  }
+  // Entry s's radiance averaged over the surface (with its texture's mean).
+  Rgb mean_radiance(size_t s) const { return texture.empty() ? radiance[s] : radiance[s] * texture_mean[s]; }
 
   // The entry of mesh triangle tri in `triangles` (-1 when it does not emit).
   int32_t slot_of(uint32_t tri) const { return slot.empty() ? int32_t(tri) : slot[tri]; }

@@ -8,8 +8,13 @@ void Scene::prepare() {
   accel.build(geometry, settings.accel);
   Bounds3 b = geometry.bounds();
   float radius = b.empty() ? 1.0f : 0.5f * length(b.extent());
-  for (Light& l : lights)
-    if (auto* m = std::get_if<MeshLight>(&l)) m->finish(meshes[m->mesh]);
+  for (Light& l : lights) {
+    if (auto* m = std::get_if<MeshLight>(&l)) {
+      m->finish(meshes[m->mesh]);
+      m->textures = &textures;
+    }
+    if (auto* a = std::get_if<AreaLight>(&l)) a->emission = a->texture >= 0 ? &textures[size_t(a->texture)] : nullptr;
+  }
   infinite_lights.clear();
   for (uint32_t i = 0; i < lights.size(); ++i) {
     if (auto* inf = std::get_if<ConstantInfiniteLight>(&lights[i])) inf->scene_radius = radius;

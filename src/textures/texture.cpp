@@ -44,4 +44,15 @@ float ImageTexture::eval_alpha(Vec2 st) const {
   return bilinear<float>(st, [&](size_t i) { return (*alpha)[i]; });
 }
 
+Rgb texture_mean(const Texture& t) {
+  if (const auto* c = std::get_if<ConstantTexture>(&t)) return c->value;
+  if (const auto* k = std::get_if<CheckerboardTexture>(&t)) return (k->a + k->b) * 0.5f;
+  const ImageTexture& img = std::get<ImageTexture>(t);
+  if (!img.texels || img.texels->empty()) return Rgb(0.0f);
+  double sum[3] = {0, 0, 0};
+  for (const Rgb& c : *img.texels) sum[0] += c.r, sum[1] += c.g, sum[2] += c.b;
+  const double n = double(img.texels->size());
+  return Rgb(float(sum[0] / n), float(sum[1] / n), float(sum[2] / n));
+}
+
 }  // namespace tray

@@ -59,6 +59,9 @@ struct CheckerboardTexture {
 
 using Texture = std::variant<ConstantTexture, ImageTexture, CheckerboardTexture>;
 
+// The texture's mean over the unit square of (u, v): the texels' mean for images.
+Rgb texture_mean(const Texture& t);
+
 inline Rgb eval_texture(const Texture& t, Vec2 uv) { return std::visit([&](const auto& x) { return x.eval(uv); }, t); }
 // A texture as a cut-out mask: an image's alpha channel, or else the average of its colour
 // (grey masks, pbrt's float textures).

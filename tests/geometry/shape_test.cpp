@@ -100,5 +100,36 @@ TEST(Shape, DpdvIsTheDerivativeAlongV) {
   expect_vec(m.dpdv(0), Vec3(0, 0, 2), 1e-6f, "mesh with uvs");
 }
 
+// A point sampled on a shape knows its surface coordinates: the (u, v) that a ray hitting the
+// shape there gets (so that emission textures are read at the same place either way).
+TEST(Shape, AreaSamplesCarryTheirSurfaceCoordinates) {
+  Triangle t;
+  t.p[0] = Vec3(0, 0, 0), t.p[1] = Vec3(2, 0, 0), t.p[2] = Vec3(0, 1, 1);
+  t.t[0] = Vec2(0.1f, 0.2f), t.t[1] = Vec2(0.9f, 0.3f), t.t[2] = Vec2(0.4f, 1.0f);
+  const ShapeGeometry shapes[] = {Sphere{Vec3(1, 2, 3), 1.5f}, Disc(Vec3(0, 1, 0), normalize(Vec3(1, 2, 0.5f)), 2),
+                                  Quad(Vec3(-1, 0, 2), Vec3(2, 0, 0), Vec3(0, 1, 1)), t};
+  const char* names[] = {"sphere", "disc", "quad", "triangle"};
+  for (int k = 0; k < 4; ++k) {
+    SCOPED_TRACE(names[k]);
+    for (int i = 0; i < 64; ++i) {
+      const Vec2 u((float(i % 8) + 0.37f) / 8, (float(i / 8) + 0.61f) / 8);
+      const AreaSample s = std::visit([&](const auto& g) { return g.sample_area(u); }, shapes[k]);
+      // A ray toward the point along its normal, from outside (the sphere's sampled normals
+      // point out, the others' sides are both hit).
+      const Ray r{s.p + s.n * 0.5f, -s.n, kInfinity};
+      float th;
+      Vec2 huv;
+      ASSERT_TRUE(std::visit([&](const auto& g) { return g.intersect(r, th, huv); }, shapes[k])) << i;
+      const Vec2 uv = std::visit([&](const auto& g) { return g.surface(r, Hit{th, 0, huv}).uv; }, shapes[k]);
+      // Around a circle, u = 0 and u = 1 are the same place.
+      float du = std::fabs(uv.x - s.uv.x);
+      if (k == 0) du = std::min(du, 1 - du);
+      EXPECT_LT(du, 2e-4f) << i;
+      const float dv = k == 1 ? std::min(std::fabs(uv.y - s.uv.y), 1 - std::fabs(uv.y - s.uv.y)) : std::fabs(uv.y - s.uv.y);
+      EXPECT_LT(dv, 2e-4f) << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tray

@@ -1,6 +1,6 @@
 // Every JSON example in the user documentation (docs/scene-format.md, docs/materials.md) is
-// a scene, a material or a camera that tray accepts: whole scenes are loaded as they are,
-// materials and cameras within a small scene; the files they name are made beside them.
+// a scene, a material, a shape or a camera that tray accepts: whole scenes are loaded as they are,
+// the others within a small scene; the files they name are made beside them.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -109,7 +109,11 @@ const char* kBase = R"({
 
 TEST(DocsExamples, EveryJsonExampleIsAccepted) {
   auto dir = test::temp_dir("docs-examples");
-  int scenes = 0, materials = 0, cameras = 0;
+  int scenes = 0, materials = 0, cameras = 0, shapes = 0;
+  auto is_shape = [](const json& v) {
+    const std::string type = v.value("type", "");
+    return type == "sphere" || type == "disc" || type == "quad" || type == "triangle" || type == "mesh";
+  };
   for (const char* doc : {"docs/scene-format.md", "docs/materials.md"}) {
     const auto blocks = json_blocks(read(fs::path(TRAY_SOURCE_DIR) / doc));
     ASSERT_FALSE(blocks.empty()) << doc;
@@ -127,6 +131,10 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
         if (v.contains("camera") && v.contains("shapes")) {
           scene = v;
           ++scenes;
+        } else if (is_shape(v)) {
+          scene = json::parse(kBase);
+          scene["shapes"].push_back(v);
+          ++shapes;
         } else if (v.contains("camera")) {
           scene = json::parse(kBase);
           scene["camera"] = v["camera"];
@@ -151,6 +159,7 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
   EXPECT_GE(scenes, 1);
   EXPECT_GE(materials, 10);
   EXPECT_GE(cameras, 2);
+  EXPECT_GE(shapes, 1);
   fs::remove_all(dir);
 }
 

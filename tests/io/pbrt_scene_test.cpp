@@ -700,6 +700,44 @@ Shape "sphere"
   expect_rgb(f(1, b), (Rgb(0.1f, 0.9f, 0.9f) + Rgb(0.8f, 0.1f, 0.1f)) * (0.5f / kPi));
 }
 
+// AreaLightSource "filename": the image is the radiance at each (u, v), as an imagemap maps it
+// (its top row at v = 1); "power" counts with its mean luminance, as pbrt's does.
+TEST_F(PbrtScene, AreaLightImages) {
+  Image img;  // 1 x 2: red above, blue below
+  img.width = 1, img.height = 2;
+  img.rgb = {3, 0, 0, 0, 0, 1};
+  write_image(path("glow.exr"), img, true);
+  PbrtLoad l = load(R"(WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "string filename" "glow.exr" "float scale" 2
+  Shape "bilinearmesh" "point3 P" [0 0 0  1 0 0  0 1 0  1 1 0] "point2 uv" [0 0  1 0  0 1  1 1]
+  Shape "trianglemesh" "point3 P" [0 0 1  1 0 1  1 1 1  0 1 1] "integer indices" [0 1 2 0 2 3] "point2 uv" [0 0  1 0  1 1  0 1]
+AttributeEnd
+AttributeBegin
+  AreaLightSource "diffuse" "string filename" "glow.exr" "float power" 10
+  Shape "trianglemesh" "point3 P" [0 0 2  2 0 2  2 2 2  0 2 2] "integer indices" [0 1 2 0 2 3] "point2 uv" [0 0  1 0  1 1  0 1]
+AttributeEnd
+)");
+  EXPECT_EQ(warning(l, "average"), "");
+  ASSERT_EQ(l.scene.lights.size(), 3u);
+  l.scene.prepare();
+  const Vec3 n(0, 0, 1);
+  const auto& quad = std::get<AreaLight>(l.scene.lights[0]);
+  EXPECT_FLOAT_EQ(quad.emitted(n, n, Vec2(0.5f, 0.75f)).r, 6.0f);  // the top texel's centre, times the scale
+  EXPECT_FLOAT_EQ(quad.emitted(n, n, Vec2(0.5f, 0.25f)).b, 2.0f);
+  const auto& mesh = std::get<MeshLight>(l.scene.lights[1]);
+  EXPECT_FLOAT_EQ(mesh.emitted(0, n, n, Vec2(0.5f, 0.75f)).r, 6.0f);
+  EXPECT_FLOAT_EQ(mesh.emitted(1, n, n, Vec2(0.5f, 0.25f)).g, 0.0f);
+  // 10 W from each 2 x 2 triangle's area: L_mean pi A = 10, L_mean the image's mean luminance
+  // times the scale.
+  const auto& powered = std::get<MeshLight>(l.scene.lights[2]);
+  const float mean_y = 0.5f * (Rgb(3, 0, 0).luminance() + Rgb(0, 0, 1).luminance());
+  EXPECT_NEAR(powered.radiance[0].r * mean_y * kPi * 2.0f, 10.0f, 1e-4f);
+  EXPECT_NE(error("WorldBegin\nAreaLightSource \"diffuse\" \"string filename\" \"glow.exr\" \"rgb L\" [1 1 1]\nShape \"sphere\"")
+                .find("give either \"L\" or \"filename\""),
+            std::string::npos);
+}
+
 TEST_F(PbrtScene, Lights) {
   PbrtLoad l = load(R"(WorldBegin
 LightSource "point" "rgb I" [1 2 3] "point3 from" [0 4 0] "float scale" 2

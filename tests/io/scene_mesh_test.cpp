@@ -87,9 +87,40 @@ TEST_F(SceneMesh, ObjMaterialsAndEmissiveTrianglesBecomeALight) {
   ASSERT_TRUE(s.intersect(r, h));
   auto info = s.resolve(r, h);
   ASSERT_GE(info.light, 0);
-  Rgb L = surface_emitted(s.lights[size_t(info.light)], info.tri, info.sp.ng, -r.d);
+  Rgb L = surface_emitted(s.lights[size_t(info.light)], info.tri, info.sp.ng, -r.d, info.sp.uv);
   EXPECT_FLOAT_EQ(L.r, 5.0f);
   EXPECT_FLOAT_EQ(L.b, 3.0f);
+}
+
+// map_Ke multiplies Ke at each point (read from sRGB as map_Kd is); materials of the mesh
+// without it keep their constant Ke; map_Ke with a black Ke emits nothing (a warning).
+TEST_F(SceneMesh, MtlEmissionMapsMultiplyKe) {
+  Image img;  // red on the left (u < 0.5), blue on the right
+  img.width = 2, img.height = 1;
+  img.rgb = {1, 0, 0, 0, 0, 1};
+  write_image((dir / "rb.png").string(), img);
+  write("lamps.mtl", "newmtl screen\nKd 0 0 0\nKe 4 4 4\nmap_Ke rb.png\nnewmtl bulb\nKe 2 2 2\nnewmtl dark\nmap_Ke rb.png\n");
+  write("lamps.obj",
+        "mtllib lamps.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+        "usemtl screen\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\nusemtl bulb\nf 1/1 2/2 3/3\nusemtl dark\nf 1/1 2/2 3/3\n");
+  Scene s = load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "shapes": [{"type": "mesh", "file": "lamps.obj"}]})");
+  ASSERT_EQ(s.lights.size(), 1u);
+  const auto& ml = std::get<MeshLight>(s.lights[0]);
+  ASSERT_EQ(ml.triangles.size(), 3u);
+  const Vec3 n(0, 0, 1), w(0, 0, 1);
+  auto expect_rgb = [](Rgb a, Rgb b) {
+    EXPECT_FLOAT_EQ(a.r, b.r);
+    EXPECT_FLOAT_EQ(a.g, b.g);
+    EXPECT_FLOAT_EQ(a.b, b.b);
+  };
+  expect_rgb(ml.emitted(0, n, w, Vec2(0.25f, 0.5f)), Rgb(4, 0, 0));
+  expect_rgb(ml.emitted(1, n, w, Vec2(0.75f, 0.5f)), Rgb(0, 0, 4));
+  expect_rgb(ml.emitted(2, n, w, Vec2(0.75f, 0.5f)), Rgb(2, 2, 2));
+  expect_rgb(ml.emitted(3, n, w, Vec2(0.75f, 0.5f)), Rgb(0, 0, 0));
+  // The light's choice weighs the texture's mean: half of each primary for the screen.
+  EXPECT_NEAR(ml.mean_radiance(0).r, 2.0f, 1e-6f);
+  EXPECT_NEAR(ml.mean_radiance(2).r, 2.0f, 1e-6f);
 }
 
 TEST_F(SceneMesh, MtlModelsAndDiffuseTexturesBecomeMaterials) {

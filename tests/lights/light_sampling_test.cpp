@@ -149,3 +149,52 @@ TEST(LightSampler, PowersOfHugeScenesGiveFiniteProbabilities) {
 
 }  // namespace
 }  // namespace tray
+
+namespace tray {
+namespace {
+
+// Emission textures: a light sample's radiance is the light's radiance times the texture at
+// the sampled point, for analytic shapes and for meshes (whose uvs place the texture).
+TEST(TexturedEmission, SamplesCarryTheTextureAtTheirPoint) {
+  std::vector<Texture> textures = {CheckerboardTexture{Rgb(1.0f), Rgb(0.25f), UvTransform{Vec2(4, 4), Vec2(0, 0)}}};
+  auto checker = [&](Vec2 uv) { return eval_texture(textures[0], uv); };
+  AreaLight quad{Quad(Vec3(-1, -1, 2), Vec3(2, 0, 0), Vec3(0, 2, 0)), Rgb(2, 3, 4), true, 0, texture_mean(textures[0])};
+  quad.emission = &textures[0];
+  Mesh m;
+  m.geom.positions = {{-1, -1, 2}, {1, -1, 2}, {1, 1, 2}, {-1, 1, 2}};
+  m.geom.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  m.geom.indices = {0, 1, 2, 0, 2, 3};
+  MeshLight mesh;
+  for (uint32_t t = 0; t < 2; ++t) {
+    mesh.triangles.push_back(t);
+    mesh.radiance.push_back(Rgb(2, 3, 4));
+    mesh.texture.push_back(0);
+    mesh.texture_mean.push_back(texture_mean(textures[0]));
+  }
+  mesh.two_sided = true;
+  mesh.finish(m);
+  mesh.textures = &textures;
+  int dim = 0;
+  for (int i = 0; i < 256; ++i) {
+    const Vec2 u((float(i % 16) + 0.5f) / 16, (float(i / 16) + 0.5f) / 16);
+    for (const Light& l : {Light(quad), Light(mesh)}) {
+      auto s = std::visit([&](const auto& x) { return x.sample_li(Vec3(0.1f, 0.2f, 0), u); }, l);
+      ASSERT_TRUE(s);
+      // The point's (u, v) on this square: its position mapped from [-1, 1]^2.
+      const Vec2 uv(0.5f * (s->p.x + 1), 0.5f * (s->p.y + 1));
+      const Rgb want = Rgb(2, 3, 4) * checker(uv);
+      EXPECT_FLOAT_EQ(s->L.r, want.r) << i;
+      EXPECT_FLOAT_EQ(s->L.b, want.b) << i;
+      dim += want.r < 1;
+    }
+  }
+  EXPECT_GT(dim, 100) << "both kinds of check were sampled";
+  // The choice among lights weighs the mean radiance: (1 + 0.25) / 2 of the untextured.
+  AreaLight plain = quad;
+  plain.texture = -1, plain.texture_mean = Rgb(1.0f), plain.emission = nullptr;
+  EXPECT_NEAR(quad.power() / plain.power(), 0.625, 1e-6);
+  EXPECT_NEAR(mesh.power() / plain.power(), 0.625, 1e-5);
+}
+
+}  // namespace
+}  // namespace tray

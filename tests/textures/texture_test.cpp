@@ -186,3 +186,56 @@ TEST(Texture, ImageTexelsOutsideTheUnitRangeAreClampedWithAWarning) {
 
 }  // namespace
 }  // namespace tray
+
+namespace tray {
+namespace {
+
+// An emission texture multiplies the emitter's radiance at each point: seen straight on, every
+// pixel inside a check is the check's radiance exactly.
+TEST(Texture, EmissionTexturesShowOnTheEmitter) {
+  Film film = test::render_json(R"({
+    "render": {"resolution": [16, 16], "spp": 4, "max_depth": 1},
+    "camera": {"type": "orthographic", "view_size": 2, "look_at": {"eye": [0, 0, 2], "target": [0, 0, 0]}},
+    "textures": [{"name": "checks", "type": "checkerboard", "colors": [1, 0.25], "scale": 4}],
+    "shapes": [{"type": "quad", "corner": [-1, -1, 0], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0],
+                "emission": {"radiance": [2, 4, 8], "texture": {"texture": "checks"}}}]
+  })");
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      // Image right is +x and up +y; the quad's (u, v) = ((x + 1) / 2, (y + 1) / 2).
+      const float u = (float(x) + 0.5f) / 16, v = 1 - (float(y) + 0.5f) / 16;
+      const bool even = ((int(u * 4) + int(v * 4)) & 1) == 0;
+      EXPECT_FLOAT_EQ(float(test::pixel_mean(film, x, y, 2)), even ? 8.0f : 2.0f) << x << ", " << y;
+    }
+}
+
+// A constant emission texture c on radiance L gives the bits of radiance L c, in an image made
+// of light reached by shadow rays and by BRDF-sampled rays (MIS) alike, for a quad and a mesh.
+TEST(Texture, ConstantEmissionTexturesGiveTheBitsOfTheirProduct) {
+  for (const char* shape : {R"("type": "quad", "corner": [-0.5, 2, -0.5], "edge_u": [0, 0, 1], "edge_v": [1, 0, 0])",
+                            R"("type": "sphere", "center": [0, 2, 0], "radius": 0.4)"}) {
+    SCOPED_TRACE(shape);
+    auto scene = [&](const std::string& emission) {
+      return fmt::format(R"({{
+        "render": {{"resolution": [24, 24], "spp": 8, "max_depth": 3, "seed": 5}},
+        "camera": {{"fov": 60, "look_at": {{"eye": [0, 1.5, 3], "target": [0, 0, 0]}}}},
+        "textures": [{{"name": "quarter", "type": "constant", "value": 0.25}}],
+        "materials": [{{"name": "m", "type": "plastic", "albedo": 0.6, "roughness": 0.3}}],
+        "shapes": [{{"type": "quad", "corner": [-2, 0, -2], "edge_u": [0, 0, 4], "edge_v": [4, 0, 0], "material": "m"}},
+                   {{{}, "emission": {}}}]
+      }})",
+                         shape, emission);
+    };
+    Film a = test::render_json(scene(R"({"radiance": 8, "texture": {"texture": "quarter"}, "two_sided": true})"));
+    Film b = test::render_json(scene(R"({"radiance": 2, "two_sided": true})"));
+    double lit = 0;
+    for (size_t i = 0; i < a.pixels().size(); ++i) {
+      ASSERT_EQ(a.pixels()[i].sum[0].value(), b.pixels()[i].sum[0].value()) << "pixel " << i;
+      lit += a.pixels()[i].sum[0].value();
+    }
+    EXPECT_GT(lit, 0);
+  }
+}
+
+}  // namespace
+}  // namespace tray
