@@ -144,6 +144,10 @@ TEST(Texture, ImageTextureFromAFileAndErrors) {
     "materials": [{"name": "m", "type": "lambertian", "albedo": {"type": "image", "file": "missing.png"}}]})", "missing.png: error");
   expect_error(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
     "textures": [{"name": "t", "type": "marble"}]})", "textures[0].type: unknown texture type");
+  expect_error(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "shapes": [{"type": "quad", "emission": {"texture": {"texture": "nope"}}}]})", "shapes[0].emission.texture: no texture named");
+  expect_error(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "shapes": [{"type": "quad", "emission": {"radiance": 1, "texture": 3}}]})", "shapes[0].emission.texture");
   // Constant and checkerboard values are reflectances, within [0, 1].
   expect_error(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
     "textures": [{"name": "t", "type": "checkerboard", "colors": [0.5, [1, 1.5, 1]]}]})", "textures[0].colors[1]: 1.5 is out of range [0, 1]");
