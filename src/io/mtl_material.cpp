@@ -15,7 +15,7 @@ bool is_mirror(int illum) { return illum == 3 || illum == 5 || illum == 8; }
 
 }  // namespace
 
-MtlMaterial mtl_material(const ObjMaterial& m, bool textured, bool roughness_map) {
+MtlMaterial mtl_material(const ObjMaterial& m, bool textured, bool roughness_map, bool specular_map) {
   MtlMaterial out;
   const Rgb kd = clamp01(m.kd), ks = clamp01(m.ks);
   // With a roughness map, Pr only says that the rough lobes exist; the map sets their width.
@@ -89,16 +89,29 @@ MtlMaterial mtl_material(const ObjMaterial& m, bool textured, bool roughness_map
       mat.add(kd * (scale * base), Lambertian{Rgb(1.0f)});
     }
     if (specular) {
+      // With map_Ks the lobe's weight carries Ks and the texture sets its colour at each hit.
       if (!mirror) {
-        mat.add(Rgb(scale * base), Phong{ks, ns});
+        if (specular_map) {
+          out.specular = mat.size();
+          mat.add(ks * (scale * base), Phong{Rgb(1.0f), ns});
+        } else {
+          mat.add(Rgb(scale * base), Phong{ks, ns});
+        }
       } else if (rough > 0) {
         out.rough.push_back(mat.size());
         mat.add(Rgb(scale * base), Conductor{Rgb(1.0f), conductor_k_of_reflectance(ks), dist});
+      } else if (specular_map) {
+        out.specular = mat.size();
+        out.specular_param = TextureBinding::kReflectance;
+        mat.add(ks * (scale * base), Mirror{Rgb(1.0f)});
       } else {
         mat.add(Rgb(scale * base), Mirror{ks});
       }
     }
   }
+  if (specular_map && out.specular < 0)
+    note(specular ? "map_Ks does not apply to rough mirrors (their Ks sets a conductor's index); Ks is used"
+                  : "map_Ks has no specular lobe to colour here (it needs Ks and a model with a highlight)");
   if (metal > 0) {
     Rgb r = ks.is_black() ? kd : ks;
     out.rough.push_back(mat.size());

@@ -10,6 +10,8 @@
 //   Pm > 0 (metalness)              that material with weight 1 - Pm, plus with weight Pm a
 //                                   rough conductor of reflectance Ks (Kd when Ks is black) and
 //                                   roughness Pr
+//   map_Ks                          the colour of the Phong lobe or the smooth mirror at
+//                                   every hit, times Ks (which the lobe's weight carries)
 //   map_Pr                          the roughness of the rough lobes above at every hit, in
 //                                   place of Pr (which then only decides that they exist: a
 //                                   map without Pr > 0 counts as Pr 0.5)
@@ -34,6 +36,10 @@ struct MtlMaterial {
   // The component whose Lambertian albedo a map_Kd texture sets (its weight carries Kd, which
   // the texture multiplies), or -1 when the material has none.
   int diffuse = -1;
+  // The component whose colour a map_Ks texture sets (its weight carries Ks), and which
+  // colour: Phong's specular or the mirror's reflectance; -1 when there is none.
+  int specular = -1;
+  TextureBinding::Param specular_param = TextureBinding::kSpecular;
   // The components whose microfacet roughness a map_Pr texture sets.
   std::vector<int> rough;
   // Whether a map_d mask may cut the material out: not for glass (transparent by its BRDF)
@@ -45,6 +51,7 @@ struct MtlMaterial {
 
 // `textured` says that map_Kd will be bound to the diffuse component.
 // `roughness_map`: the material's map_Pr texture will be bound to the components in `rough`.
-MtlMaterial mtl_material(const ObjMaterial& m, bool textured = false, bool roughness_map = false);
+// `specular_map`: its map_Ks texture will be bound to `specular`.
+MtlMaterial mtl_material(const ObjMaterial& m, bool textured = false, bool roughness_map = false, bool specular_map = false);
 
 }  // namespace tray

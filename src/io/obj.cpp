@@ -332,12 +332,14 @@ ObjMaterial convert_material(const tinyobj::material_t& m, const std::string& mt
   map_options(m.bump_texopt, "bump", out.bump_scale, out.bump_offset);
   out.map_pr = m.roughness_texname;
   map_options(m.roughness_texopt, "map_Pr", out.map_pr_scale, out.map_pr_offset);
+  out.map_ks = m.specular_texname;
+  map_options(m.specular_texopt, "map_Ks", out.map_ks_scale, out.map_ks_offset);
   out.map_ke = m.emissive_texname;
   map_options(m.emissive_texopt, "map_Ke", out.map_ke_scale, out.map_ke_offset);
   out.line = lines.newmtl;
   out.mtl_file = mtl_file;
   const std::pair<const std::string*, const char*> maps[] = {
-      {&m.specular_texname, "map_Ks"}, {&m.specular_highlight_texname, "map_Ns"},
+      {&m.specular_highlight_texname, "map_Ns"},
       {&m.displacement_texname, "disp"}, {&m.reflection_texname, "refl"},
       {&m.metallic_texname, "map_Pm"}, {&m.sheen_texname, "map_Ps"}};
   for (const auto& [name, key] : maps)

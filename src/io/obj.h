@@ -42,6 +42,8 @@ struct ObjMaterial {
   Vec2 bump_scale{1, 1}, bump_offset{0, 0};      // its -s and -o options
   std::string map_pr;    // roughness map (map_Pr, the PBR extension), read as data: replaces Pr
   Vec2 map_pr_scale{1, 1}, map_pr_offset{0, 0};  // its -s and -o options
+  std::string map_ks;    // specular map (map_Ks), decoded from sRGB: multiplies Ks
+  Vec2 map_ks_scale{1, 1}, map_ks_offset{0, 0};  // its -s and -o options
   std::string map_ke;    // emission map (map_Ke), decoded from sRGB: multiplies Ke
   Vec2 map_ke_scale{1, 1}, map_ke_offset{0, 0};  // its -s and -o options
   std::string mtl_file;  // the library that defined the material

@@ -553,7 +553,10 @@ struct Loader {
         std::optional<uint32_t> texture, roughness;
         if (!fm.map_kd.empty()) texture = mtl_texture(fm, MtlMap::kDiffuse, !m.geom.uvs.empty(), o.at("file"));
         if (!fm.map_pr.empty()) roughness = mtl_texture(fm, MtlMap::kRoughness, !m.geom.uvs.empty(), o.at("file"));
-        MtlMaterial mm = mtl_material(fm, texture.has_value(), roughness.has_value());
+        std::optional<uint32_t> specular;
+        if (!fm.map_ks.empty()) specular = mtl_texture(fm, MtlMap::kSpecular, !m.geom.uvs.empty(), o.at("file"));
+        MtlMaterial mm = mtl_material(fm, texture.has_value(), roughness.has_value(), specular.has_value());
+        if (specular && mm.specular >= 0) mm.material.bind({uint8_t(mm.specular), mm.specular_param, *specular});
         if (roughness)
           for (int c : mm.rough) mm.material.bind({uint8_t(c), TextureBinding::kRoughness, *roughness});
         for (const std::string& n : mm.notes) warn(fm.mtl_file, fm.line, n);
@@ -647,19 +650,21 @@ struct Loader {
   // The texture of an MTL map (map_Kd, decoded from sRGB unless -colorspace linear; map_d, a
   // mask, and norm, a normal map, read as data), shared by the materials that name the same
   // file with the same options.
-  enum class MtlMap { kDiffuse, kMask, kNormal, kBump, kRoughness, kEmission };
+  enum class MtlMap { kDiffuse, kMask, kNormal, kBump, kRoughness, kEmission, kSpecular };
   std::optional<uint32_t> mtl_texture(const ObjMaterial& fm, MtlMap map, bool mesh_has_uvs, const JsonPath& at) {
     const char* key_name = map == MtlMap::kDiffuse     ? "map_Kd"
                            : map == MtlMap::kMask      ? "map_d"
                            : map == MtlMap::kNormal    ? "norm"
                            : map == MtlMap::kBump      ? "bump"
                            : map == MtlMap::kRoughness ? "map_Pr"
+                           : map == MtlMap::kSpecular  ? "map_Ks"
                                                        : "map_Ke";
     const std::string& file = map == MtlMap::kDiffuse     ? fm.map_kd
                               : map == MtlMap::kMask      ? fm.map_d
                               : map == MtlMap::kNormal    ? fm.norm
                               : map == MtlMap::kBump      ? fm.bump
                               : map == MtlMap::kRoughness ? fm.map_pr
+                              : map == MtlMap::kSpecular  ? fm.map_ks
                                                           : fm.map_ke;
     fs::path tex(file);
     std::string path = (tex.is_absolute() ? tex : fs::path(fm.mtl_file).parent_path() / tex).lexically_normal().string();
@@ -668,6 +673,7 @@ struct Loader {
                              : map == MtlMap::kMask      ? "the surface is opaque"
                              : map == MtlMap::kRoughness ? "Pr is used"
                              : map == MtlMap::kEmission  ? "Ke is used"
+                             : map == MtlMap::kSpecular  ? "Ks is used"
                                                          : "the normals are not mapped";
       warn(fm.mtl_file, fm.line, fmt::format("material \"{}\": {} {} {}; {}", fm.name, key_name, file, why, fallback));
       return std::nullopt;
@@ -675,12 +681,13 @@ struct Loader {
     if (!mesh_has_uvs) return note("needs texture coordinates, which the mesh has not");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return note(fmt::format("({}) is not a file", path));
-    const bool srgb = (map == MtlMap::kDiffuse && !fm.map_kd_linear) || map == MtlMap::kEmission;
+    const bool srgb = (map == MtlMap::kDiffuse && !fm.map_kd_linear) || map == MtlMap::kEmission || map == MtlMap::kSpecular;
     const UvTransform uv = map == MtlMap::kDiffuse     ? UvTransform{fm.map_kd_scale, fm.map_kd_offset}
                            : map == MtlMap::kMask      ? UvTransform{fm.map_d_scale, fm.map_d_offset}
                            : map == MtlMap::kNormal    ? UvTransform{fm.norm_scale, fm.norm_offset}
                            : map == MtlMap::kBump      ? UvTransform{fm.bump_scale, fm.bump_offset}
                            : map == MtlMap::kRoughness ? UvTransform{fm.map_pr_scale, fm.map_pr_offset}
+                           : map == MtlMap::kSpecular  ? UvTransform{fm.map_ks_scale, fm.map_ks_offset}
                                                        : UvTransform{fm.map_ke_scale, fm.map_ke_offset};
     const std::string key = fmt::format("{} {} {} {} {} {}", path, uv.scale.x, uv.scale.y, uv.offset.x, uv.offset.y, srgb);
     if (auto it = mtl_textures.find(key); it != mtl_textures.end()) return it->second;

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "textures/texture.h"
+
 namespace tray {
 namespace {
 
@@ -30,6 +32,34 @@ const B& brdf(const Material& m, int i) {
 float peak_albedo(const Material& m) {
   Rgb a = m.albedo_estimate();
   return std::max({a.r, a.g, a.b});
+}
+
+// map_Ks: the Phong lobe's or the mirror's weight carries Ks and the texture sets its colour;
+// a texture of 1 everywhere reflects as Ks alone does. Rough mirrors keep Ks (a note).
+TEST(MtlMaterial, SpecularMapsColourTheHighlightOrTheMirror) {
+  const std::vector<Texture> white = {ConstantTexture{Rgb(1.0f)}};
+  const Vec3 wo = normalize(Vec3(0.2f, 0.1f, 1)), wi = normalize(Vec3(-0.25f, -0.1f, 1));
+  MtlMaterial plain = mtl_material(mtl(2, Rgb(0.5f), Rgb(0.3f, 0.2f, 0.1f), 40));
+  MtlMaterial mapped = mtl_material(mtl(2, Rgb(0.5f), Rgb(0.3f, 0.2f, 0.1f), 40), false, false, true);
+  ASSERT_EQ(mapped.specular, 1);
+  EXPECT_EQ(mapped.specular_param, TextureBinding::kSpecular);
+  EXPECT_EQ(brdf<Phong>(mapped.material, 1).specular, Rgb(1.0f));
+  mapped.material.bind({uint8_t(mapped.specular), mapped.specular_param, 0});
+  const Rgb a = plain.material.eval(wo, wi), b = mapped.material.at(Vec2(0.5f, 0.5f), white).eval(wo, wi);
+  EXPECT_NEAR(a.r, b.r, 1e-5f * a.r);
+  EXPECT_NEAR(a.b, b.b, 1e-5f * a.b);
+  MtlMaterial mirror = mtl_material(mtl(3, Rgb(0.2f), Rgb(0.7f)), false, false, true);
+  ASSERT_GE(mirror.specular, 0);
+  EXPECT_EQ(mirror.specular_param, TextureBinding::kReflectance);
+  EXPECT_EQ(brdf<Mirror>(mirror.material, mirror.specular).reflectance, Rgb(1.0f));
+  EXPECT_EQ(mirror.material.component(mirror.specular).weight, Rgb(0.7f));
+  ObjMaterial rough = mtl(3, Rgb(0.2f), Rgb(0.7f));
+  rough.roughness = 0.3f;
+  MtlMaterial r = mtl_material(rough, false, false, true);
+  EXPECT_EQ(r.specular, -1);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.back().find("map_Ks does not apply to rough mirrors"), std::string::npos);
+  EXPECT_EQ(mtl_material(mtl(1, Rgb(0.5f)), false, false, true).specular, -1);
 }
 
 TEST(MtlMaterial, DiffuseOnlyIsTheLambertianOfKd) {

@@ -123,6 +123,26 @@ TEST_F(SceneMesh, MtlEmissionMapsMultiplyKe) {
   EXPECT_NEAR(ml.mean_radiance(2).r, 2.0f, 1e-6f);
 }
 
+// map_Ks colours the highlight at each point, times Ks.
+TEST_F(SceneMesh, MtlSpecularMapsColourTheHighlight) {
+  Image img;  // red on the left (u < 0.5), blue on the right
+  img.width = 2, img.height = 1;
+  img.rgb = {1, 0, 0, 0, 0, 1};
+  write_image((dir / "rb.png").string(), img);
+  write("shiny.mtl", "newmtl shiny\nillum 2\nKd 0.2 0.2 0.2\nKs 0.5 0.5 0.5\nNs 30\nmap_Ks rb.png\n");
+  write("shiny.obj", "mtllib shiny.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nusemtl shiny\nf 1/1 2/2 3/3\n");
+  Scene s = load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "shapes": [{"type": "mesh", "file": "shiny.obj"}]})");
+  const Material& m = s.materials[s.meshes[0].face_material[0]];
+  ASSERT_TRUE(m.textured());
+  const Vec3 w(0, 0, 1);
+  const Rgb left = m.at(Vec2(0.25f, 0.5f), s.textures).eval(w, w), right = m.at(Vec2(0.75f, 0.5f), s.textures).eval(w, w);
+  // The diffuse part is grey; the highlight adds red on the left and blue on the right.
+  EXPECT_GT(left.r, 10 * left.b);
+  EXPECT_GT(right.b, 10 * right.r);
+  EXPECT_NEAR(left.g, 0.2f / kPi, 1e-5f);
+}
+
 TEST_F(SceneMesh, MtlModelsAndDiffuseTexturesBecomeMaterials) {
   // A 2x1 texture: red on the left (u < 0.5), blue on the right.
   Image img;
