@@ -1,11 +1,16 @@
 #include "accel/scene_geometry.h"
 
+#include <algorithm>
 #include <bit>
 #include <stdexcept>
 
 #include "core/hash_permute.h"
 
 namespace tray {
+
+uint32_t SceneGeometry::mesh_by_search(uint32_t local) const {
+  return uint32_t(std::upper_bound(m_mesh_offsets.begin(), m_mesh_offsets.end(), local) - m_mesh_offsets.begin()) - 1;
+}
 
 SceneGeometry::SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh> meshes, std::span<const Material> materials,
                              std::span<const Texture> textures)

@@ -5,7 +5,6 @@
 // Primitives whose material is a cut-out (Material::has_alpha) are tested through intersect
 // too, which applies the alpha test: is_triangle is false for them.
 #pragma once
-#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -53,8 +52,7 @@ class SceneGeometry {
       // Few meshes in most scenes: a linear scan of the offsets beats a binary search there.
       while (m + 1 < m_mesh_offsets.size() && local >= m_mesh_offsets[m + 1]) ++m;
     } else {
-      // Imported scenes may hold thousands (every instance of an object is a mesh).
-      m = uint32_t(std::upper_bound(m_mesh_offsets.begin(), m_mesh_offsets.end(), local) - m_mesh_offsets.begin()) - 1;
+      m = mesh_by_search(local);
     }
     return {m, local - m_mesh_offsets[m]};
   }
@@ -68,6 +66,9 @@ class SceneGeometry {
 
  private:
   bool intersect_opaque(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const;
+  // The mesh of local triangle index `local` by binary search: imported scenes may hold
+  // thousands of meshes (every instance of an object is one). Out of line, off the hot path.
+  uint32_t mesh_by_search(uint32_t local) const;
   // Whether a hit at (t, uv) on a cut-out primitive counts.
   bool alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv) const;
 
