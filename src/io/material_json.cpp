@@ -52,10 +52,14 @@ float read_eta(JsonObject& o) {
 
 Brdf read_conductor(JsonObject& o) {
   Conductor c;
-  bool has_metal = o.has("metal"), has_eta = o.has("eta"), has_k = o.has("k");
+  bool has_metal = o.has("metal"), has_eta = o.has("eta"), has_k = o.has("k"), has_r = o.has("reflectance");
   if (has_metal && (has_eta || has_k))
     o.at(has_eta ? "eta" : "k").fail("give either \"metal\" or \"eta\" and \"k\", not both");
-  if (has_metal) {
+  if (has_r && (has_metal || has_eta || has_k))
+    o.at("reflectance").fail("give one of \"reflectance\", \"metal\", or \"eta\" and \"k\"");
+  if (has_r) {
+    c.set_reflectance(o.rgb("reflectance", 0, 1));
+  } else if (has_metal) {
     std::string name = o.string("metal");
     const MetalIor* m = find_metal(name);
     if (!m) o.at("metal").fail(fmt::format("unknown metal \"{}\" (expected one of {})", name, metal_names()));

@@ -115,9 +115,7 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     Conductor c;
     c.distribution = distribution(prefix);
     if (auto r = spectrum(p, prefix + "reflectance", SpectrumUse::kAlbedo, what)) {
-      c.eta = Rgb(1.0f);
-      c.k = conductor_k_of_reflectance(*r);
-      if (scene_texture(p, prefix + "reflectance")) approx("a textured conductor reflectance is replaced by its average");
+      c.set_reflectance(*r);  // a texture that tray evaluates is bound by the caller
     } else {
       c.eta = spectrum(p, prefix + "eta", SpectrumUse::kUnbounded, what).value_or(named_spectrum("metal-Cu-eta")->rgb);
       c.k = spectrum(p, prefix + "k", SpectrumUse::kUnbounded, what).value_or(named_spectrum("metal-Cu-k")->rgb);
@@ -153,6 +151,7 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
   if (type == "conductor") {
     Material m(conductor(""));
     bind_roughness(m, 0, roughness_bindings);
+    bind(m, 0, TextureBinding::kReflectance, "reflectance");
     return add(m);
   }
   if (type == "coatedconductor") {
@@ -174,6 +173,7 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     m.add(Rgb(sqr(1 - f0)), metal);
     bind_roughness(m, 0, coat_roughness);
     bind_roughness(m, 1, metal_roughness);
+    bind(m, 1, TextureBinding::kReflectance, "conductor.reflectance");
     for (const char* q : {"thickness", "maxdepth", "nsamples"}) p.find(q);
     if (spectrum_or(p, "albedo", Rgb(0.0f), SpectrumUse::kAlbedo, what).max() > 0 || p.get_float("g", 0) != 0)
       approx("a medium between the coating and the conductor is not supported");

@@ -17,7 +17,8 @@
 // F(cos(theta_o)): sample() returns pdf = 1 and f = F / |cos(theta_i)| (weight F), eval and pdf
 // are zero. Reflects on both sides of the surface.
 //
-// Parameters: eta, k (RGB, >= 0; default copper), widths alpha_x, alpha_y (default 0, smooth);
+// Parameters: eta, k (RGB, >= 0; default copper) or a normal-incidence reflectance, widths
+// alpha_x, alpha_y (default 0, smooth);
 // scene files give roughness in [0, 1] with alpha = sqrt(roughness).
 #pragma once
 #include <algorithm>
@@ -48,6 +49,12 @@ inline Rgb conductor_k_of_reflectance(Rgb r) {
 struct Conductor {
   Rgb eta = kMetals[3].eta, k = kMetals[3].k;  // copper
   TrowbridgeReitz distribution{};
+
+  // The conductor of normal-incidence reflectance r (a texture's value at a hit, say).
+  void set_reflectance(Rgb r) {
+    eta = Rgb(1.0f);
+    k = conductor_k_of_reflectance(r);
+  }
 
   uint8_t flags() const {
     return distribution.is_smooth() ? kLobeReflection | kLobeDelta : kLobeReflection | kLobeGlossy;

@@ -176,6 +176,9 @@ bool set_colour(M& m, TextureBinding::Param p, Rgb v) {
   if constexpr (requires { m.set_albedo(v); }) {
     if (p == TextureBinding::kAlbedo) return m.set_albedo(v), true;
   }
+  if constexpr (requires { m.set_reflectance(v); }) {
+    if (p == TextureBinding::kReflectance) return m.set_reflectance(v), true;
+  }
   return false;
 }
 

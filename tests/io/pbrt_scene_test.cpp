@@ -662,6 +662,28 @@ Shape "sphere"
   EXPECT_EQ(widths(4, b, 0), std::make_pair(0.0f, 0.0f));  // the coating stays smooth
 }
 
+// A conductor's textured reflectance, alone or under a coating, is its reflectance at each hit.
+TEST_F(PbrtScene, ConductorReflectanceTextures) {
+  PbrtLoad l = load(R"(WorldBegin
+Texture "r" "spectrum" "checkerboard" "rgb tex1" [0.9 0.6 0.2] "rgb tex2" [0.3 0.3 0.3]
+Material "conductor" "texture reflectance" "r" "float roughness" 0.1
+Shape "sphere"
+Material "coatedconductor" "texture conductor.reflectance" "r"
+Shape "sphere"
+)");
+  EXPECT_EQ(warning(l, "average"), "");
+  const Vec2 a(0.25f, 0.25f), b(1.25f, 0.25f);
+  auto k = [&](size_t shape, Vec2 uv, int component) {
+    const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
+    const Conductor& c = std::get<Conductor>(m.component(component).brdf);
+    EXPECT_EQ(c.eta, Rgb(1.0f));
+    return c.k;
+  };
+  EXPECT_EQ(k(0, a, 0), conductor_k_of_reflectance(Rgb(0.9f, 0.6f, 0.2f)));
+  EXPECT_EQ(k(0, b, 0), conductor_k_of_reflectance(Rgb(0.3f)));
+  EXPECT_EQ(k(1, b, 1), conductor_k_of_reflectance(Rgb(0.3f)));
+}
+
 // A mix with a textured amount weighs its two materials by 1 - amount and amount at every hit,
 // and keeps the mixed materials' own textures: at each check, the BRDF of the constant mix.
 TEST_F(PbrtScene, MixAmountTextures) {

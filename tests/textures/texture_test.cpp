@@ -194,6 +194,28 @@ TEST(Texture, ImageTexelsOutsideTheUnitRangeAreClampedWithAWarning) {
 namespace tray {
 namespace {
 
+// A JSON conductor given by its reflectance: a colour, or a texture evaluated at each hit.
+TEST(Texture, ConductorReflectanceIsTexturable) {
+  Scene scene = parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "textures": [{"name": "r", "type": "checkerboard", "colors": [[0.9, 0.6, 0.2], 0.3]}],
+    "materials": [{"name": "gold", "type": "conductor", "reflectance": [0.9, 0.6, 0.2], "roughness": 0.1},
+                  {"name": "patchy", "type": "conductor", "reflectance": {"texture": "r"}}]})", "t.json");
+  auto k = [&](int i, Vec2 uv) {
+    const Material& m = scene.materials[size_t(i)];
+    return std::get<Conductor>((m.textured() ? m.at(uv, scene.textures) : m).component(0).brdf).k;
+  };
+  EXPECT_EQ(k(0, Vec2(0.5f, 0.5f)), conductor_k_of_reflectance(Rgb(0.9f, 0.6f, 0.2f)));
+  EXPECT_EQ(k(1, Vec2(0.25f, 0.25f)), conductor_k_of_reflectance(Rgb(0.9f, 0.6f, 0.2f)));
+  EXPECT_EQ(k(1, Vec2(1.25f, 0.25f)), conductor_k_of_reflectance(Rgb(0.3f)));  // the next check along u
+  try {
+    parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+      "materials": [{"name": "m", "type": "conductor", "reflectance": 0.5, "metal": "Au"}]})", "t.json");
+    ADD_FAILURE() << "reflectance with metal accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("materials[0].reflectance: give one of"), std::string::npos) << e.what();
+  }
+}
+
 // An emission texture multiplies the emitter's radiance at each point: seen straight on, every
 // pixel inside a check is the check's radiance exactly.
 TEST(Texture, EmissionTexturesShowOnTheEmitter) {
