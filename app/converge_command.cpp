@@ -18,6 +18,7 @@
 #include "filters/image_metrics.h"
 #include "io/atomic_file.h"
 #include "io/scene_json.h"
+#include "io/mesh_preview.h"
 #include "io/scene_pbrt.h"
 #include "render/aov_images.h"
 #include "render/renderer.h"
@@ -143,7 +144,9 @@ int run_converge(const ConvergeArgs& args) {
     if (args.plot) check_folder(*args.plot);
 
     Image reference = read_any_image(args.reference);
-    Scene scene = is_pbrt_scene(args.scene) ? load_scene_pbrt(args.scene) : load_scene_json(args.scene);
+    Scene scene = is_pbrt_scene(args.scene)   ? load_scene_pbrt(args.scene)
+                  : is_mesh_file(args.scene) ? mesh_preview_scene(args.scene)
+                                             : load_scene_json(args.scene);
     scene.settings.width = reference.width;
     scene.settings.height = reference.height;
     scene.prepare();

@@ -31,7 +31,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
 
   tray::RenderArgs ra;
   auto* render = app.add_subcommand("render", "Render a scene file to one or more images");
-  render->add_option("scene", ra.scene, "Scene file (.json or .pbrt); optional with --resume");
+  render->add_option("scene", ra.scene, "Scene file (.json or .pbrt), or a mesh (.obj, .ply, .ply.gz) to see in a default scene; optional with --resume");
   render->add_option("-o,--output", ra.outputs, "Output image(s): .exr (linear) or .png (sRGB); default SCENE.exr");
   render->add_option("--spp", ra.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
   render->add_option("--threads", ra.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));

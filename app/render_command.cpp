@@ -16,6 +16,7 @@
 #include "io/film_io.h"
 #include "io/image_io.h"
 #include "io/scene_json.h"
+#include "io/mesh_preview.h"
 #include "io/scene_pbrt.h"
 #include "progress_bar.h"
 #include "render/renderer.h"
@@ -262,6 +263,9 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     Scene scene;
     if (is_pbrt_scene(args.scene)) {
       scene = load_scene_pbrt(args.scene, &text);
+    } else if (is_mesh_file(args.scene)) {
+      scene = mesh_preview_scene(args.scene, &text);
+      fmt::print(stderr, "tray: {} is a mesh, shown in a default scene (a floor, a sky and a sun)\n", args.scene);
     } else {
       text = read_text_file(args.scene);
       scene = parse_scene_json(text, args.scene);

@@ -115,6 +115,22 @@ TEST_F(Cli, MissingFileAndBadOptions) {
   EXPECT_FALSE(output_exists());
 }
 
+// A mesh file on its own renders in the default scene, says so, and takes the options.
+TEST_F(Cli, RendersAMeshFileOnItsOwn) {
+  fs::path m = write("tri.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  auto r = test::run(test::tray_binary() + " render '" + m.string() + "' -o '" + (dir / "out.exr").string() + "' --spp 1 --resolution 16x12");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("is a mesh, shown in a default scene"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("16x12, 1 spp"), std::string::npos) << r.output;
+  EXPECT_TRUE(output_exists());
+  fs::path bad = write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 1\nend_header\n");
+  auto b = test::run(test::tray_binary() + " render '" + bad.string() + "' -o '" + (dir / "bad.exr").string() + "'");
+  EXPECT_EQ(b.status, 2) << b.output;
+  EXPECT_NE(b.output.find("bad.ply"), std::string::npos) << b.output;
+  EXPECT_FALSE(fs::exists(dir / "bad.exr"));
+}
+
 // --light-selection overrides the scene's: the same image as the scene file's setting, and a
 // different one (the same expectation, other noise) from the default's.
 TEST_F(Cli, LightSelectionOverridesTheScene) {
