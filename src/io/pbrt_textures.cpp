@@ -300,13 +300,22 @@ void PbrtBuilder::texture(Directive& d) {
       m_diag.warn(d.loc, fmt::format("{}: {} texels above 1 are clamped to 1 where the image gives a colour (as pbrt clamps reflectances)", what, above_one));
     out.average = texels->empty() ? Rgb(0.0f) : sum / float(texels->size());
     out.constant = false;
-    std::string wrap = p.get_string("wrap", "repeat");
-    if (wrap != "repeat") m_diag.warn(p.find("wrap")->loc, fmt::format("{}: wrap \"{}\" is not supported; the image repeats", what, wrap));
+    const std::string wrap = p.get_string("wrap", "repeat");
+    TextureWrap tw = TextureWrap::kRepeat;
+    if (wrap == "clamp") {
+      tw = TextureWrap::kClamp;
+    } else if (wrap == "black") {
+      tw = TextureWrap::kBlack;
+    } else if (wrap != "repeat") {
+      m_diag.warn(p.find("wrap")->loc, fmt::format("{}: wrap \"{}\" is not supported; the image repeats", what, wrap));
+    }
     for (const char* q : {"filter", "maxanisotropy"}) p.find(q);  // tray filters bilinearly
     UvTransform uv;
     if (uv_mapping(uv)) {
       out.scene_texture = int(m_scene.textures.size());
-      m_scene.textures.push_back(ImageTexture{img.width, img.height, texels, uv});
+      ImageTexture tex{img.width, img.height, texels, uv};
+      tex.wrap = tw;
+      m_scene.textures.push_back(std::move(tex));
     }
   } else if (cls == "directionmix") {
     out.average = (value("tex1", 0).average + value("tex2", 1).average) * 0.5f;

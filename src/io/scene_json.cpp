@@ -203,7 +203,12 @@ struct Loader {
     if (type == "image") {
       std::string path = resolve_path(o.string("file"));
       bool srgb = o.boolean("srgb", srgb_default);
-      t = image_texture(path, srgb, uv, o.at("file"), at.path);
+      ImageTexture img = image_texture(path, srgb, uv, o.at("file"), at.path);
+      const std::string wrap = o.string("wrap", "repeat");
+      if (wrap == "clamp") img.wrap = TextureWrap::kClamp;
+      else if (wrap == "black") img.wrap = TextureWrap::kBlack;
+      else if (wrap != "repeat") o.at("wrap").fail(fmt::format("unknown wrap \"{}\" (expected \"repeat\", \"clamp\" or \"black\")", wrap));
+      t = std::move(img);
     } else if (type == "checkerboard") {
       CheckerboardTexture c;
       if (const Json* cs = o.optional("colors")) {

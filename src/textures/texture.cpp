@@ -1,5 +1,6 @@
 #include "textures/texture.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tray {
@@ -24,13 +25,26 @@ T ImageTexture::bilinear(Vec2 st, Get get) const {
   Vec2 p = uv.apply(st);
   // v = 1 is the top row of the image.
   float fx = p.x * float(width) - 0.5f, fy = (1.0f - p.y) * float(height) - 0.5f;
-  if (!std::isfinite(fx) || !std::isfinite(fy)) return get(0);
+  if (!std::isfinite(fx) || !std::isfinite(fy)) return wrap == TextureWrap::kBlack ? T(0.0f) : get(0);
+  if (wrap != TextureWrap::kRepeat) {
+    // Beyond one texel outside, every lookup is the edge's (or black): clamped there, so that
+    // huge coordinates convert safely.
+    fx = std::clamp(fx, -1.0f, float(width));
+    fy = std::clamp(fy, -1.0f, float(height));
+  }
   float x0 = std::floor(fx), y0 = std::floor(fy);
   float tx = fx - x0, ty = fy - y0;
   // Keep indices small before converting, so huge coordinates cannot overflow.
-  int ix = int(std::fmod(double(x0), double(width))), iy = int(std::fmod(double(y0), double(height)));
-  T c00 = get(wrap_index(ix, iy, width, height)), c10 = get(wrap_index(ix + 1, iy, width, height));
-  T c01 = get(wrap_index(ix, iy + 1, width, height)), c11 = get(wrap_index(ix + 1, iy + 1, width, height));
+  const int ix = wrap == TextureWrap::kRepeat ? int(std::fmod(double(x0), double(width))) : int(x0);
+  const int iy = wrap == TextureWrap::kRepeat ? int(std::fmod(double(y0), double(height))) : int(y0);
+  auto at = [&](int x, int y) -> T {
+    if (wrap == TextureWrap::kRepeat) return get(wrap_index(x, y, width, height));
+    if (wrap == TextureWrap::kClamp)
+      return get(size_t(std::clamp(y, 0, height - 1)) * size_t(width) + size_t(std::clamp(x, 0, width - 1)));
+    if (x < 0 || y < 0 || x >= width || y >= height) return T(0.0f);
+    return get(size_t(y) * size_t(width) + size_t(x));
+  };
+  T c00 = at(ix, iy), c10 = at(ix + 1, iy), c01 = at(ix, iy + 1), c11 = at(ix + 1, iy + 1);
   return (c00 * (1 - tx) + c10 * tx) * (1 - ty) + (c01 * (1 - tx) + c11 * tx) * ty;
 }
 

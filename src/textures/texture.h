@@ -21,6 +21,10 @@ struct ConstantTexture {
   float eval_alpha(Vec2) const { return value.average(); }
 };
 
+// What an image texture holds outside the unit square of its coordinates: the image again,
+// its edge texels, or black (decals).
+enum class TextureWrap : uint8_t { kRepeat, kClamp, kBlack };
+
 struct ImageTexture {
   int width = 0, height = 0;
   std::shared_ptr<const std::vector<Rgb>> texels;  // row-major, row 0 at v = 1 (the image's top)
@@ -29,9 +33,10 @@ struct ImageTexture {
   // is 1 (then `opaque`).
   std::shared_ptr<const std::vector<float>> alpha{};
   bool opaque{false};
+  TextureWrap wrap{TextureWrap::kRepeat};
 
   Rgb texel(int x, int y) const;
-  // Bilinear interpolation between texel centres, repeating in both directions.
+  // Bilinear interpolation between texel centres, wrapped as `wrap` says.
   Rgb eval(Vec2 st) const;
   // The alpha channel at st, bilinear as eval; the average of the colour for images without one.
   float eval_alpha(Vec2 st) const;

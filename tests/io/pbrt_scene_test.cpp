@@ -663,6 +663,24 @@ Shape "sphere"
 }
 
 // A conductor's textured reflectance, alone or under a coating, is its reflectance at each hit.
+// imagemap's wrap: repeat (the default), clamp and black as tray's wraps.
+TEST_F(PbrtScene, ImageWrapModes) {
+  write_image(path("rb.exr"), Image{2, 1, {1, 0, 0, 0, 0, 1}}, true);
+  PbrtLoad l = load(R"(WorldBegin
+Texture "a" "spectrum" "imagemap" "string filename" "rb.exr"
+Texture "b" "spectrum" "imagemap" "string filename" "rb.exr" "string wrap" "clamp"
+Texture "c" "spectrum" "imagemap" "string filename" "rb.exr" "string wrap" "black"
+Texture "d" "spectrum" "imagemap" "string filename" "rb.exr" "string wrap" "octahedralsphere"
+)");
+  ASSERT_EQ(l.scene.textures.size(), 4u);
+  auto wrap = [&](size_t i) { return std::get<ImageTexture>(l.scene.textures[i]).wrap; };
+  EXPECT_EQ(wrap(0), TextureWrap::kRepeat);
+  EXPECT_EQ(wrap(1), TextureWrap::kClamp);
+  EXPECT_EQ(wrap(2), TextureWrap::kBlack);
+  EXPECT_EQ(wrap(3), TextureWrap::kRepeat);
+  EXPECT_NE(warning(l, "wrap \"octahedralsphere\" is not supported"), "");
+}
+
 TEST_F(PbrtScene, ConductorReflectanceTextures) {
   PbrtLoad l = load(R"(WorldBegin
 Texture "r" "spectrum" "checkerboard" "rgb tex1" [0.9 0.6 0.2] "rgb tex2" [0.3 0.3 0.3]

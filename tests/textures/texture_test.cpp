@@ -47,6 +47,43 @@ TEST(Texture, ImageIsBilinearBetweenTexelCentresAndRepeats) {
   EXPECT_TRUE(t.eval(Vec2(1e20f, -3e19f)).is_finite());
 }
 
+// Outside the unit square an image repeats, keeps its edge texels (clamp) or is black, which
+// it blends with the edge over the last half texel; huge coordinates stay finite in each mode.
+TEST(Texture, ImageWrapModes) {
+  auto texels = std::make_shared<std::vector<Rgb>>(std::vector<Rgb>{Rgb(1, 0, 0), Rgb(0, 0, 1)});  // red left, blue right
+  ImageTexture t{2, 1, texels, {}};
+  auto r = [&](float u) { return t.eval(Vec2(u, 0.5f)); };
+  EXPECT_EQ(r(1.25f), Rgb(1, 0, 0));
+  EXPECT_EQ(r(1.0f), Rgb(0.5f, 0, 0.5f));  // between the last texel and the first again
+  t.wrap = TextureWrap::kClamp;
+  EXPECT_EQ(r(1.0f), Rgb(0, 0, 1));
+  EXPECT_EQ(r(7.0f), Rgb(0, 0, 1));
+  EXPECT_EQ(r(-3.0f), Rgb(1, 0, 0));
+  EXPECT_EQ(r(0.5f), Rgb(0.5f, 0, 0.5f));
+  t.wrap = TextureWrap::kBlack;
+  EXPECT_EQ(r(1.0f), Rgb(0, 0, 0.5f));
+  EXPECT_EQ(r(2.0f), Rgb(0.0f));
+  EXPECT_EQ(r(0.5f), Rgb(0.5f, 0, 0.5f));
+  for (TextureWrap w : {TextureWrap::kRepeat, TextureWrap::kClamp, TextureWrap::kBlack}) {
+    t.wrap = w;
+    EXPECT_TRUE(t.eval(Vec2(1e30f, -3e29f)).is_finite());
+  }
+  // From the scene files.
+  auto dir = test::temp_dir("tex-wrap");
+  write_image((dir / "rb.exr").string(), Image{2, 1, {1, 0, 0, 0, 0, 1}}, true);
+  Scene json = parse_scene_json(fmt::format(R"({{"camera": {{"look_at": {{"eye": [0,0,5], "target": [0,0,0]}}}},
+    "textures": [{{"name": "t", "type": "image", "file": "{}", "wrap": "black"}}]}})", (dir / "rb.exr").string()), "t.json");
+  EXPECT_EQ(std::get<ImageTexture>(json.textures[0]).wrap, TextureWrap::kBlack);
+  try {
+    parse_scene_json(fmt::format(R"({{"camera": {{"look_at": {{"eye": [0,0,5], "target": [0,0,0]}}}},
+      "textures": [{{"name": "t", "type": "image", "file": "{}", "wrap": "mirror"}}]}})", (dir / "rb.exr").string()), "t.json");
+    ADD_FAILURE() << "wrap mirror accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("textures[0].wrap: unknown wrap \"mirror\""), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // A checkerboard-textured plane seen straight on under a uniform environment with max_depth 1
 // reflects exactly its albedo at every point: pixels inside a check are that check's albedo.
 TEST(Texture, CheckerboardAlbedoInARender) {
