@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     tray::ObjMesh mesh = tray::load_obj(obj);
     for (const tray::ObjMaterial& m : mesh.materials) {
-      tray::MtlMaterial mm = tray::mtl_material(m, !m.map_kd.empty());
+      tray::MtlMaterial mm = tray::mtl_material(m, !m.map_kd.empty(), !m.map_pr.empty(), !m.map_ks.empty());
       // A material never reflects more than it receives.
       tray::Rgb a = mm.material.albedo_estimate();
       if (!(a.max() <= 1.0001f)) __builtin_trap();
