@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "io/gzip.h"
 #include "core/math.h"
+#include "geometry/curve.h"
 #include "io/image_io.h"
 #include "io/material_json.h"
 #include "io/mtl_material.h"
@@ -469,7 +470,7 @@ struct Loader {
       }
       return tri;
     }
-    o.at("type").fail(fmt::format("unknown shape type \"{}\" (expected sphere, disc, quad, triangle or mesh)", type));
+    o.at("type").fail(fmt::format("unknown shape type \"{}\" (expected sphere, disc, quad, triangle, mesh or curves)", type));
   }
 
   static void flip(ShapeGeometry& g) {
@@ -491,25 +492,73 @@ struct Loader {
 
   // {"type": "mesh", "file": "bunny.ply" | "model.obj", ...}: the file's triangles in world
   // space, with the scene's material or, for OBJ files without one, the file's own materials.
-  void mesh(JsonObject& o, const JsonPath& at) {
-    std::string file = o.string("file");
-    std::string path = resolve_path(file);
+  // "curves": strands of cubic (or quadratic) Bézier or B-spline segments as tubes
+  // (geometry/curve.h), one mesh for the whole shape.
+  TriangleMesh curves(JsonObject& o, const JsonPath& at) {
+    const std::string basis = o.string("basis", "bezier");
+    if (basis != "bezier" && basis != "bspline") o.at("basis").fail(fmt::format("unknown basis \"{}\" (expected \"bezier\" or \"bspline\")", basis));
+    const int degree = int(o.integer("degree", 3, 2, 3));
+    float w0 = 0.01f, w1 = 0.01f;
+    if (const Json* w = o.optional("width")) {
+      if (w->is_array()) {
+        auto v = read_numbers(*w, o.at("width"), 2);
+        w0 = float(v[0]), w1 = float(v[1]);
+      } else {
+        w0 = w1 = float(read_number(*w, o.at("width")));
+      }
+      if (!(w0 > 0 && w1 > 0 && w0 <= 1e30f && w1 <= 1e30f)) o.at("width").fail("the widths must be positive (and at most 1e30)");
+    }
+    const Json& strands = o.required("strands");
+    const JsonPath sp = o.at("strands");
+    if (!strands.is_array() || strands.empty()) sp.fail("expected an array of strands, each an array of control points");
+    TriangleMesh out;
+    for (size_t i = 0; i < strands.size(); ++i) {
+      const Json& pts = strands[i];
+      if (!pts.is_array()) sp.index(i).fail("expected an array of control points");
+      std::vector<Vec3> p;
+      for (size_t k = 0; k < pts.size(); ++k) p.push_back(read_vec3(pts[k], sp.index(i).index(k)));
+      if (curve_segment_count(p.size(), basis == "bspline", degree) == 0)
+        sp.index(i).fail(fmt::format("{} control points do not make {} segments of degree {} ({})", p.size(), basis == "bspline" ? "B-spline" : "Bézier", degree,
+                                     basis == "bspline" ? fmt::format("at least {}", degree + 1) : fmt::format("1 + {} n, n >= 1", degree)));
+      CurveDesc c;
+      c.bezier = cubic_bezier_points(p, basis == "bspline", degree);
+      c.width0 = w0, c.width1 = w1;
+      const std::vector<CurveRing> rings = curve_rings(c);
+      count_primitives(curve_triangle_count(c, rings.size()), sp.index(i));  // before the memory is taken
+      TriangleMesh m = tessellate_curve(c, rings);
+      const uint32_t base = uint32_t(out.positions.size());
+      out.positions.insert(out.positions.end(), m.positions.begin(), m.positions.end());
+      out.normals.insert(out.normals.end(), m.normals.begin(), m.normals.end());
+      out.uvs.insert(out.uvs.end(), m.uvs.begin(), m.uvs.end());
+      for (uint32_t v : m.indices) out.indices.push_back(base + v);
+    }
+    primitives -= out.triangle_count();  // mesh() counts them again once they are in place
+    return out;
+  }
+
+  void mesh(JsonObject& o, const JsonPath& at, bool curve_shape = false) {
     Transform t;
     if (const Json* tr = o.optional("transform")) t = read_transform(*tr, o.at("transform"));
     bool flip = o.boolean("flip_normals", false);
     Mesh m;
     std::vector<ObjMaterial> file_materials;
-    std::string ext = fs::path(has_gzip_extension(path) ? path.substr(0, path.size() - 3) : path).extension().string();
-    for (auto& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    if (has_gzip_extension(path) && ext != ".ply") ext += " (compressed)";
-    if (ext == ".ply") {
-      m.geom = load_ply(path);
-    } else if (ext == ".obj") {
-      ObjMesh om = load_obj(path);
-      m.geom = std::move(om.mesh);
-      file_materials = std::move(om.materials);
+    if (curve_shape) {
+      m.geom = curves(o, at);
     } else {
-      o.at("file").fail(fmt::format("unsupported mesh format \"{}\" (expected .obj, .ply or .ply.gz)", ext));
+      std::string file = o.string("file");
+      std::string path = resolve_path(file);
+      std::string ext = fs::path(has_gzip_extension(path) ? path.substr(0, path.size() - 3) : path).extension().string();
+      for (auto& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+      if (has_gzip_extension(path) && ext != ".ply") ext += " (compressed)";
+      if (ext == ".ply") {
+        m.geom = load_ply(path);
+      } else if (ext == ".obj") {
+        ObjMesh om = load_obj(path);
+        m.geom = std::move(om.mesh);
+        file_materials = std::move(om.materials);
+      } else {
+        o.at("file").fail(fmt::format("unsupported mesh format \"{}\" (expected .obj, .ply or .ply.gz)", ext));
+      }
     }
     // To world space; a mirroring transform would turn the triangles inside out, so their
     // winding is reversed to keep the front side.
@@ -727,6 +776,7 @@ struct Loader {
     JsonObject o(j, at);
     std::string type = o.string("type");
     if (type == "mesh") return mesh(o, at);
+    if (type == "curves") return mesh(o, at, true);
     Transform t;
     if (const Json* tr = o.optional("transform")) t = read_transform(*tr, o.at("transform"));
     Shape s{geometry(o, type, t)};

@@ -112,7 +112,7 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
   int scenes = 0, materials = 0, cameras = 0, shapes = 0;
   auto is_shape = [](const json& v) {
     const std::string type = v.value("type", "");
-    return type == "sphere" || type == "disc" || type == "quad" || type == "triangle" || type == "mesh";
+    return type == "sphere" || type == "disc" || type == "quad" || type == "triangle" || type == "mesh" || type == "curves";
   };
   for (const char* doc : {"docs/scene-format.md", "docs/materials.md"}) {
     const auto blocks = json_blocks(read(fs::path(TRAY_SOURCE_DIR) / doc));
@@ -134,6 +134,7 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
         } else if (is_shape(v)) {
           scene = json::parse(kBase);
           scene["shapes"].push_back(v);
+          if (v.contains("material")) scene["shapes"].back()["material"] = "base";  // the example's own is not defined here
           ++shapes;
         } else if (v.contains("camera")) {
           scene = json::parse(kBase);

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "geometry/curve.h"
 #include "io/image_io.h"
 #include "test_util.h"
 
@@ -141,6 +142,48 @@ TEST_F(SceneMesh, MtlSpecularMapsColourTheHighlight) {
   EXPECT_GT(left.r, 10 * left.b);
   EXPECT_GT(right.b, 10 * right.r);
   EXPECT_NEAR(left.g, 0.2f / kPi, 1e-5f);
+}
+
+// JSON curves: each strand a tube of the given widths (start, end), placed by the transform,
+// all strands one mesh; bad strands and widths are errors with their path.
+TEST_F(SceneMesh, CurvesAreTubesOfTheirWidth) {
+  Scene s = load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "materials": [{"name": "m", "type": "lambertian"}],
+    "shapes": [{"type": "curves", "material": "m", "width": [0.2, 0.1], "transform": {"translate": [0, 3, 0]},
+                "strands": [[[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0]],
+                            [[0, 0, 1], [1, 0, 1], [2, 0, 1], [3, 0, 1], [4, 0, 1], [5, 0, 1], [6, 0, 1]],
+                            [[0, 1, 0], [1, 1, 0], [2, 1, 0], [3, 1, 0], [4, 1, 0]]], "basis": "bspline"}]})");
+  ASSERT_EQ(s.meshes.size(), 1u);
+  const TriangleMesh& g = s.meshes[0].geom;
+  // B-spline strands of 4, 7 and 5 points: 1, 4 and 2 segments, each straight, one piece of 12
+  // triangles.
+  EXPECT_EQ(g.triangle_count(), 7u * 12u);
+  const float scale = curve_tube_radius_scale();
+  for (size_t i = 0; i < g.positions.size(); ++i) {
+    const Vec3 p = g.positions[i];
+    // Distance from the strand's axis (y = 3, 4 or z = 1) against the radius at its u.
+    const float dy = p.y - (p.y > 3.6f ? 4.0f : 3.0f), dz = p.z - (p.z > 0.6f ? 1.0f : 0.0f);
+    const float r = 0.5f * (0.2f + (0.1f - 0.2f) * g.uvs[i].x) * scale;
+    EXPECT_NEAR(std::hypot(dy, dz), r, 1e-4f) << "vertex " << i;
+  }
+  auto error = [&](const std::string& shape) {
+    try {
+      load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}}, "materials": [{"name": "m", "type": "lambertian"}], "shapes": [)" +
+           shape + "]}");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error(R"({"type": "curves", "material": "m", "strands": [[[0,0,0], [1,0,0], [2,0,0]]]})")
+                .find("shapes[0].strands[0]: 3 control points do not make Bézier segments of degree 3"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"type": "curves", "material": "m", "width": -1, "strands": [[[0,0,0], [1,0,0], [2,0,0], [3,0,0]]]})")
+                .find("shapes[0].width: the widths must be positive"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"type": "curves", "material": "m", "strands": []})").find("shapes[0].strands: expected an array of strands"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "curves", "material": "m", "file": "x.obj", "strands": [[[0,0,0], [1,0,0], [2,0,0], [3,0,0]]]})").find("file"),
+            std::string::npos);
 }
 
 TEST_F(SceneMesh, MtlModelsAndDiffuseTexturesBecomeMaterials) {
