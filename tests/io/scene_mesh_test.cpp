@@ -42,6 +42,11 @@ struct SceneMesh : ::testing::Test {
     s.prepare();
     return s;
   }
+  // A 2x1 PNG in the folder: red on the left (u < 0.5), blue on the right.
+  void write_red_blue(const std::string& name) {
+    fs::create_directories((dir / name).parent_path());
+    write_image((dir / name).string(), Image{2, 1, {1, 0, 0, 0, 0, 1}});
+  }
 };
 
 TEST_F(SceneMesh, PlacesAMeshWithItsTransform) {
@@ -96,10 +101,7 @@ TEST_F(SceneMesh, ObjMaterialsAndEmissiveTrianglesBecomeALight) {
 // map_Ke multiplies Ke at each point (read from sRGB as map_Kd is); materials of the mesh
 // without it keep their constant Ke; map_Ke with a black Ke emits nothing (a warning).
 TEST_F(SceneMesh, MtlEmissionMapsMultiplyKe) {
-  Image img;  // red on the left (u < 0.5), blue on the right
-  img.width = 2, img.height = 1;
-  img.rgb = {1, 0, 0, 0, 0, 1};
-  write_image((dir / "rb.png").string(), img);
+  write_red_blue("rb.png");
   write("lamps.mtl", "newmtl screen\nKd 0 0 0\nKe 4 4 4\nmap_Ke rb.png\nnewmtl bulb\nKe 2 2 2\nnewmtl dark\nmap_Ke rb.png\n");
   write("lamps.obj",
         "mtllib lamps.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
@@ -126,10 +128,7 @@ TEST_F(SceneMesh, MtlEmissionMapsMultiplyKe) {
 
 // map_Ks colours the highlight at each point, times Ks.
 TEST_F(SceneMesh, MtlSpecularMapsColourTheHighlight) {
-  Image img;  // red on the left (u < 0.5), blue on the right
-  img.width = 2, img.height = 1;
-  img.rgb = {1, 0, 0, 0, 0, 1};
-  write_image((dir / "rb.png").string(), img);
+  write_red_blue("rb.png");
   write("shiny.mtl", "newmtl shiny\nillum 2\nKd 0.2 0.2 0.2\nKs 0.5 0.5 0.5\nNs 30\nmap_Ks rb.png\n");
   write("shiny.obj", "mtllib shiny.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nusemtl shiny\nf 1/1 2/2 3/3\n");
   Scene s = load(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
@@ -187,12 +186,7 @@ TEST_F(SceneMesh, CurvesAreTubesOfTheirWidth) {
 }
 
 TEST_F(SceneMesh, MtlModelsAndDiffuseTexturesBecomeMaterials) {
-  // A 2x1 texture: red on the left (u < 0.5), blue on the right.
-  Image img;
-  img.width = 2, img.height = 1;
-  img.rgb = {1, 0, 0, 0, 0, 1};
-  fs::create_directories(dir / "maps");
-  write_image((dir / "maps/rb.png").string(), img);
+  write_red_blue("maps/rb.png");
   write("looks.mtl",
         "newmtl glass\nillum 7\nNi 1.4\nKd 0 0 0\n"
         "newmtl shiny\nillum 2\nKd 0.5 0.5 0.5\nKs 0.25 0.25 0.25\nNs 50\n"
