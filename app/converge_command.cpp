@@ -149,6 +149,12 @@ int run_converge(const ConvergeArgs& args) {
                                              : load_scene_json(args.scene);
     scene.settings.width = reference.width;
     scene.settings.height = reference.height;
+    // The reference is the whole image: so are the renders measured against it.
+    if (scene.settings.pixel_bounds || scene.settings.crop_window != std::array<double, 4>{0, 1, 0, 1}) {
+      if (!args.quiet) fmt::print(stderr, "tray: {}: converge renders the whole image; the scene's crop is not used\n", args.scene);
+      scene.settings.pixel_bounds.reset();
+      scene.settings.crop_window = {0, 1, 0, 1};
+    }
     scene.prepare();
     const int w = reference.width, h = reference.height;
 

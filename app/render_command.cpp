@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <csignal>
 #include <chrono>
 #include <filesystem>
@@ -49,6 +50,36 @@ void parse_resolution(const std::string& s, int& w, int& h) {
   }
 }
 
+// "x0,x1,y0,y1": four numbers (integers when `integers`), x0 < x1 and y0 < y1.
+std::array<double, 4> parse_window(const std::string& s, const char* what, bool integers) {
+  std::array<double, 4> v{};
+  const std::string usage = integers ? "expected x0,x1,y0,y1 in pixels, for example 0,256,128,384"
+                                     : "expected x0,x1,y0,y1 in fractions of the image, for example 0.25,0.75,0,0.5";
+  size_t pos = 0;
+  for (int k = 0; k < 4; ++k) {
+    size_t comma = k < 3 ? s.find(',', pos) : s.size();
+    if (comma == std::string::npos) throw InputError(fmt::format("{}: {}", what, usage));
+    std::string part = s.substr(pos, comma - pos);
+    try {
+      size_t n;
+      if (integers) {
+        long x = std::stol(part, &n);
+        if (x < 0 || x > 16384) throw InputError(fmt::format("{}: {} is out of range (0..16384)", what, part));
+        v[k] = double(x);
+      } else {
+        v[k] = std::stod(part, &n);
+        if (!(v[k] >= 0 && v[k] <= 1)) throw InputError(fmt::format("{}: {} is not a fraction of the image in [0, 1]", what, part));
+      }
+      if (n != part.size()) throw std::invalid_argument(part);
+    } catch (const std::logic_error&) {
+      throw InputError(fmt::format("{}: {}", what, usage));
+    }
+    pos = comma + 1;
+  }
+  if (!(v[0] < v[1] && v[2] < v[3])) throw InputError(fmt::format("{}: {} is empty (x0 < x1 and y0 < y1 are needed)", what, s));
+  return v;
+}
+
 void parse_range(const std::string& s, uint64_t& a, uint64_t& b) {
   size_t c = s.find(':');
   try {
@@ -79,6 +110,10 @@ uint64_t scene_hash(const std::string& text, const RenderSettings& s) {
   for (uint64_t v : {uint64_t(s.width), uint64_t(s.height), uint64_t(s.max_depth), uint64_t(s.rr_depth),
                      uint64_t(s.rr_probability * 1e6f), uint64_t(s.light_samples)})
     h = hash_combine(h, v);
+  // Only a crop changes this, so that the films of whole renders keep their hashes.
+  const PixelBounds b = render_bounds(s);
+  if (b != PixelBounds{0, s.width, 0, s.height})
+    for (int v : {b.x0, b.x1, b.y0, b.y1}) h = hash_combine(h, uint64_t(v) + 0x63726f70ull);
   return h;
 }
 
@@ -94,6 +129,8 @@ std::string settings_json(const RenderArgs& a, const Distributed& dist) {
   if (a.max_depth) j["max_depth"] = *a.max_depth;
   if (a.seed) j["seed"] = *a.seed;
   if (a.resolution) j["resolution"] = *a.resolution;
+  if (a.crop_window) j["crop_window"] = *a.crop_window;
+  if (a.pixel_bounds) j["pixel_bounds"] = *a.pixel_bounds;
   if (a.accel) j["accel"] = *a.accel;
   if (a.sampler) j["sampler"] = *a.sampler;
   if (a.light_selection) j["light_selection"] = *a.light_selection;
@@ -120,6 +157,10 @@ void apply_settings_json(const std::string& text, RenderArgs& a, const std::stri
     if (!a.max_depth && j.contains("max_depth")) a.max_depth = integer("max_depth", 0, 1024);
     if (!a.seed && j.contains("seed")) a.seed = j["seed"].get<uint64_t>();
     if (!a.resolution && j.contains("resolution")) a.resolution = j["resolution"].get<std::string>();
+    if (!a.crop_window && !a.pixel_bounds) {
+      if (j.contains("crop_window")) a.crop_window = j["crop_window"].get<std::string>();
+      if (j.contains("pixel_bounds")) a.pixel_bounds = j["pixel_bounds"].get<std::string>();
+    }
     if (!a.accel && j.contains("accel")) a.accel = j["accel"].get<std::string>();
     if (!a.sampler && j.contains("sampler")) a.sampler = j["sampler"].get<std::string>();
     if (!a.light_selection && j.contains("light_selection")) a.light_selection = j["light_selection"].get<std::string>();
@@ -145,6 +186,18 @@ std::string default_checkpoint(const std::string& output) {
   return (p.parent_path() / (p.stem().string() + ".checkpoint.exr")).string();
 }
 
+// The image of a film's pixels, placed where the film lies in its image.
+Image film_image(const Film& film, std::vector<float> rgb) {
+  Image img{film.width(), film.height(), std::move(rgb)};
+  if (film.is_crop() || film.x0() != 0 || film.y0() != 0) {
+    img.x0 = film.x0();
+    img.y0 = film.y0();
+    img.full_width = film.full_width();
+    img.full_height = film.full_height();
+  }
+  return img;
+}
+
 // A partial render's outputs are films (with the accounts when they are kept); a whole
 // render's are images, filtered when a denoiser is given (the image as rendered then goes
 // beside each output), and the accounts' layers when asked for.
@@ -154,14 +207,14 @@ void write_outputs(const std::vector<std::string>& outputs, const Film& film, co
     for (const auto& o : outputs) write_film(o, film, *partial, accounts);
   } else if (denoiser != Denoiser::kNone) {
     AovImages layers = make_aov_images(film, *accounts);
-    Image noisy{film.width(), film.height(), layers.beauty};
-    Image filtered{film.width(), film.height(), denoise(denoiser, layers)};
+    Image noisy = film_image(film, layers.beauty);
+    Image filtered = film_image(film, denoise(denoiser, layers));
     for (const auto& o : outputs) {
       write_image(noisy_path(o), noisy, exr_float32);
       write_image(o, filtered, exr_float32);
     }
   } else {
-    Image img{film.width(), film.height(), film.mean_rgb()};
+    Image img = film_image(film, film.mean_rgb());
     for (const auto& o : outputs) write_image(o, img, exr_float32);
   }
   if (aovs) write_aovs(*aovs, make_aov_images(film, *accounts));
@@ -275,6 +328,23 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     if (args.max_depth) s.max_depth = *args.max_depth;
     if (args.seed) s.seed = *args.seed;
     if (args.resolution) parse_resolution(*args.resolution, s.width, s.height);
+    if (args.crop_window && args.pixel_bounds) throw InputError("tray render: give --crop-window or --pixel-bounds, not both");
+    if (args.crop_window) {
+      s.crop_window = parse_window(*args.crop_window, "--crop-window", false);
+      s.pixel_bounds.reset();
+    }
+    if (args.pixel_bounds) {
+      auto v = parse_window(*args.pixel_bounds, "--pixel-bounds", true);
+      s.pixel_bounds = PixelBounds{int(v[0]), int(v[1]), int(v[2]), int(v[3])};
+    }
+    PixelBounds bounds;
+    try {
+      bounds = render_bounds(s);
+    } catch (const InputError& e) {
+      // Named after where the crop came from: the command line or the scene.
+      if (args.pixel_bounds || args.crop_window) throw InputError(fmt::format("{}: {}", args.pixel_bounds ? "--pixel-bounds" : "--crop-window", e.what()));
+      throw InputError(fmt::format("{}: error: {}", args.scene, e.what()));
+    }
     if (args.accel) {
       try {
         s.accel = parse_accel_kind(*args.accel);
@@ -328,11 +398,13 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     if (resuming) {
       if (resumed.scene_hash != info.scene_hash || resumed.seed != info.seed)
         throw InputError(located(resume_file, 0, "the checkpoint is of another scene or other settings than " + args.scene));
-      if (film.width() != s.width || film.height() != s.height || resumed.sample_begin != rank_begin)
-        throw InputError(located(resume_file, 0, "the checkpoint does not match the render's resolution or sample range"));
+      if (film.width() != bounds.width() || film.height() != bounds.height() || film.x0() != bounds.x0 || film.y0() != bounds.y0 ||
+          resumed.sample_begin != rank_begin)
+        throw InputError(located(resume_file, 0, "the checkpoint does not match the render's resolution, crop or sample range"));
     } else {
-      film = Film(s.width, s.height);
+      film = Film(bounds.width(), bounds.height());
     }
+    film.set_window(bounds.x0, bounds.y0, s.width, s.height);
     if (args.noise && !(*args.noise > 0 && *args.noise < 1)) throw InputError("--noise: expected a relative error in (0, 1), e.g. 0.01");
     if (dist.active() && (args.noise || args.preview_every))
       throw InputError("tray render: --noise and --preview-every work on one process, not under mpirun");
@@ -356,7 +428,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     opt.threads = args.threads.value_or(0);
     opt.sample_begin = rank_begin;
     if (accounts) {
-      if (!resuming) aov_film = AovFilm(s.width, s.height);
+      if (!resuming) aov_film = AovFilm(film.width(), film.height());
       opt.aovs = &aov_film;
     }
     const AovFilm* kept = accounts ? &aov_film : nullptr;
@@ -369,7 +441,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     auto start = Clock::now();
     auto last_ckpt = start, last_preview = start;
     uint64_t level = opt.sample_begin + min_count(film);
-    const uint64_t pixels = uint64_t(s.width) * s.height;
+    const uint64_t pixels = uint64_t(film.width()) * film.height();
     // Passes: one, unless something must happen between them (checkpoints, previews, a time
     // budget); then passes are sized to take about a second or two each.
     bool periodic = args.checkpoint || preview_every > 0 || time_budget > 0;
@@ -476,7 +548,9 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
       rejected += fmt::format(", adaptive: {:.1f} spp on average", double(sum) / double(pixels));
     }
     double mrays = total.seconds > 0 ? double(total.rays) / total.seconds * 1e-6 : 0;
-    fmt::print(stderr, "tray: {}x{}, {} spp, {}, {:.1f} M rays, {:.2f} Mrays/s{}\n", s.width, s.height, spp_done,
+    const std::string size = film.is_crop() ? fmt::format("{}x{} of {}x{} at ({}, {})", film.width(), film.height(), s.width, s.height, film.x0(), film.y0())
+                                            : fmt::format("{}x{}", s.width, s.height);
+    fmt::print(stderr, "tray: {}, {} spp, {}, {:.1f} M rays, {:.2f} Mrays/s{}\n", size, spp_done,
                format_duration(total.seconds), double(total.rays) * 1e-6, mrays, rejected);
     for (const auto& o : outputs) fmt::print(stderr, "tray: wrote {}\n", o);
     return 0;
@@ -516,8 +590,9 @@ int run_merge(const MergeArgs& args) {
       Film f = read_part(parts[i], info, a);
       if (info.scene_hash != first.scene_hash || info.seed != first.seed)
         throw InputError(located(parts[i], 0, fmt::format("a part of another scene or seed than {}", parts[0])));
-      if (f.width() != sum.width() || f.height() != sum.height())
-        throw InputError(located(parts[i], 0, fmt::format("the part's size differs from {}'s", parts[0])));
+      if (f.width() != sum.width() || f.height() != sum.height() || f.x0() != sum.x0() || f.y0() != sum.y0() ||
+          f.full_width() != sum.full_width() || f.full_height() != sum.full_height())
+        throw InputError(located(parts[i], 0, fmt::format("the part's size or crop differs from {}'s", parts[0])));
       ranges.push_back({info.sample_begin, info.sample_begin + min_count(f)});
       // Parts of one render hold at most its samples in all; more (overlapping parts) could
       // overflow the exact sums before the overlap is found below.

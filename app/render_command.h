@@ -15,6 +15,8 @@ struct RenderArgs {
   std::optional<int> spp, threads, max_depth;
   std::optional<uint64_t> seed;
   std::optional<std::string> resolution;  // "WxH"
+  std::optional<std::string> crop_window;   // "x0,x1,y0,y1" in fractions of the image
+  std::optional<std::string> pixel_bounds;  // "x0,x1,y0,y1" in pixels
   std::optional<std::string> accel;
   std::optional<std::string> sampler;
   std::optional<std::string> light_selection;  // bvh, power, uniform or all

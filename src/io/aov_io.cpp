@@ -40,7 +40,9 @@ void write_aovs(const std::string& path, const AovImages& a) {
     for (const auto& l : a.layers()) write_pfm(prefix + "." + l.name + ".pfm", a.width, a.height, l.channels, *l.data);
     return;
   }
-  Imf::Header header(a.width, a.height);
+  const Imath::Box2i data(Imath::V2i(a.x0, a.y0), Imath::V2i(a.x0 + a.width - 1, a.y0 + a.height - 1));
+  const Imath::Box2i display = a.full_width > 0 ? Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(a.full_width - 1, a.full_height - 1)) : data;
+  Imf::Header header(display, data);
   header.compression() = Imf::ZIP_COMPRESSION;
   const char* rgb[3] = {"R", "G", "B"};
   std::vector<std::string> names;
@@ -58,8 +60,8 @@ void write_aovs(const std::string& path, const AovImages& a) {
     size_t k = 0;
     for (const auto& l : a.layers())
       for (int c = 0; c < l.channels; ++c) {
-        char* base = reinterpret_cast<char*>(const_cast<float*>(l.data->data())) + c * sizeof(float);
-        fb.insert(names[k++], Imf::Slice(Imf::FLOAT, base, l.channels * sizeof(float), l.channels * sizeof(float) * size_t(a.width)));
+        const float* base = l.data->data() + c;
+        fb.insert(names[k++], Imf::Slice::Make(Imf::FLOAT, base, data, l.channels * sizeof(float), l.channels * sizeof(float) * size_t(a.width)));
       }
     file.setFrameBuffer(fb);
     file.writePixels(a.height);

@@ -9,6 +9,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -148,6 +149,9 @@ void write_film(const std::string& path, const Film& film, const FilmInfo& info,
   header.insert("tray.sample_begin", Imf::StringAttribute(fmt::format("{:x}", info.sample_begin)));
   header.insert("tray.sample_end", Imf::StringAttribute(fmt::format("{:x}", info.sample_end)));
   header.insert("tray.settings", Imf::StringAttribute(info.settings));
+  // A crop's place in its image; the pixels themselves start at (0, 0) of the file.
+  if (film.is_crop() || film.x0() != 0 || film.y0() != 0)
+    header.insert("tray.window", Imf::StringAttribute(fmt::format("{} {} {} {}", film.x0(), film.y0(), film.full_width(), film.full_height())));
   header.insert("tray.checksum", Imf::StringAttribute(fmt::format("{:x}", checksum(account_words, checksum(words)))));
   const char* names[3] = {"R", "G", "B"};
   for (const char* c : names) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
@@ -231,6 +235,21 @@ Film read_film(const std::string& path, FilmInfo& info, AovFilm* accounts) {
     if (checksum(account_words, checksum(words)) != expected)
       throw InputError(located(path, 0, "the film is damaged (its checksum does not match)"));
     Film film{int(w), int(h)};
+    if (const auto* win = hd.findTypedAttribute<Imf::StringAttribute>("tray.window")) {
+      const std::string& text = win->value();
+      long v[4] = {-1, -1, -1, -1};
+      const char *p = text.data(), *end = p + text.size();
+      for (int k = 0; k < 4 && p < end; ++k) {
+        auto r = std::from_chars(p, end, v[k]);
+        if (r.ec != std::errc() || v[k] < 0 || v[k] > kMaxSide) v[k] = -1;
+        p = r.ptr;
+        if (k < 3 && p < end && *p == ' ') ++p;
+      }
+      const long x0 = v[0], y0 = v[1], fw = v[2], fh = v[3];
+      if (p != end || x0 < 0 || y0 < 0 || fw < 0 || fh < 0 || fw * fh > kMaxPixels || x0 + w > fw || y0 + h > fh)
+        throw InputError(located(path, 0, fmt::format("the film's window \"{}\" does not hold its {}x{} pixels", win->value(), w, h)));
+      film.set_window(int(x0), int(y0), int(fw), int(fh));
+    }
     auto damaged = [&](size_t i) {
       return InputError(located(path, 0, fmt::format("the film is damaged: pixel ({}, {}) holds sums that no render makes", i % size_t(w), i / size_t(w))));
     };

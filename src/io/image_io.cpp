@@ -119,7 +119,10 @@ const stbi_io_callbacks StbFile::kCallbacks = {&StbFile::read, &StbFile::skip, &
 
 void write_exr(const std::string& tmp, const Image& img, bool float32) {
   Imf::PixelType type = float32 ? Imf::FLOAT : Imf::HALF;
-  Imf::Header header(img.width, img.height);
+  Imath::Box2i data(Imath::V2i(img.x0, img.y0), Imath::V2i(img.x0 + img.width - 1, img.y0 + img.height - 1));
+  Imath::Box2i display = data;
+  if (img.full_width > 0) display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(img.full_width - 1, img.full_height - 1));
+  Imf::Header header(display, data);
   header.compression() = Imf::ZIP_COMPRESSION;
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(type));
   Imf::OutputFile file(tmp.c_str(), header);
@@ -127,16 +130,15 @@ void write_exr(const std::string& tmp, const Image& img, bool float32) {
   size_t xs = 3 * sizeof(float), ys = xs * img.width;
   std::vector<half> h;
   if (float32) {
-    char* base = reinterpret_cast<char*>(const_cast<float*>(img.rgb.data()));
+    float* base = const_cast<float*>(img.rgb.data());
     const char* names[3] = {"R", "G", "B"};
-    for (int c = 0; c < 3; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+    for (int c = 0; c < 3; ++c) fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, base + c, data, xs, ys));
   } else {
     h.resize(img.rgb.size());
     for (size_t i = 0; i < h.size(); ++i) h[i] = half(img.rgb[i]);
-    char* base = reinterpret_cast<char*>(h.data());
     size_t hx = 3 * sizeof(half), hy = hx * img.width;
     const char* names[3] = {"R", "G", "B"};
-    for (int c = 0; c < 3; ++c) fb.insert(names[c], Imf::Slice(Imf::HALF, base + c * sizeof(half), hx, hy));
+    for (int c = 0; c < 3; ++c) fb.insert(names[c], Imf::Slice::Make(Imf::HALF, h.data() + c, data, hx, hy));
   }
   file.setFrameBuffer(fb);
   file.writePixels(img.height);

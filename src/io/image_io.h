@@ -13,6 +13,9 @@ struct Image {
   // The alpha channel in [0, 1], one value a pixel in the same order, when the file has one
   // whose values are not all 1 (read_image only; write_image ignores it).
   std::vector<float> alpha{};
+  // A crop of a larger image lies at (x0, y0) of a full_width x full_height image (0: the
+  // image is whole). EXR keeps the place (data and display windows); PNG and PFM hold the crop.
+  int x0 = 0, y0 = 0, full_width = 0, full_height = 0;
 };
 
 enum class ImageFormat { kExr, kPng, kPfm };

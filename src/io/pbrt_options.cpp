@@ -2,8 +2,10 @@
 // pbrt scene as tray's camera and render settings.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
 #include "core/math.h"
 #include "io/pbrt_builder.h"
 
@@ -137,8 +139,30 @@ void PbrtBuilder::film(Directive& d) {
   p.find("diagonal");  // used by the realistic camera only
   m_iso = float(p.get_float("iso", 100));
   if (m_iso <= 0) pbrt_error(p.find("iso")->loc, "iso must be positive");
-  for (const char* crop : {"cropwindow", "pixelbounds"})
-    if (const Param* c = p.find(crop)) m_diag.warn(c->loc, fmt::format("{}: {} is not supported; the whole image is rendered", what, crop));
+  // The crop: [x0 x1 y0 y1] in fractions (clamped to [0, 1], each pair in either order) or in
+  // pixels, as pbrt-v4 reads them; pixel bounds win over a crop window.
+  const Param* crop = p.find("cropwindow");
+  const Param* bounds = p.find("pixelbounds");
+  if (crop) {
+    std::vector<double> c = p.get_floats("cropwindow");
+    if (c.size() != 4) pbrt_error(crop->loc, fmt::format("cropwindow: expected 4 values [x0 x1 y0 y1], not {}", c.size()));
+    for (double& v : c) v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : -1;
+    if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[3] < 0) pbrt_error(crop->loc, "cropwindow: the values must be finite");
+    m_scene.settings.crop_window = {std::min(c[0], c[1]), std::max(c[0], c[1]), std::min(c[2], c[3]), std::max(c[2], c[3])};
+  }
+  if (bounds) {
+    std::vector<int> b = p.get_ints("pixelbounds");
+    if (b.size() != 4) pbrt_error(bounds->loc, fmt::format("pixelbounds: expected 4 integers [x0 x1 y0 y1], not {}", b.size()));
+    if (crop) m_diag.warn(crop->loc, fmt::format("{}: both cropwindow and pixelbounds are given; pixelbounds is used", what));
+    m_scene.settings.pixel_bounds = PixelBounds{std::min(b[0], b[1]), std::max(b[0], b[1]), std::min(b[2], b[3]), std::max(b[2], b[3])};
+  }
+  if (crop || bounds) {
+    try {
+      render_bounds(m_scene.settings);
+    } catch (const InputError& e) {
+      pbrt_error((bounds ? bounds : crop)->loc, e.what());
+    }
+  }
   if (p.get_float("whitebalance", 0) != 0)
     m_diag.warn(p.find("whitebalance")->loc, fmt::format("{}: white balancing is not supported", what));
   std::string sensor = p.get_string("sensor", "cie1931");

@@ -158,6 +158,24 @@ struct Loader {
       }
     }
     s.clamp = float(o.number("clamp", 0, 0, 1e30));
+    const Json* cw = o.optional("crop_window");
+    const Json* pb = o.optional("pixel_bounds");
+    if (cw && pb) o.at("pixel_bounds").fail("give crop_window or pixel_bounds, not both");
+    if (cw) {
+      JsonPath cp = o.at("crop_window");
+      if (!cw->is_array() || cw->size() != 4) cp.fail("expected 4 numbers [x0, x1, y0, y1] in [0, 1]");
+      for (int k = 0; k < 4; ++k) s.crop_window[size_t(k)] = read_number((*cw)[size_t(k)], cp.index(size_t(k)), 0, 1);
+      if (!(s.crop_window[0] < s.crop_window[1] && s.crop_window[2] < s.crop_window[3])) cp.fail("the window is empty (x0 < x1 and y0 < y1 are needed)");
+    }
+    if (pb) {
+      JsonPath pp = o.at("pixel_bounds");
+      if (!pb->is_array() || pb->size() != 4) pp.fail("expected 4 integers [x0, x1, y0, y1]");
+      int v[4];
+      for (int k = 0; k < 4; ++k) v[k] = int(read_integer((*pb)[size_t(k)], pp.index(size_t(k)), 0, kMaxResolution));
+      if (!(v[0] < v[1] && v[2] < v[3])) pp.fail("the bounds are empty (x0 < x1 and y0 < y1 are needed)");
+      if (v[1] > s.width || v[3] > s.height) pp.fail(fmt::format("the bounds reach past the {}x{} image", s.width, s.height));
+      s.pixel_bounds = PixelBounds{v[0], v[1], v[2], v[3]};
+    }
     if (const Json* ls = o.optional("light_selection")) {
       try {
         s.light_selection = parse_light_selection(read_string(*ls, o.at("light_selection")));

@@ -14,6 +14,12 @@ AovImages make_aov_images(const Film& film, const AovFilm& aovs) {
   AovImages a;
   a.width = film.width();
   a.height = film.height();
+  if (film.is_crop() || film.x0() != 0 || film.y0() != 0) {
+    a.x0 = film.x0();
+    a.y0 = film.y0();
+    a.full_width = film.full_width();
+    a.full_height = film.full_height();
+  }
   const size_t n = size_t(a.width) * a.height;
   a.beauty = film.mean_rgb();
   for (auto* v : {&a.emitted, &a.direct, &a.indirect, &a.diffuse2, &a.albedo, &a.normal}) v->assign(3 * n, 0.0f);

@@ -12,6 +12,7 @@ namespace tray {
 
 struct AovImages {
   int width = 0, height = 0;
+  int x0 = 0, y0 = 0, full_width = 0, full_height = 0;  // a crop's place (0: whole), as in Image
   std::vector<float> beauty, emitted, direct, indirect, diffuse2, albedo, normal;  // 3 channels
   std::vector<float> depth, count, variance;  // 1 channel: variance of the pixel mean's luminance
 

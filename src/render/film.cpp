@@ -4,8 +4,19 @@
 
 namespace tray {
 
+void Film::set_window(int x0, int y0, int full_width, int full_height) {
+  if (x0 < 0 || y0 < 0 || int64_t(x0) + m_width > full_width || int64_t(y0) + m_height > full_height)
+    throw std::invalid_argument("the film does not fit the image it is a window of");
+  m_x0 = x0;
+  m_y0 = y0;
+  m_full_width = full_width;
+  m_full_height = full_height;
+}
+
 void Film::merge(const Film& other) {
   if (other.m_width != m_width || other.m_height != m_height) throw std::invalid_argument("films differ in size");
+  if (other.m_x0 != m_x0 || other.m_y0 != m_y0 || other.m_full_width != m_full_width || other.m_full_height != m_full_height)
+    throw std::invalid_argument("films are windows of different places or images");
   for (size_t i = 0; i < m_pixels.size(); ++i) {
     for (int c = 0; c < 3; ++c) m_pixels[i].sum[c].add(other.m_pixels[i].sum[c]);
     m_pixels[i].count += other.m_pixels[i].count;

@@ -19,10 +19,21 @@ struct FilmPixel {
 class Film {
  public:
   Film() = default;
-  Film(int width, int height) : m_width(width), m_height(height), m_pixels(size_t(width) * height) {}
+  Film(int width, int height)
+      : m_width(width), m_height(height), m_full_width(width), m_full_height(height), m_pixels(size_t(width) * height) {}
 
   int width() const { return m_width; }
   int height() const { return m_height; }
+  // A film may cover a window of a larger image (a crop): its pixel (0, 0) is the image's
+  // (x0, y0). Pixels and samples are those of the whole image, so a crop has the same bits as
+  // the same pixels of a whole render.
+  int x0() const { return m_x0; }
+  int y0() const { return m_y0; }
+  int full_width() const { return m_full_width; }
+  int full_height() const { return m_full_height; }
+  bool is_crop() const { return m_width != m_full_width || m_height != m_full_height; }
+  // Places the film at (x0, y0) of an image of full_width x full_height, which must hold it.
+  void set_window(int x0, int y0, int full_width, int full_height);
   FilmPixel& at(int x, int y) { return m_pixels[size_t(y) * m_width + x]; }
   const FilmPixel& at(int x, int y) const { return m_pixels[size_t(y) * m_width + x]; }
   std::vector<FilmPixel>& pixels() { return m_pixels; }
@@ -37,7 +48,7 @@ class Film {
     p.sum_sq.add(lum * lum);
     ++p.count;
   }
-  // Adds another film's sums (of the same size) to this one.
+  // Adds another film's sums (of the same size and window) to this one.
   void merge(const Film& other);
 
   // The estimate of each pixel: the mean of its samples, as RGB floats, row-major from the top.
@@ -45,6 +56,7 @@ class Film {
 
  private:
   int m_width = 0, m_height = 0;
+  int m_x0 = 0, m_y0 = 0, m_full_width = 0, m_full_height = 0;
   std::vector<FilmPixel> m_pixels;
 };
 

@@ -22,6 +22,7 @@ double pixel_relative_error(const FilmPixel& p) {
 RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, RenderProgress* progress) {
   auto start = std::chrono::steady_clock::now();
   const int w = film.width(), h = film.height(), ts = opt.tile_size;
+  const int fx = film.x0(), fy = film.y0();  // the film's place in the image
   const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
   std::atomic<uint64_t> rays{0}, rejected{0}, samples{0};
 
@@ -42,10 +43,10 @@ RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, Ren
                 if (p.count >= kMinAdaptiveSamples && pixel_relative_error(p) < opt.noise_threshold) continue;
               }
               for (uint64_t s = opt.sample_begin + film.at(x, y).count; s < opt.sample_end; ++s) {
-                sampler.start_pixel_sample(uint32_t(x), uint32_t(y), s);
+                sampler.start_pixel_sample(uint32_t(fx + x), uint32_t(fy + y), s);
                 Vec2 u_pixel = sampler.get_2d();
                 Vec2 u_lens = sampler.get_2d();
-                Ray ray = scene.camera.generate_ray(float(x) + u_pixel.x, float(y) + u_pixel.y, u_lens);
+                Ray ray = scene.camera.generate_ray(float(fx + x) + u_pixel.x, float(fy + y) + u_pixel.y, u_lens);
                 PathAovs aov;
                 Rgb L = path_li(scene, ray, sampler, stats, opt.aovs ? &aov : nullptr);
                 ++n;

@@ -1,6 +1,35 @@
 #include "scene/scene.h"
 
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
 namespace tray {
+
+PixelBounds render_bounds(const RenderSettings& s) {
+  PixelBounds b;
+  if (s.pixel_bounds) {
+    b = *s.pixel_bounds;
+    b.x0 = std::clamp(b.x0, 0, s.width);
+    b.x1 = std::clamp(b.x1, 0, s.width);
+    b.y0 = std::clamp(b.y0, 0, s.height);
+    b.y1 = std::clamp(b.y1, 0, s.height);
+  } else {
+    const auto& c = s.crop_window;
+    auto edge = [](int n, double f) { return int(std::clamp(std::ceil(double(n) * f), 0.0, double(n))); };
+    b = {edge(s.width, c[0]), edge(s.width, c[1]), edge(s.height, c[2]), edge(s.height, c[3])};
+  }
+  if (b.width() <= 0 || b.height() <= 0) {
+    const PixelBounds& p = s.pixel_bounds ? *s.pixel_bounds : PixelBounds{};
+    throw InputError(s.pixel_bounds ? fmt::format("the pixel bounds [{} {} {} {}] hold no pixel of the {}x{} image", p.x0, p.x1, p.y0, p.y1, s.width, s.height)
+                                    : fmt::format("the crop window [{} {} {} {}] holds no pixel of the {}x{} image", s.crop_window[0],
+                                                  s.crop_window[1], s.crop_window[2], s.crop_window[3], s.width, s.height));
+  }
+  return b;
+}
 
 void Scene::prepare() {
   camera = Camera(camera_desc, settings.width, settings.height);

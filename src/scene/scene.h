@@ -1,7 +1,9 @@
 // The in-memory scene every loader builds: flat arrays of shapes, materials and lights that
 // refer to each other by index, the camera, and the render settings.
 #pragma once
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,14 @@
 #include "textures/texture.h"
 
 namespace tray {
+
+// A rectangle of pixels, [x0, x1) x [y0, y1), of the image from its top-left corner.
+struct PixelBounds {
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+  bool operator==(const PixelBounds&) const = default;
+};
 
 struct RenderSettings {
   int width = 512, height = 512;
@@ -30,7 +40,16 @@ struct RenderSettings {
   LightSelection light_selection = LightSelection::kBvh;
   float clamp = 0;             // > 0: largest channel of any contribution after a bounce
   SamplerKind sampler = SamplerKind::kSobol;  // measured best (docs/quality.md)
+  // The part of the image that is rendered: a window in fractions of the image [x0, x1, y0,
+  // y1] (pbrt's "cropwindow"), or pixel bounds, which win when set (pbrt's "pixelbounds").
+  std::array<double, 4> crop_window{0, 1, 0, 1};
+  std::optional<PixelBounds> pixel_bounds;
 };
+
+// The pixels to render: the pixel bounds clipped to the image, or the crop window's, whose
+// edges are rounded up to pixel edges as in pbrt-v4 (Film::PixelBounds). Throws InputError when
+// no pixel is left.
+PixelBounds render_bounds(const RenderSettings& s);
 
 // How the camera was placed; the Camera itself is made once the resolution is final.
 struct Scene {

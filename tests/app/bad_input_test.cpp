@@ -90,7 +90,7 @@ TEST(BadInput, EveryCaseIsRefusedAndNamesTheFileAndTheProblem) {
       cmd += " render " + quoted(in / c.files[1]) + " --resume " + quoted(in / c.files[0]) + " -q -o " + quoted(out);
     } else if (c.command == "merge") {
       cmd += " merge";
-      for (const auto& f : c.files) cmd += " " + quoted(in / f);
+      for (const auto& f : c.files) (cmd += ' ') += quoted(in / f);
       cmd += " -o " + quoted(out);
     } else {
       ADD_FAILURE() << "unknown command or wrong number of files: " << c.command;

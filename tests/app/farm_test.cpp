@@ -1,5 +1,7 @@
 // Renders that are split, merged, interrupted, resumed and budgeted give the same bits as one
 // uninterrupted render, and damaged or foreign checkpoints are refused.
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 
@@ -8,6 +10,7 @@
 
 #include "core/rng.h"
 #include "io/film_io.h"
+#include "io/image_io.h"
 #include "test_util.h"
 
 namespace tray {
@@ -57,6 +60,58 @@ TEST_F(Farm, SplitAndMergeEqualsOneRender) {
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("overlap"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(path("bad.exr")));
+}
+
+// A crop (--pixel-bounds, --crop-window) has the whole render's pixels, bit for bit, and so do
+// its split, merged and resumed renders; the crop is kept by its checkpoint.
+TEST_F(Farm, CropsHaveTheWholeRendersPixelsAlsoSplitAndResumed) {
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --exr-float -o " + path("whole.exr"))).status, 0);
+  const std::string bounds = " --pixel-bounds 5,29,3,20";
+  auto c = test::run(tray("render " + scene + " --exr-float" + bounds + " -o " + path("crop.exr") + " --aovs " + path("aovs.exr")));
+  ASSERT_EQ(c.status, 0) << c.output;
+  // Images and accounts lie where the crop is in the image.
+  for (const char* name : {"crop.exr", "aovs.exr"}) {
+    Imf::InputFile f(path(name).c_str());
+    EXPECT_EQ(f.header().dataWindow(), Imath::Box2i(Imath::V2i(5, 3), Imath::V2i(28, 19))) << name;
+    EXPECT_EQ(f.header().displayWindow(), Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(47, 35))) << name;
+  }
+  EXPECT_NE(c.output.find("24x17 of 48x36 at (5, 3)"), std::string::npos) << c.output;
+  Image whole = read_exr(path("whole.exr")), crop = read_exr(path("crop.exr"));
+  ASSERT_EQ(crop.width, 24);
+  ASSERT_EQ(crop.height, 17);
+  int differ = 0;
+  for (int y = 0; y < 17; ++y)
+    for (int x = 0; x < 24; ++x)
+      for (int k = 0; k < 3; ++k) differ += crop.rgb[(size_t(y) * 24 + x) * 3 + k] != whole.rgb[(size_t(y + 3) * 48 + x + 5) * 3 + k];
+  EXPECT_EQ(differ, 0);
+  // The same pixels as a crop window: x from ceil(48 * 0.1) = 5 to ceil(48 * 0.6) = 29.
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --exr-float --crop-window 0.1,0.6,0.07,0.55 -o " + path("window.exr"))).status, 0);
+  EXPECT_EQ(bytes(path("crop.exr")), bytes(path("window.exr")));
+
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --spp-range 0:16" + bounds + " -o " + path("a.exr"))).status, 0);
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --spp-range 16:40" + bounds + " -o " + path("b.exr"))).status, 0);
+  auto m = test::run(tray("merge " + path("a.exr") + " " + path("b.exr") + " --exr-float -o " + path("merged.exr")));
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_EQ(bytes(path("crop.exr")), bytes(path("merged.exr")));
+  // A part of the whole image does not merge with a crop's.
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --spp-range 16:40 -o " + path("w.exr"))).status, 0);
+  auto bad = test::run(tray("merge " + path("a.exr") + " " + path("w.exr") + " -o " + path("bad.exr")));
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_FALSE(fs::exists(path("bad.exr")));
+
+  // Stopped by a time budget and resumed without naming the crop again.
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --exr-float --spp 12000" + bounds + " -o " + path("long.exr"))).status, 0);
+  auto t = test::run(tray("render " + scene + " -q --exr-float --spp 12000 --time 0.2s --checkpoint " + path("ck.exr") + bounds +
+                          " -o " + path("part.exr")));
+  ASSERT_EQ(t.status, 0) << t.output;
+  FilmInfo info;
+  Film ck = read_film(path("ck.exr"), info);
+  EXPECT_EQ(ck.x0(), 5);
+  EXPECT_EQ(ck.y0(), 3);
+  EXPECT_LT(ck.at(0, 0).count, 12000u) << "the budget ended the render early";
+  auto res = test::run(tray("render --resume " + path("ck.exr") + " -q -o " + path("resumed.exr")));
+  ASSERT_EQ(res.status, 0) << res.output;
+  EXPECT_EQ(bytes(path("long.exr")), bytes(path("resumed.exr")));
 }
 
 // The separate accounts, and the filtered image made from them, survive splits, merges and

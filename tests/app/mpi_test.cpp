@@ -96,7 +96,7 @@ TEST(Distributed, StoppedRanksResumeToTheBitsOfOneProcess) {
   std::string scene = (dir / "s.json").string();
   std::ofstream(scene) << kScene;
   auto at = [&](const std::string& name) { return (dir / name).string(); };
-  const std::string tray = " " + test::tray_binary() + " render ";
+  const std::string tray = std::string(" ").append(test::tray_binary()).append(" render ");
   const std::string opts = " -q --exr-float --threads 1 --spp 3000 --aovs ";
   auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(test::run(test::tray_binary() + " render " + scene + opts + at("one-aovs.exr") + " -o " + at("one.exr")).status, 0);

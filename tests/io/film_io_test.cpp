@@ -1,8 +1,12 @@
 // Films read back: a film with a valid checksum but sums no render makes is refused, so that
 // merging and resuming cannot overflow the exact sums; the separate accounts come back bit for
-// bit; films of the first version are still read.
+// bit; a crop keeps its place; films of the first version are still read.
 #include "io/film_io.h"
 
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -88,6 +92,51 @@ TEST(FilmIo, AccountsComeBackBitForBit) {
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), path + ": error: the film is damaged: pixel (2, 1) holds sums that no render makes");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// A crop's film keeps its place in the image; a window that cannot hold the film is refused.
+TEST(FilmIo, ACropKeepsItsPlaceInTheImage) {
+  auto dir = test::temp_dir("film-io");
+  const std::string path = (dir / "c.exr").string();
+  Film film(5, 3);
+  film.set_window(11, 4, 40, 30);
+  film.add_sample(4, 2, Rgb(1, 2, 3));
+  write_film(path, film, FilmInfo{"s.json", 1, 2, 0, 4, "{}"});
+  FilmInfo info;
+  Film back = read_film(path, info);
+  EXPECT_EQ(back.width(), 5);
+  EXPECT_EQ(back.height(), 3);
+  EXPECT_EQ(back.x0(), 11);
+  EXPECT_EQ(back.y0(), 4);
+  EXPECT_EQ(back.full_width(), 40);
+  EXPECT_EQ(back.full_height(), 30);
+  EXPECT_TRUE(back.is_crop());
+  EXPECT_EQ(back.at(4, 2).count, 1u);
+  // A whole film is whole when read back.
+  write_film(path, Film(5, 3), FilmInfo{"s.json", 1, 2, 0, 4, "{}"});
+  EXPECT_FALSE(read_film(path, info).is_crop());
+
+  // Windows written by hand into an otherwise valid film.
+  for (const char* window : {"36 4 40 30", "11 28 40 30", "-1 0 40 30", "0 0 5", "0 0 5 3 7", "0 0 99999999999999999999 3", "a b c d",
+                             "0  0 5 3", "0 0 16385 3", "0 0 16384 16384"}) {
+    SCOPED_TRACE(window);
+    Imf::InputFile in(path.c_str());
+    Imf::Header h = in.header();
+    h.insert("tray.window", Imf::StringAttribute(window));
+    // Copy the pixels as they are: only the header changes.
+    const std::string copy = (dir / "bad.exr").string();
+    {
+      Imf::OutputFile out(copy.c_str(), h);
+      out.copyPixels(in);
+    }
+    try {
+      read_film(copy, info);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), copy + ": error: the film's window \"" + window + "\" does not hold its 5x3 pixels");
+    }
   }
   std::filesystem::remove_all(dir);
 }

@@ -9,6 +9,7 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfRgbaFile.h>
 
@@ -81,6 +82,38 @@ TEST(ImageIo, ExrDataWindowsAwayFromTheOriginAreReadFromTheirCorner) {
             EXPECT_EQ(img.rgb[(size_t(y) * 4 + x) * 3 + c], float(100 * y + 10 * x + (grey ? 0 : c)));
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+// A crop is written with its place in the whole image (data and display windows) and reads
+// back as the crop; PNG holds the crop alone.
+TEST(ImageIo, CropsKeepTheirPlaceInExr) {
+  auto dir = test::temp_dir("image-io");
+  Image img{3, 2, {}};
+  for (int i = 0; i < 18; ++i) img.rgb.push_back(0.125f * float(i));
+  img.x0 = 7;
+  img.y0 = 5;
+  img.full_width = 20;
+  img.full_height = 10;
+  for (bool float32 : {false, true}) {
+    const std::string path = (dir / "crop.exr").string();
+    write_image(path, img, float32);
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i data = file.header().dataWindow(), display = file.header().displayWindow();
+    EXPECT_EQ(data.min, Imath::V2i(7, 5));
+    EXPECT_EQ(data.max, Imath::V2i(9, 6));
+    EXPECT_EQ(display.min, Imath::V2i(0, 0));
+    EXPECT_EQ(display.max, Imath::V2i(19, 9));
+    Image back = read_exr(path);
+    ASSERT_EQ(back.width, 3);
+    ASSERT_EQ(back.height, 2);
+    EXPECT_EQ(back.rgb, img.rgb);  // multiples of 1/8 below 4 are exact in halves
+  }
+  const std::string png = (dir / "crop.png").string();
+  write_image(png, img);
+  Image back = read_image(png);
+  EXPECT_EQ(back.width, 3);
+  EXPECT_EQ(back.height, 2);
   std::filesystem::remove_all(dir);
 }
 

@@ -248,6 +248,28 @@ WorldBegin)");
   EXPECT_NE(error("Film \"rgb\" \"integer xresolution\" 0\nWorldBegin"), "");
 }
 
+// cropwindow and pixelbounds, read as pbrt-v4 reads them: clamped to the image, each pair in
+// either order, the window's edges rounded up to pixels; pixel bounds win over a window.
+TEST_F(PbrtScene, CropWindowsAndPixelBounds) {
+  const std::string film = "Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 50 ";
+  PbrtLoad w = load(film + "\"float cropwindow\" [0.6 0.25 -1 0.5]\nWorldBegin");
+  EXPECT_EQ(w.scene.settings.crop_window, (std::array<double, 4>{0.25, 0.6, 0, 0.5}));
+  EXPECT_FALSE(w.scene.settings.pixel_bounds);
+  EXPECT_EQ(render_bounds(w.scene.settings), (PixelBounds{25, 60, 0, 25}));
+  EXPECT_TRUE(w.warnings.empty()) << w.warnings[0];
+  PbrtLoad r = load(film + "\"float cropwindow\" [0.101 0.2 0.31 0.4]\nWorldBegin");
+  EXPECT_EQ(render_bounds(r.scene.settings), (PixelBounds{11, 20, 16, 20}));  // ceil(10.1), ceil(15.5)
+  PbrtLoad b = load(film + "\"integer pixelbounds\" [90 10 40 200]\nWorldBegin");
+  EXPECT_EQ(render_bounds(b.scene.settings), (PixelBounds{10, 90, 40, 50}));
+  PbrtLoad both = load(film + "\"float cropwindow\" [0 0.5 0 0.5] \"integer pixelbounds\" [1 2 3 4]\nWorldBegin");
+  EXPECT_EQ(render_bounds(both.scene.settings), (PixelBounds{1, 2, 3, 4}));
+  EXPECT_NE(warning(both, "both cropwindow and pixelbounds are given; pixelbounds is used"), "");
+  EXPECT_EQ(error(film + "\"integer pixelbounds\" [100 120 0 50]\nWorldBegin"),
+            path("scene.pbrt") + ":1:63: error: the pixel bounds [100 120 0 50] hold no pixel of the 100x50 image");
+  EXPECT_NE(error(film + "\"float cropwindow\" [0.5 0.5 0 1]\nWorldBegin").find("the crop window [0.5 0.5 0 1] holds no pixel"), std::string::npos);
+  EXPECT_NE(error(film + "\"integer pixelbounds\" [1 2 3]\nWorldBegin").find("pixelbounds: expected 4 integers"), std::string::npos);
+}
+
 TEST_F(PbrtScene, OrthographicAndSphericalCameras) {
   // The window spans [-2, 2] in camera space, which the camera transform scales by 3.
   PbrtLoad l = load("Scale 3 3 3\nCamera \"orthographic\" \"float screenwindow\" [-2 2 -2 2] \"float lensradius\" 0.1\n"

@@ -74,6 +74,36 @@ TEST(Determinism, SplitSampleRangesMergeToTheSameBits) {
   EXPECT_TRUE(same_bits(whole, merged));
 }
 
+// A crop renders the same samples as the whole image does at its pixels, for every sampler:
+// pixels, rays and random numbers are the image's, not the crop's.
+TEST(Determinism, ACropHasTheBitsOfTheSamePixelsOfTheWholeImage) {
+  for (SamplerKind kind : {SamplerKind::kIndependent, SamplerKind::kStratified, SamplerKind::kLatinHypercube, SamplerKind::kSobol}) {
+    SCOPED_TRACE(sampler_name(kind));
+    Scene scene = parse_scene_json(kScene, "d.json");
+    scene.settings.sampler = kind;
+    scene.prepare();
+    Film whole = render_range(scene, 0, 6, 2);
+    const PixelBounds b{7, 29, 3, 17};
+    Film crop(b.width(), b.height());
+    crop.set_window(b.x0, b.y0, scene.settings.width, scene.settings.height);
+    RenderOptions opt;
+    opt.sample_end = 6;
+    opt.tile_size = 5;  // tiles that do not line up with the whole image's
+    render(scene, crop, opt);
+    int differ = 0, unlike_the_corner = 0;
+    for (int y = 0; y < b.height(); ++y)
+      for (int x = 0; x < b.width(); ++x) {
+        const FilmPixel &p = crop.at(x, y), &q = whole.at(b.x0 + x, b.y0 + y);
+        differ += p.count != q.count || p.sum[0].v != q.sum[0].v || p.sum[1].v != q.sum[1].v || p.sum[2].v != q.sum[2].v ||
+                  p.sum_sq.v != q.sum_sq.v;
+        unlike_the_corner += p.sum[1].v != whole.at(x, y).sum[1].v;
+      }
+    EXPECT_EQ(differ, 0);
+    // And the crop is not the image's top-left corner (whose upper rows see only the sky).
+    EXPECT_GT(unlike_the_corner, b.width() * b.height() / 4);
+  }
+}
+
 TEST(ExactSum, OrderIndependent) {
   Pcg32 rng(4, 4);
   std::vector<double> v;
