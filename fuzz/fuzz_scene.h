@@ -20,8 +20,8 @@ inline void add_scene_files() {
   copy_seed("obj/plain.obj", "m.obj");
 }
 
-// Scene::prepare (accelerator, light sampling), then one sample of at most 4x3 pixels with at
-// most 4 bounces on one thread.
+// Scene::prepare (accelerator, light sampling), then one sample of at most 4x3 pixels (or the
+// scene's crop of them) with at most 4 bounces on one thread.
 inline void render_a_little(Scene& scene) {
   RenderSettings& s = scene.settings;
   s.width = std::min(s.width, 4);
@@ -32,7 +32,14 @@ inline void render_a_little(Scene& scene) {
   } catch (const std::exception&) {
     return;  // an accelerator this build lacks, or too many primitives: exit status 1 in tray
   }
-  Film film(s.width, s.height);
+  PixelBounds b;
+  try {
+    b = render_bounds(s);  // the crop, which the smaller image may have left without pixels
+  } catch (const std::exception&) {
+    return;
+  }
+  Film film(b.width(), b.height());
+  film.set_window(b.x0, b.y0, s.width, s.height);
   RenderOptions opt;
   opt.threads = 1;
   opt.sample_end = 1;
