@@ -68,6 +68,8 @@ PbrtBuilder::PbrtBuilder(std::string main_folder, PbrtDiagnostics& diag) : m_mai
   m_scene.settings.height = 720;
   m_scene.settings.spp = 16;
   m_scene.settings.max_depth = 5;
+  m_scene.settings.filter.kind = FilterKind::kGaussian;  // radius 1.5, sigma 0.5
+  m_scene.settings.filter.radius = Vec2(1.5f, 1.5f);
 }
 
 const PbrtBuilder::Entry PbrtBuilder::kDirectives[] = {

@@ -238,13 +238,32 @@ void PbrtBuilder::pixel_filter(Directive& d) {
   const std::string& type = d.strings[0];
   const ParamList& p = d.params;
   const std::string what = what_of(d);
-  if (type == "box") {
-    float rx = float(p.get_float("xradius", 0.5)), ry = float(p.get_float("yradius", 0.5));
-    if (rx != 0.5f || ry != 0.5f) m_diag.warn(d.loc, fmt::format("{}: tray's box filter covers one pixel (radius 0.5)", what));
-  } else {
-    m_diag.warn(d.loc, fmt::format("{} is approximated by tray's box filter over one pixel", what));
-    for (const Param& q : p.params) q.used = true;
+  FilterDesc f;
+  if (type == "box") f.kind = FilterKind::kBox;
+  else if (type == "triangle") f.kind = FilterKind::kTriangle;
+  else if (type == "gaussian") f.kind = FilterKind::kGaussian;
+  else if (type == "mitchell") f.kind = FilterKind::kMitchell;
+  else if (type == "sinc") f.kind = FilterKind::kLanczos;  // pbrt-v4's LanczosSincFilter
+  else pbrt_error(d.loc, fmt::format("unknown filter \"{}\" (expected box, gaussian, mitchell, sinc or triangle)", type));
+  const double r = default_filter_radius(f.kind);
+  auto number = [&](const char* name, double def, double lo, double hi) {
+    double v = p.get_float(name, def);
+    if (!(v >= lo && v <= hi)) pbrt_error(p.find(name)->loc, fmt::format("{}: \"{}\" {} is out of range [{}, {}]", what, name, v, lo, hi));
+    return float(v);
+  };
+  f.radius = Vec2(number("xradius", r, 1e-3, 16), number("yradius", r, 1e-3, 16));
+  if (f.kind == FilterKind::kGaussian) f.sigma = number("sigma", 0.5, 1e-3, 16);
+  if (f.kind == FilterKind::kMitchell) {
+    f.b = number("B", 1.0 / 3, -10, 10);
+    f.c = number("C", 1.0 / 3, -10, 10);
   }
+  if (f.kind == FilterKind::kLanczos) f.tau = number("tau", 3, 1e-3, 100);
+  try {
+    PixelFilter check(f);
+  } catch (const std::invalid_argument& e) {
+    pbrt_error(d.loc, fmt::format("{}: {}", what, e.what()));
+  }
+  m_scene.settings.filter = f;
   p.report_unused(m_diag, what);
 }
 

@@ -129,6 +129,56 @@ struct Loader {
     o.finish();
   }
 
+  // "gaussian", or {"type": "gaussian", "radius": 1.5 or [rx, ry], "sigma": 0.5}: the
+  // defaults of each kind are pbrt-v4's.
+  FilterDesc filter(const Json& j, const JsonPath& at) {
+    FilterDesc d;
+    auto kind_of = [&](const std::string& name, const JsonPath& p) {
+      try {
+        return parse_filter_kind(name);
+      } catch (const std::invalid_argument& e) {
+        p.fail(e.what());
+      }
+    };
+    if (j.is_string()) {
+      d.kind = kind_of(j.get<std::string>(), at);
+      float r = default_filter_radius(d.kind);
+      d.radius = Vec2(r, r);
+    } else {
+      JsonObject o(j, at);
+      d.kind = kind_of(o.string("type"), o.at("type"));
+      const std::string type = filter_name(d.kind);
+      float r = default_filter_radius(d.kind);
+      d.radius = Vec2(r, r);
+      if (const Json* rj = o.optional("radius")) {
+        JsonPath rp = o.at("radius");
+        if (rj->is_array()) {
+          if (rj->size() != 2) rp.fail("expected a number or 2 numbers [x, y] of pixels");
+          d.radius = Vec2(float(read_number((*rj)[0], rp.index(0), 1e-3, 16)), float(read_number((*rj)[1], rp.index(1), 1e-3, 16)));
+        } else {
+          float v = float(read_number(*rj, rp, 1e-3, 16));
+          d.radius = Vec2(v, v);
+        }
+      }
+      for (const char* key : {"sigma", "b", "c", "tau"}) {
+        const std::string k = key;
+        bool applies = k == "sigma" ? d.kind == FilterKind::kGaussian : k == "tau" ? d.kind == FilterKind::kLanczos : d.kind == FilterKind::kMitchell;
+        if (o.has(k) && !applies) o.at(k).fail(fmt::format("not used by a filter of type \"{}\"", type));
+      }
+      d.sigma = float(o.number("sigma", d.sigma, 1e-3, 16));
+      d.b = float(o.number("b", d.b, -10, 10));
+      d.c = float(o.number("c", d.c, -10, 10));
+      d.tau = float(o.number("tau", d.tau, 1e-3, 100));
+      o.finish();
+    }
+    try {
+      PixelFilter check(d);
+    } catch (const std::invalid_argument& e) {
+      at.fail(e.what());
+    }
+    return d;
+  }
+
   void render(const Json& j, const JsonPath& at) {
     JsonObject o(j, at);
     RenderSettings& s = scene.settings;
@@ -158,6 +208,7 @@ struct Loader {
       }
     }
     s.clamp = float(o.number("clamp", 0, 0, 1e30));
+    if (const Json* f = o.optional("filter")) s.filter = filter(*f, o.at("filter"));
     const Json* cw = o.optional("crop_window");
     const Json* pb = o.optional("pixel_bounds");
     if (cw && pb) o.at("pixel_bounds").fail("give crop_window or pixel_bounds, not both");

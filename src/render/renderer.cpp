@@ -23,6 +23,8 @@ RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, Ren
   auto start = std::chrono::steady_clock::now();
   const int w = film.width(), h = film.height(), ts = opt.tile_size;
   const int fx = film.x0(), fy = film.y0();  // the film's place in the image
+  const PixelFilter& filter = scene.pixel_filter;
+  const bool filter_box = filter.is_pixel_box();
   const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
   std::atomic<uint64_t> rays{0}, rejected{0}, samples{0};
 
@@ -46,7 +48,16 @@ RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, Ren
                 sampler.start_pixel_sample(uint32_t(fx + x), uint32_t(fy + y), s);
                 Vec2 u_pixel = sampler.get_2d();
                 Vec2 u_lens = sampler.get_2d();
-                Ray ray = scene.camera.generate_ray(float(fx + x) + u_pixel.x, float(fy + y) + u_pixel.y, u_lens);
+                // The box of one pixel jitters within it; other filters place the sample by
+                // their own density around the pixel's centre and weigh it.
+                Vec2 film_pos(float(fx + x) + u_pixel.x, float(fy + y) + u_pixel.y);
+                float weight = 1;
+                if (!filter_box) {
+                  PixelFilter::Sample fs = filter.sample(u_pixel);
+                  film_pos = Vec2(float(fx + x) + 0.5f + fs.offset.x, float(fy + y) + 0.5f + fs.offset.y);
+                  weight = fs.weight;
+                }
+                Ray ray = scene.camera.generate_ray(film_pos.x, film_pos.y, u_lens);
                 PathAovs aov;
                 Rgb L = path_li(scene, ray, sampler, stats, opt.aovs ? &aov : nullptr);
                 ++n;
@@ -54,6 +65,14 @@ RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, Ren
                   ++bad;  // dropped and counted: the sample counts as taken, with no radiance
                   film.at(x, y).count++;
                   continue;
+                }
+                if (!filter_box) {
+                  L = L * weight;
+                  // The accounts of radiance add up to the image: they are weighed alike.
+                  aov.emitted = aov.emitted * weight;
+                  aov.direct = aov.direct * weight;
+                  aov.indirect = aov.indirect * weight;
+                  aov.diffuse2 = aov.diffuse2 * weight;
                 }
                 film.add_sample(x, y, L);
                 if (opt.aovs) opt.aovs->add(x, y, aov);

@@ -33,6 +33,7 @@ PixelBounds render_bounds(const RenderSettings& s) {
 
 void Scene::prepare() {
   camera = Camera(camera_desc, settings.width, settings.height);
+  pixel_filter = PixelFilter(settings.filter);
   geometry = SceneGeometry(shapes, meshes, materials, textures);
   accel.build(geometry, settings.accel);
   Bounds3 b = geometry.bounds();

@@ -9,6 +9,7 @@
 
 #include "accel/accelerator.h"
 #include "cameras/camera.h"
+#include "filters/pixel_filter.h"
 #include "lights/light.h"
 #include "lights/light_sampler.h"
 #include "materials/material.h"
@@ -44,6 +45,7 @@ struct RenderSettings {
   // y1] (pbrt's "cropwindow"), or pixel bounds, which win when set (pbrt's "pixelbounds").
   std::array<double, 4> crop_window{0, 1, 0, 1};
   std::optional<PixelBounds> pixel_bounds;
+  FilterDesc filter;  // the pixel filter (filters/pixel_filter.h): the box of one pixel by default
 };
 
 // The pixels to render: the pixel bounds clipped to the image, or the crop window's, whose
@@ -55,6 +57,7 @@ PixelBounds render_bounds(const RenderSettings& s);
 struct Scene {
   CameraDesc camera_desc;
   Camera camera;
+  PixelFilter pixel_filter;  // made from settings.filter by prepare()
   std::vector<Shape> shapes;
   std::vector<Mesh> meshes;
   std::vector<Material> materials;

@@ -1,5 +1,5 @@
-// Every JSON example in the user documentation (docs/scene-format.md, docs/materials.md) is
-// a scene, a material, a shape or a camera that tray accepts: whole scenes are loaded as they are,
+// Every JSON example in the user documentation (docs/scene-format.md, docs/materials.md,
+// docs/rendering.md) is a scene, a material, a shape, a camera or render settings that tray accepts: whole scenes are loaded as they are,
 // the others within a small scene; the files they name are made beside them.
 #include <gtest/gtest.h>
 
@@ -109,12 +109,12 @@ const char* kBase = R"({
 
 TEST(DocsExamples, EveryJsonExampleIsAccepted) {
   auto dir = test::temp_dir("docs-examples");
-  int scenes = 0, materials = 0, cameras = 0, shapes = 0;
+  int scenes = 0, materials = 0, cameras = 0, shapes = 0, settings = 0;
   auto is_shape = [](const json& v) {
     const std::string type = v.value("type", "");
     return type == "sphere" || type == "disc" || type == "quad" || type == "triangle" || type == "mesh" || type == "curves";
   };
-  for (const char* doc : {"docs/scene-format.md", "docs/materials.md"}) {
+  for (const char* doc : {"docs/scene-format.md", "docs/materials.md", "docs/rendering.md"}) {
     const auto blocks = json_blocks(read(fs::path(TRAY_SOURCE_DIR) / doc));
     ASSERT_FALSE(blocks.empty()) << doc;
     for (const std::string& block : blocks) {
@@ -136,6 +136,10 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
           scene["shapes"].push_back(v);
           if (v.contains("material")) scene["shapes"].back()["material"] = "base";  // the example's own is not defined here
           ++shapes;
+        } else if (v.contains("render")) {
+          scene = json::parse(kBase);
+          for (const auto& [key, value] : v["render"].items()) scene["render"][key] = value;
+          ++settings;
         } else if (v.contains("camera")) {
           scene = json::parse(kBase);
           scene["camera"] = v["camera"];
@@ -151,6 +155,10 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
         try {
           Scene s = parse_scene_json(scene.dump(), file);
           s.prepare();
+          if (v.contains("render") && v["render"].contains("filter")) {  // what the example names is what is set
+            const json& f = v["render"]["filter"];
+            EXPECT_EQ(filter_name(s.settings.filter.kind), f.is_string() ? f.get<std::string>() : f["type"].get<std::string>());
+          }
         } catch (const InputError& e) {
           ADD_FAILURE() << doc << ": " << e.what() << "\n" << v.dump();
         }
@@ -161,6 +169,7 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
   EXPECT_GE(materials, 10);
   EXPECT_GE(cameras, 2);
   EXPECT_GE(shapes, 1);
+  EXPECT_GE(settings, 3);
   fs::remove_all(dir);
 }
 

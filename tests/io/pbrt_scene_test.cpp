@@ -233,7 +233,7 @@ WorldBegin)");
   EXPECT_EQ(l.scene.settings.sampler, SamplerKind::kIndependent);
   EXPECT_NE(warning(z, "scene.pbrt:1: warning: Sampler \"zsobol\": tray uses its padded Sobol sampler"), "");
   EXPECT_NE(warning(z, "scene.pbrt:2: warning: Integrator \"bdpt\" is not supported"), "");
-  EXPECT_NE(warning(z, "scene.pbrt:3: warning: PixelFilter \"gaussian\" is approximated"), "");
+  EXPECT_EQ(warning(z, "PixelFilter"), "");
   PbrtLoad r = load("Integrator \"volpath\" \"bool regularize\" true\nWorldBegin");
   EXPECT_NE(warning(r, "path regularization is not supported"), "");
   // The light sampler: pbrt's default is its BVH, as tray's.
@@ -246,6 +246,39 @@ WorldBegin)");
   }
   EXPECT_NE(warning(load("Integrator \"path\" \"string lightsampler\" \"magic\"\nWorldBegin"), "unknown lightsampler \"magic\""), "");
   EXPECT_NE(error("Film \"rgb\" \"integer xresolution\" 0\nWorldBegin"), "");
+}
+
+// Pixel filters with pbrt-v4's parameters and defaults; without a PixelFilter, pbrt's Gaussian.
+TEST_F(PbrtScene, PixelFilters) {
+  EXPECT_EQ(load("WorldBegin").scene.settings.filter.kind, FilterKind::kGaussian);
+  EXPECT_EQ(load("WorldBegin").scene.settings.filter.radius.x, 1.5f);
+  PbrtLoad g = load("PixelFilter \"gaussian\" \"float xradius\" 2 \"float sigma\" 0.7\nWorldBegin");
+  EXPECT_EQ(g.scene.settings.filter.kind, FilterKind::kGaussian);
+  EXPECT_EQ(g.scene.settings.filter.radius.x, 2.0f);
+  EXPECT_EQ(g.scene.settings.filter.radius.y, 1.5f);
+  EXPECT_EQ(g.scene.settings.filter.sigma, 0.7f);
+  PbrtLoad m = load("PixelFilter \"mitchell\" \"float B\" 0.5 \"float C\" 0.25\nWorldBegin");
+  EXPECT_EQ(m.scene.settings.filter.kind, FilterKind::kMitchell);
+  EXPECT_EQ(m.scene.settings.filter.radius.x, 2.0f);
+  EXPECT_EQ(m.scene.settings.filter.b, 0.5f);
+  EXPECT_EQ(m.scene.settings.filter.c, 0.25f);
+  PbrtLoad l = load("PixelFilter \"sinc\" \"float tau\" 2\nWorldBegin");
+  EXPECT_EQ(l.scene.settings.filter.kind, FilterKind::kLanczos);
+  EXPECT_EQ(l.scene.settings.filter.radius.y, 4.0f);
+  EXPECT_EQ(l.scene.settings.filter.tau, 2.0f);
+  PbrtLoad t = load("PixelFilter \"triangle\"\nWorldBegin");
+  EXPECT_EQ(t.scene.settings.filter.kind, FilterKind::kTriangle);
+  EXPECT_EQ(t.scene.settings.filter.radius.x, 2.0f);
+  PbrtLoad b = load("PixelFilter \"box\"\nWorldBegin");
+  EXPECT_EQ(b.scene.settings.filter.kind, FilterKind::kBox);
+  EXPECT_EQ(b.scene.settings.filter.radius.x, 0.5f);
+  for (const auto* w : {&g, &m, &l, &t, &b}) EXPECT_TRUE(w->warnings.empty()) << w->warnings[0];
+  // A parameter of another filter is not used, and says so.
+  EXPECT_NE(warning(load("PixelFilter \"box\" \"float sigma\" 1\nWorldBegin"), "\"float sigma\" is not supported"), "");
+  EXPECT_EQ(error("PixelFilter \"lanczos\"\nWorldBegin"),
+            path("scene.pbrt") + ":1:1: error: unknown filter \"lanczos\" (expected box, gaussian, mitchell, sinc or triangle)");
+  EXPECT_NE(error("PixelFilter \"gaussian\" \"float xradius\" 0\nWorldBegin").find("\"xradius\" 0 is out of range"), std::string::npos);
+  EXPECT_NE(error("PixelFilter \"gaussian\" \"float sigma\" -1\nWorldBegin").find("\"sigma\" -1 is out of range"), std::string::npos);
 }
 
 // cropwindow and pixelbounds, read as pbrt-v4 reads them: clamped to the image, each pair in
