@@ -62,11 +62,18 @@ struct Disc {
     return (frame.t * std::cos(phi) - frame.s * std::sin(phi)) * (2 * kPi * r * h.uv.x);
   }
 
-  AreaSample sample_area(Vec2 u) const {
+  AreaSample sample_area(Vec2 u) const { return sample_area(u, true); }
+  // Without with_uv the sample's (u, v) is left 0: a square root and an arc tangent that only
+  // a textured emitter needs.
+  AreaSample sample_area(Vec2 u, bool with_uv) const {
     Vec2 d = square_to_disc_concentric(u);
-    float phi = std::atan2(d.y, d.x);
-    if (phi < 0) phi += 2 * kPi;
-    return {c + frame.s * (d.x * r) + frame.t * (d.y * r), frame.n, 1.0f / area(), Vec2(std::sqrt(d.x * d.x + d.y * d.y), phi * kInv2Pi)};
+    AreaSample s{c + frame.s * (d.x * r) + frame.t * (d.y * r), frame.n, 1.0f / area(), Vec2()};
+    if (with_uv) {
+      float phi = std::atan2(d.y, d.x);
+      if (phi < 0) phi += 2 * kPi;
+      s.uv = Vec2(std::sqrt(d.x * d.x + d.y * d.y), phi * kInv2Pi);
+    }
+    return s;
   }
 };
 

@@ -69,9 +69,11 @@ struct Sphere {
     return Vec3(std::cos(theta) * std::cos(phi), std::cos(theta) * std::sin(phi), -std::sin(theta)) * (kPi * r);
   }
 
-  AreaSample sample_area(Vec2 u) const {
+  AreaSample sample_area(Vec2 u) const { return sample_area(u, true); }
+  // Without with_uv the sample's (u, v) is left 0 (two arc tangents spared).
+  AreaSample sample_area(Vec2 u, bool with_uv) const {
     Vec3 n = square_to_uniform_sphere(u);
-    return {c + n * r, flip ? -n : n, 1.0f / area(), param(c + n * r)};
+    return {c + n * r, flip ? -n : n, 1.0f / area(), with_uv ? param(c + n * r) : Vec2()};
   }
 };
 

@@ -33,7 +33,14 @@ struct AreaLight {
     if (const Sphere* s = std::get_if<Sphere>(&shape)) {
       if (length_squared(ref - s->c) > s->r * s->r * 1.0001f) return sample_sphere_cone(*s, ref, u);
     }
-    AreaSample s = std::visit([&](const auto& g) { return g.sample_area(u); }, shape);
+    // Only a textured emitter needs the point's (u, v).
+    const bool with_uv = emission != nullptr;
+    AreaSample s = std::visit(
+        [&](const auto& g) {
+          if constexpr (requires { g.sample_area(u, with_uv); }) return g.sample_area(u, with_uv);
+          else return g.sample_area(u);
+        },
+        shape);
     Vec3 d = s.p - ref;
     float r2 = dot(d, d);
     if (r2 == 0) return std::nullopt;

@@ -127,6 +127,19 @@ TEST(Shape, AreaSamplesCarryTheirSurfaceCoordinates) {
       EXPECT_LT(du, 2e-4f) << i;
       const float dv = k == 1 ? std::min(std::fabs(uv.y - s.uv.y), 1 - std::fabs(uv.y - s.uv.y)) : std::fabs(uv.y - s.uv.y);
       EXPECT_LT(dv, 2e-4f) << i;
+      // Spheres and discs may leave the (u, v) out; the point, normal and density are the same.
+      if (k < 2) {
+        const AreaSample p = std::visit(
+            [&](const auto& g) {
+              if constexpr (requires { g.sample_area(u, false); }) return g.sample_area(u, false);
+              else return g.sample_area(u);
+            },
+            shapes[k]);
+        EXPECT_EQ(p.p, s.p);
+        EXPECT_EQ(p.n, s.n);
+        EXPECT_EQ(p.pdf_area, s.pdf_area);
+        EXPECT_EQ(p.uv.x, 0.0f);
+      }
     }
   }
 }
