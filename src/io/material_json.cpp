@@ -9,7 +9,7 @@ namespace tray {
 namespace {
 
 // Every type read_brdf knows, for the message about an unknown one ("mix" is read by the scene).
-constexpr const char* kTypes = "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic or mix";
+constexpr const char* kTypes = "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic, diffuse_transmission or mix";
 
 // Fails at the second of two keys that must not both be given.
 void exclusive(JsonObject& o, const char* a, const char* b) {
@@ -108,6 +108,14 @@ Brdf read_brdf(JsonObject& o, const std::string& type) {
     Rgb albedo = o.rgb("albedo", Rgb(0.5f), 0, 1);
     float eta = read_eta(o);
     return Plastic(albedo, eta, read_distribution(o, 0));
+  }
+  if (type == "diffuse_transmission") {
+    DiffuseTransmission d;
+    d.reflectance = o.rgb("reflectance", d.reflectance, 0, 1);
+    d.transmittance = o.rgb("transmittance", d.transmittance, 0, 1);
+    const Rgb sum = d.reflectance + d.transmittance;
+    if (sum.max() > 1) o.at("transmittance").fail("reflectance + transmittance exceeds 1 (the sheet would make light)");
+    return d;
   }
   o.at("type").fail(fmt::format("unknown material type \"{}\" (expected {})", type, kTypes));
 }

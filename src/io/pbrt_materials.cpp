@@ -191,12 +191,18 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     return add(m);
   }
   if (type == "diffusetransmission") {
-    Rgb r = spectrum_or(p, "reflectance", Rgb(0.25f), SpectrumUse::kAlbedo, what);
-    spectrum(p, "transmittance", SpectrumUse::kAlbedo, what);
-    float s = float(p.get_float("scale", 1));
-    approx("diffuse transmission is not supported; only the reflection is kept");
-    Material m(Lambertian{Rgb(std::min(r.r * s, 1.0f), std::min(r.g * s, 1.0f), std::min(r.b * s, 1.0f))});
-    if (s == 1) bind(m, 0, TextureBinding::kAlbedo, "reflectance");
+    // pbrt-v4 scales both colours and clamps each to [0, 1].
+    const float s = float(p.get_float("scale", 1));
+    if (!(s >= 0) || !std::isfinite(s)) pbrt_error(p.find("scale")->loc, fmt::format("{}: scale must be a finite number >= 0", what));
+    auto scaled = [&](Rgb c) { return Rgb(std::clamp(c.r * s, 0.0f, 1.0f), std::clamp(c.g * s, 0.0f, 1.0f), std::clamp(c.b * s, 0.0f, 1.0f)); };
+    DiffuseTransmission d;
+    d.reflectance = scaled(spectrum_or(p, "reflectance", Rgb(0.25f), SpectrumUse::kAlbedo, what));
+    d.transmittance = scaled(spectrum_or(p, "transmittance", Rgb(0.25f), SpectrumUse::kAlbedo, what));
+    Material m(d);
+    if (s == 1) {  // with another scale a texture is averaged (and reported so)
+      bind(m, 0, TextureBinding::kReflectance, "reflectance");
+      bind(m, 0, TextureBinding::kTransmittance, "transmittance");
+    }
     return add(m);
   }
   if (type == "mix") {

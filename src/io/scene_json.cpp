@@ -363,7 +363,8 @@ struct Loader {
     if (!j.is_object()) return patched;
     const std::pair<const char*, TextureBinding::Param> params[] = {
         {"albedo", TextureBinding::kAlbedo},       {"reflectance", TextureBinding::kReflectance},
-        {"specular", TextureBinding::kSpecular},   {"weight", TextureBinding::kWeight},
+        {"specular", TextureBinding::kSpecular},   {"transmittance", TextureBinding::kTransmittance},
+        {"weight", TextureBinding::kWeight},
         {"roughness", TextureBinding::kRoughness}, {"roughness_u", TextureBinding::kRoughnessX},
         {"roughness_v", TextureBinding::kRoughnessY}};
     for (auto [key, param] : params) {
@@ -371,7 +372,11 @@ struct Loader {
       if (it == j.end() || !it->is_object()) continue;
       const bool roughness = param >= TextureBinding::kRoughness;
       out.push_back({component, param, texture_field(*it, at.key(key), !roughness)});
-      patched[key] = roughness ? 0.5 : 1.0;
+      // A sheet's textured colour stands aside from its check that R + T <= 1, which only
+      // plain colours can be held to.
+      const auto type = j.find("type");
+      const bool sheet = type != j.end() && type->is_string() && *type == "diffuse_transmission";
+      patched[key] = roughness ? 0.5 : sheet ? 0.0 : 1.0;
     }
     return patched;
   }

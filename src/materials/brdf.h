@@ -20,6 +20,7 @@
 
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
+#include "materials/diffuse_transmission.h"
 #include "materials/lambertian.h"
 #include "materials/mirror.h"
 #include "materials/oren_nayar.h"
@@ -45,8 +46,9 @@ static_assert(BrdfModel<Dielectric>);
 static_assert(BrdfModel<Conductor>);
 static_assert(BrdfModel<RoughDielectric>);
 static_assert(BrdfModel<Plastic>);
+static_assert(BrdfModel<DiffuseTransmission>);
 
-using Brdf = std::variant<Lambertian, Phong, OrenNayar, Mirror, Dielectric, Conductor, RoughDielectric, Plastic>;
+using Brdf = std::variant<Lambertian, Phong, OrenNayar, Mirror, Dielectric, Conductor, RoughDielectric, Plastic, DiffuseTransmission>;
 
 // The Lambertian model, the most common by far, is tested first: the test is a predictable
 // branch and lets the compiler inline it, where the variant's dispatch is an indirect call.

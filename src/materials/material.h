@@ -20,12 +20,12 @@ struct MaterialComponent {
 };
 
 // A texture that sets one parameter of one component at each surface point: the component's
-// weight, its BRDF's colour (the member named albedo, reflectance or specular), or the widths
+// weight, its BRDF's colour (the member named albedo, reflectance, specular or transmittance), or the widths
 // of its microfacet distribution (both, or the one along x or y) from the texture's value (the
 // average of its colour) as a roughness (alpha = sqrt(roughness), with remap) or as alpha; or
 // it scales the weight by the value's average a in [0, 1], or by 1 - a (a mix's amount).
 struct TextureBinding {
-  enum Param : uint8_t { kWeight, kAlbedo, kReflectance, kSpecular, kRoughness, kRoughnessX, kRoughnessY, kWeightScale };
+  enum Param : uint8_t { kWeight, kAlbedo, kReflectance, kSpecular, kTransmittance, kRoughness, kRoughnessX, kRoughnessY, kWeightScale };
   uint8_t component = 0;
   Param param = kAlbedo;
   uint32_t texture = 0;
@@ -172,6 +172,9 @@ bool set_colour(M& m, TextureBinding::Param p, Rgb v) {
   }
   if constexpr (requires { m.specular = v; }) {
     if (p == TextureBinding::kSpecular) return m.specular = v, true;
+  }
+  if constexpr (requires { m.transmittance = v; }) {
+    if (p == TextureBinding::kTransmittance) return m.transmittance = v, true;
   }
   if constexpr (requires { m.set_albedo(v); }) {
     if (p == TextureBinding::kAlbedo) return m.set_albedo(v), true;

@@ -38,5 +38,29 @@ TEST(MaterialFurnace, MixOfDiffuseAndMirror) {
                    "mix");
 }
 
+// A sphere of a diffuse sheet (reflectance R, transmittance T) in the uniform environment: the
+// inside of its shell sees L_in = R L_in + T (the environment seen through the shell), so
+// L_in = T / (1 - R), and the outside sends R + T L_in = R + T^2 / (1 - R) toward the camera.
+TEST(MaterialFurnace, DiffuseSheetSphereShowsItsClosedForm) {
+  const double r = 0.3, t = 0.5, expected = r + t * t / (1 - r);
+  std::string json = R"({
+    "render": {"resolution": [24, 24], "spp": 256, "max_depth": 64, "seed": 4, "rr_depth": 16},
+    "camera": {"fov": 30, "look_at": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
+    "materials": [{"name": "m", "type": "diffuse_transmission", "reflectance": 0.3, "transmittance": 0.5}],
+    "shapes": [{"type": "sphere", "radius": 1, "material": "m"}],
+    "lights": [{"type": "infinite", "radiance": 1}]
+  })";
+  Film film = test::render_json(json);
+  std::vector<double> v;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x)
+      if (std::abs(x - 11.5) < 6 && std::abs(y - 11.5) < 6) v.push_back(test::pixel_mean(film, x, y, 1));
+  auto [m, se] = test::mean_se(v);
+  // 0.8^64 of a path's weight is what the depth limit can cut: under 1e-6.
+  EXPECT_NEAR(m, expected, 5 * se + 1e-4) << "standard error " << se;
+  // And the reflection alone would be far off: the transmitted light is there.
+  EXPECT_GT(m, r + 0.2);
+}
+
 }  // namespace
 }  // namespace tray

@@ -757,6 +757,32 @@ Shape "sphere"
   EXPECT_EQ(k(1, b, 1), conductor_k_of_reflectance(Rgb(0.3f)));
 }
 
+// diffusetransmission keeps both colours, scaled and clamped as pbrt does, and evaluates
+// textured ones per hit.
+TEST_F(PbrtScene, DiffuseTransmissionReflectsAndTransmits) {
+  PbrtLoad l = load(R"(WorldBegin
+Texture "t" "spectrum" "checkerboard" "rgb tex1" [0.6 0.3 0.1] "rgb tex2" [0.1 0.2 0.3]
+Material "diffusetransmission"
+Shape "sphere"
+Material "diffusetransmission" "rgb reflectance" [0.2 0.4 0.6] "rgb transmittance" [0.5 0.1 0.3] "float scale" 2
+Shape "sphere"
+Material "diffusetransmission" "texture transmittance" "t" "rgb reflectance" [0.1 0.1 0.1]
+Shape "sphere"
+)");
+  auto sheet = [&](size_t shape, Vec2 uv) {
+    const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
+    return std::get<DiffuseTransmission>(m.component(0).brdf);
+  };
+  EXPECT_EQ(sheet(0, {}).reflectance, Rgb(0.25f));  // pbrt's defaults
+  EXPECT_EQ(sheet(0, {}).transmittance, Rgb(0.25f));
+  EXPECT_EQ(sheet(1, {}).reflectance, Rgb(0.4f, 0.8f, 1.0f));
+  EXPECT_EQ(sheet(1, {}).transmittance, Rgb(1.0f, 0.2f, 0.6f));
+  EXPECT_EQ(sheet(2, Vec2(0.25f, 0.25f)).transmittance, Rgb(0.6f, 0.3f, 0.1f));
+  EXPECT_EQ(sheet(2, Vec2(1.25f, 0.25f)).transmittance, Rgb(0.1f, 0.2f, 0.3f));
+  EXPECT_EQ(sheet(2, Vec2(1.25f, 0.25f)).reflectance, Rgb(0.1f));
+  EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
+}
+
 // A mix with a textured amount weighs its two materials by 1 - amount and amount at every hit,
 // and keeps the mixed materials' own textures: at each check, the BRDF of the constant mix.
 TEST_F(PbrtScene, MixAmountTextures) {

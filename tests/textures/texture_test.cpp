@@ -253,6 +253,16 @@ TEST(Texture, ConductorReflectanceIsTexturable) {
   }
 }
 
+TEST(Texture, SheetTransmittanceIsTexturable) {
+  Scene scene = parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "textures": [{"name": "t", "type": "checkerboard", "colors": [[0.5, 0.6, 0.2], 0.1]}],
+    "materials": [{"name": "leaf", "type": "diffuse_transmission", "reflectance": 0.2, "transmittance": {"texture": "t"}}]})", "t.json");
+  auto sheet = [&](Vec2 uv) { return std::get<DiffuseTransmission>(scene.materials[0].at(uv, scene.textures).component(0).brdf); };
+  EXPECT_EQ(sheet(Vec2(0.25f, 0.25f)).transmittance, Rgb(0.5f, 0.6f, 0.2f));
+  EXPECT_EQ(sheet(Vec2(1.25f, 0.25f)).transmittance, Rgb(0.1f));
+  EXPECT_EQ(sheet(Vec2(1.25f, 0.25f)).reflectance, Rgb(0.2f));
+}
+
 // An emission texture multiplies the emitter's radiance at each point: seen straight on, every
 // pixel inside a check is the check's radiance exactly.
 TEST(Texture, EmissionTexturesShowOnTheEmitter) {
