@@ -8,6 +8,7 @@
 #include <array>
 #include <csignal>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 
 #include "core/error.h"
@@ -114,6 +115,15 @@ uint64_t scene_hash(const std::string& text, const RenderSettings& s) {
   const PixelBounds b = render_bounds(s);
   if (b != PixelBounds{0, s.width, 0, s.height})
     for (int v : {b.x0, b.x1, b.y0, b.y1}) h = hash_combine(h, uint64_t(v) + 0x63726f70ull);
+  // So does a filter other than the box of one pixel (pbrt scenes without a PixelFilter have
+  // pbrt's Gaussian, where their films of earlier versions of tray had the box).
+  const FilterDesc& f = s.filter;
+  if (!PixelFilter(f).is_pixel_box())
+    for (float v : {float(int(f.kind)), f.radius.x, f.radius.y, f.sigma, f.b, f.c, f.tau}) {
+      uint32_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      h = hash_combine(h, uint64_t(bits) + 0x66696c74ull);
+    }
   return h;
 }
 

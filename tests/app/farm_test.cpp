@@ -114,6 +114,28 @@ TEST_F(Farm, CropsHaveTheWholeRendersPixelsAlsoSplitAndResumed) {
   EXPECT_EQ(bytes(path("long.exr")), bytes(path("resumed.exr")));
 }
 
+// A pixel filter's samples stay in their pixel: split renders merge to the bits of one render,
+// and parts of renders with another filter do not merge with them.
+TEST_F(Farm, FilteredRendersSplitAndMergeToOneRender) {
+  std::string text = kScene;
+  text.replace(text.find("\"max_depth\": 5"), 14, "\"max_depth\": 5, \"filter\": \"mitchell\"");
+  const std::string filtered = path("filtered.json");
+  std::ofstream(filtered) << text;
+  ASSERT_EQ(test::run(tray("render " + filtered + " -q --exr-float -o " + path("whole.exr"))).status, 0);
+  ASSERT_EQ(test::run(tray("render " + filtered + " -q --spp-range 0:16 -o " + path("a.exr"))).status, 0);
+  ASSERT_EQ(test::run(tray("render " + filtered + " -q --spp-range 16:40 -o " + path("b.exr"))).status, 0);
+  auto m = test::run(tray("merge " + path("a.exr") + " " + path("b.exr") + " --exr-float -o " + path("merged.exr")));
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_EQ(bytes(path("whole.exr")), bytes(path("merged.exr")));
+  // The box's image differs, and its parts do not join the filtered ones.
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --exr-float -o " + path("box.exr"))).status, 0);
+  EXPECT_NE(bytes(path("whole.exr")), bytes(path("box.exr")));
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --spp-range 16:40 -o " + path("box-b.exr"))).status, 0);
+  auto bad = test::run(tray("merge " + path("a.exr") + " " + path("box-b.exr") + " -o " + path("bad.exr")));
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("a part of another scene"), std::string::npos) << bad.output;
+}
+
 // The separate accounts, and the filtered image made from them, survive splits, merges and
 // resumes bit for bit too.
 TEST_F(Farm, AccountsAndFilteredImagesOfSplitMergedAndResumedRendersEqualOneRender) {
