@@ -21,6 +21,25 @@ void MeshLight::finish(const Mesh& m) {
   total_area = float(acc);
   for (float& v : cdf) v = float(double(v) / acc);
   if (!cdf.empty()) cdf.back() = 1.0f;
+  if (textures) weigh_textures();
+}
+
+void MeshLight::weigh_textures() {
+  // Each textured triangle's mean over its own part of the texture, from a 4x4 grid of points
+  // on it, so that the light choice favours the bright parts of an emitter. The floor (a
+  // twentieth of the whole texture's mean) keeps a triangle whose points all missed its
+  // texture's bright texels choosable: the choice stays unbiased whatever its weights.
+  for (size_t i = 0; i < triangles.size() && i < texture.size(); ++i) {
+    if (texture[i] < 0) continue;
+    const Texture& t = (*textures)[size_t(texture[i])];
+    Rgb sum(0.0f);
+    for (int k = 0; k < 16; ++k) {
+      const Vec2 bc = square_to_triangle(Vec2((float(k % 4) + 0.5f) / 4, (float(k / 4) + 0.5f) / 4));
+      sum += eval_texture(t, geometry->surface(triangles[i], bc).uv);
+    }
+    const Rgb whole = tray::texture_mean(t), mean = sum * (1.0f / 16);
+    texture_mean[i] = Rgb(std::max(mean.r, 0.05f * whole.r), std::max(mean.g, 0.05f * whole.g), std::max(mean.b, 0.05f * whole.b));
+  }
 }
 
 std::optional<LightSample> MeshLight::sample_li(Vec3 ref, Vec2 u) const {

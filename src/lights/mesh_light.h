@@ -23,12 +23,14 @@ struct MeshLight {
   float total_area = 0;
   bool two_sided = false;
   // Emission textures: empty, or per entry a scene texture that multiplies its radiance (-1:
-  // none) and that texture's mean, which weighs the entry's choice.
+  // none) and that texture's mean, which weighs the entry's choice (once finished, its mean over
+  // the entry's own triangle).
   std::vector<int32_t> texture;
   std::vector<Rgb> texture_mean;
   const std::vector<Texture>* textures = nullptr;  // the scene's, set by Scene::prepare
 
-  // Fills cdf and total_area from the mesh (call once the mesh is in world space).
+  // Fills cdf and total_area from the mesh (call once the mesh is in world space), and with
+  // `textures` set, each textured entry's texture_mean over its triangle.
   void finish(const Mesh& m);
 
   Rgb emitted(uint32_t tri, Vec3 n, Vec3 w, Vec2 uv) const {
@@ -53,6 +55,7 @@ struct MeshLight {
   double power() const;
 
  private:
+  void weigh_textures();
   std::optional<LightSample> sample_point(size_t i, Vec3 ref, Vec2 u, float area_norm) const;
 };
 

@@ -40,8 +40,8 @@ void Scene::prepare() {
   float radius = b.empty() ? 1.0f : 0.5f * length(b.extent());
   for (Light& l : lights) {
     if (auto* m = std::get_if<MeshLight>(&l)) {
-      m->finish(meshes[m->mesh]);
       m->textures = &textures;
+      m->finish(meshes[m->mesh]);
     }
     if (auto* a = std::get_if<AreaLight>(&l)) a->emission = a->texture >= 0 ? &textures[size_t(a->texture)] : nullptr;
   }

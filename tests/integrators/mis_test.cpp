@@ -92,6 +92,64 @@ TEST(Mis, MeshLightTrianglesAgreeAcrossSelections) {
   std::filesystem::remove_all(dir);
 }
 
+// A mesh light under a checkerboard of black and white: each triangle's weight in the light
+// choice is its own part of the texture (the black ones keep a small floor), and the light
+// selections, with and without MIS, still agree.
+TEST(Mis, TexturedMeshLightTrianglesWeighTheirOwnTexels) {
+  auto dir = test::temp_dir("mesh-light-texture");
+  const auto obj = dir / "panel.obj";
+  const int n = 6;
+  {
+    std::FILE* f = std::fopen(obj.c_str(), "w");
+    ASSERT_TRUE(f);
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) fmt::print(f, "v {} 2.2 {}\nvt {} {}\n", -1.5 + 3.0 * i / n, -1.5 + 3.0 * j / n, double(i) / n, double(j) / n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 1, d = c + 1;
+        fmt::print(f, "f {0}/{0} {1}/{1} {2}/{2}\nf {0}/{0} {2}/{2} {3}/{3}\n", a, b, d, c);  // facing down
+      }
+    std::fclose(f);
+  }
+  auto scene_text = [&](const std::string& settings) {
+    return fmt::format(R"({{
+      "render": {{"resolution": [16, 12], "spp": 512, "max_depth": 3, "seed": 23 {}}},
+      "camera": {{"fov": 50, "look_at": {{"eye": [0, 1.5, 4], "target": [0, 0.5, 0]}}}},
+      "materials": [{{"name": "a", "type": "lambertian", "albedo": [0.7, 0.5, 0.3]}}],
+      "shapes": [
+        {{"type": "quad", "corner": [-3, 0, 3], "edge_u": [6, 0, 0], "edge_v": [0, 0, -6], "material": "a"}},
+        {{"type": "sphere", "center": [0.4, 0.5, 0], "radius": 0.5, "material": "a"}},
+        {{"type": "mesh", "file": "{}", "emission": {{"radiance": 3,
+          "texture": {{"type": "checkerboard", "colors": [1, 0], "scale": 2}}}}}}
+      ]
+    }})", settings, obj.string());
+  };
+  Scene scene = parse_scene_json(scene_text(""), "t.json");
+  scene.prepare();
+  const MeshLight* light = nullptr;
+  for (const Light& l : scene.lights)
+    if (const auto* m = std::get_if<MeshLight>(&l)) light = m;
+  ASSERT_TRUE(light);
+  ASSERT_EQ(light->triangles.size(), size_t(2 * n * n));
+  int bright = 0, dark = 0;
+  for (size_t i = 0; i < light->triangles.size(); ++i) {
+    const float w = light->texture_mean[i].g;
+    // Each triangle lies within one check: white (1), or black with the floor 0.05 * 0.5.
+    EXPECT_TRUE(w == 1.0f || std::fabs(w - 0.025f) < 1e-6f) << i << ": " << w;
+    bright += w == 1.0f;
+    dark += w < 1.0f;
+  }
+  EXPECT_EQ(bright, n * n);
+  EXPECT_EQ(dark, n * n);
+  EXPECT_NEAR(light->power() / (3 * 9 * kPiD * 0.5), 1 + 0.025, 1e-5);  // half the panel white, plus the floor
+  Film bvh = test::render_json(scene_text(R"(, "light_selection": "bvh")"));
+  Film power = test::render_json(scene_text(R"(, "light_selection": "power")"));
+  Film plain = test::render_json(scene_text(R"(, "light_selection": "bvh", "mis": false)"));
+  expect_same_expectation(bvh, power, "bvh vs power");
+  expect_same_expectation(bvh, plain, "bvh with vs without mis");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Mis, DirectIntegratorEqualsPathAtDepthOne) {
   Film direct = test::render_json(scene(R"(, "integrator": "direct")"));
   Film path1 = test::render_json(scene("", 1, 12));

@@ -121,8 +121,13 @@ TEST_F(SceneMesh, MtlEmissionMapsMultiplyKe) {
   expect_rgb(ml.emitted(1, n, w, Vec2(0.75f, 0.5f)), Rgb(0, 0, 4));
   expect_rgb(ml.emitted(2, n, w, Vec2(0.75f, 0.5f)), Rgb(2, 2, 2));
   expect_rgb(ml.emitted(3, n, w, Vec2(0.75f, 0.5f)), Rgb(0, 0, 0));
-  // The light's choice weighs the texture's mean: half of each primary for the screen.
-  EXPECT_NEAR(ml.mean_radiance(0).r, 2.0f, 1e-6f);
+  // The light's choice weighs each triangle by the texture under it: the screen's first
+  // triangle (u >= v) lies mostly on the blue half, its second mostly on the red; the bulb is
+  // its constant Ke.
+  EXPECT_LT(ml.mean_radiance(0).r, 2.0f);
+  EXPECT_GT(ml.mean_radiance(0).b, 2.0f);
+  EXPECT_GT(ml.mean_radiance(1).r, 2.0f);
+  EXPECT_LT(ml.mean_radiance(1).b, 2.0f);
   EXPECT_NEAR(ml.mean_radiance(2).r, 2.0f, 1e-6f);
 }
 
