@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -282,9 +283,14 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
   // Under mpirun, a rank that fails while setting up tells the others at the one collective
   // call of the set-up (agree_to_start); one that fails while the others render stops them all.
   enum class Phase { kSetup, kRendering, kDone } phase = Phase::kSetup;
-  auto fail = [&](int status) {
+  // Prints the message (none: another rank says why), except on the ranks other than 0 when
+  // rank 0 failed its set-up with the same message: an error common to all is said once.
+  auto fail = [&](int status, const std::string& message = "") {
     remove_interrupt_handlers();
-    if (dist.active() && phase == Phase::kSetup) agree_to_start(dist, false, 0);
+    bool said_by_rank0 = false;
+    if (dist.active() && phase == Phase::kSetup)
+      agree_to_start(dist, false, 0, std::hash<std::string>{}(message) | 1, &said_by_rank0);
+    if (!message.empty() && !(dist.rank != 0 && said_by_rank0)) fmt::print(stderr, "{}\n", message);
     if (dist.active() && phase == Phase::kRendering) abort_all_ranks(status);
     return status;
   };
@@ -565,11 +571,9 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     for (const auto& o : outputs) fmt::print(stderr, "tray: wrote {}\n", o);
     return 0;
   } catch (const InputError& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return fail(2);
+    return fail(2, e.what());
   } catch (const std::exception& e) {
-    fmt::print(stderr, "tray: error: {}\n", e.what());
-    return fail(1);
+    return fail(1, fmt::format("tray: error: {}", e.what()));
   }
 }
 

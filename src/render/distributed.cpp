@@ -93,12 +93,17 @@ void distributed_finalize() {
   if (inited && !finalized) MPI_Finalize();
 }
 
-Agreement agree_to_start(const Distributed& d, bool ok, uint64_t value) {
+Agreement agree_to_start(const Distributed& d, bool ok, uint64_t value, uint64_t error, bool* same_as_rank0) {
+  if (same_as_rank0) *same_as_rank0 = false;
   if (!d.active()) return ok ? Agreement::kStart : Agreement::kFailed;
   // MIN of (value, ok) and MAX of (value, !ok): a failure anywhere shows in the maximum.
   uint64_t lo[2] = {value, ok ? 1u : 0u}, hi[2] = {value, ok ? 0u : 1u}, mn[2], mx[2];
   MPI_Allreduce(lo, mn, 2, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
   MPI_Allreduce(hi, mx, 2, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+  // Rank 0's outcome and error, for the others to compare with theirs.
+  uint64_t first[2] = {ok ? 1u : 0u, error};
+  MPI_Bcast(first, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  if (same_as_rank0) *same_as_rank0 = !ok && first[0] == 0 && first[1] == error;
   if (mx[1] != 0) return Agreement::kFailed;
   return mn[0] == mx[0] ? Agreement::kStart : Agreement::kDiffer;
 }
@@ -146,7 +151,10 @@ uint64_t reduce_sum(const Distributed& d, uint64_t v) {
 bool built_with_mpi() { return false; }
 Distributed distributed_init(int*, char***) { return {}; }
 void distributed_finalize() {}
-Agreement agree_to_start(const Distributed&, bool ok, uint64_t) { return ok ? Agreement::kStart : Agreement::kFailed; }
+Agreement agree_to_start(const Distributed&, bool ok, uint64_t, uint64_t, bool* same_as_rank0) {
+  if (same_as_rank0) *same_as_rank0 = false;
+  return ok ? Agreement::kStart : Agreement::kFailed;
+}
 void abort_all_ranks(int status) { std::exit(status); }
 void reduce_films(const Distributed&, Film&, AovFilm*) {}
 uint64_t reduce_sum(const Distributed&, uint64_t v) { return v; }

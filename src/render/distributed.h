@@ -30,9 +30,11 @@ void split_samples(uint64_t begin, uint64_t end, int rank, int size, uint64_t& m
 // rank's set-up succeeded and all passed the same value (a scene hash, say), kFailed when one
 // failed (it reports why), kDiffer when the values differ. Being the only collective call
 // before rendering, it lets ranks that fail alone (a damaged checkpoint of their own) stop
-// every rank instead of leaving them waiting.
+// every rank instead of leaving them waiting. A rank that failed passes a hash of its error
+// message as `error`; *same_as_rank0 then tells whether rank 0 failed with the same message,
+// so that an error common to every rank is printed once, by rank 0.
 enum class Agreement { kStart, kFailed, kDiffer };
-Agreement agree_to_start(const Distributed& d, bool ok, uint64_t value);
+Agreement agree_to_start(const Distributed& d, bool ok, uint64_t value, uint64_t error = 0, bool* same_as_rank0 = nullptr);
 
 // Ends the processes of every rank with `status`: for a failure on one rank once the others
 // have gone on to where they wait for it.

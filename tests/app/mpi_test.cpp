@@ -82,6 +82,13 @@ TEST(Distributed, MpirunGivesTheBitsOfOneProcess) {
     EXPECT_EQ(read(dir / "f1.noisy.exr"), read(dir / ("f" + k + ".noisy.exr"))) << n << " ranks, as rendered";
     EXPECT_EQ(read(dir / "a1.exr"), read(dir / ("a" + k + ".exr"))) << n << " ranks, accounts";
   }
+  // An error that every rank meets is said once, by rank 0.
+  auto missing = test::run(mpirun + "3 " + test::tray_binary() + " render " + (dir / "missing.json").string() + " -q");
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  const std::string said = (dir / "missing.json").string() + ": error: cannot open";
+  const size_t first = missing.output.find(said);
+  EXPECT_NE(first, std::string::npos) << missing.output;
+  EXPECT_EQ(missing.output.find(said, first + 1), std::string::npos) << "said more than once:\n" << missing.output;
   // Under mpirun, options that need one process are refused clearly.
   auto bad = test::run(mpirun + "2 " + test::tray_binary() + args + (dir / "x.exr").string() + " --preview-every 5s");
   EXPECT_NE(bad.status, 0);
