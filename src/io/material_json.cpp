@@ -97,12 +97,14 @@ Brdf read_brdf(JsonObject& o, const std::string& type) {
   if (type == "mirror") return Mirror{o.rgb("reflectance", Rgb(1.0f), 0, 1)};
   if (type == "dielectric") {
     float eta = read_eta(o);
-    return Dielectric{eta, o.boolean("thin", false)};
+    bool thin = o.boolean("thin", false);
+    return Dielectric{eta, thin, o.rgb("transmittance", Rgb(1.0f), 0, 1)};
   }
   if (type == "conductor") return read_conductor(o);
   if (type == "rough_dielectric") {
     float eta = read_eta(o);
-    return RoughDielectric{eta, read_distribution(o, TrowbridgeReitz::roughness_to_alpha(0.01f))};
+    TrowbridgeReitz d = read_distribution(o, TrowbridgeReitz::roughness_to_alpha(0.01f));
+    return RoughDielectric{eta, d, o.rgb("transmittance", Rgb(1.0f), 0, 1)};
   }
   if (type == "plastic") {
     Rgb albedo = o.rgb("albedo", Rgb(0.5f), 0, 1);

@@ -39,12 +39,14 @@ MtlMaterial mtl_material(const ObjMaterial& m, bool textured, bool roughness_map
       note(fmt::format("Ni {} is above 10; 10 is used", eta));
       eta = 10;
     }
-    if (!m.tf.is_black() && m.tf != Rgb(1.0f)) note("Tf (a tint of the transmitted light) is not supported; the glass is clear");
+    // Tf tints the light each refraction passes; a black Tf (which some exporters write for
+    // every material) would make the glass opaque and is taken as clear.
+    const Rgb tint = m.tf.is_black() ? Rgb(1.0f) : clamp01(m.tf);
     if (rough > 0) {
-      out.material = Material(RoughDielectric{eta, dist});
+      out.material = Material(RoughDielectric{eta, dist, tint});
       out.rough.push_back(0);
     } else {
-      out.material = Material(Dielectric{eta});
+      out.material = Material(Dielectric{eta, false, tint});
     }
     if (textured) note("map_Kd does not apply to glass");
     return out;

@@ -21,8 +21,10 @@
 // inter-reflections inside the sheet, R' = R + T^2 R / (1 - R^2) = 2R / (1 + R) with T = 1 - R,
 // leaving T' = 1 - R' transmitted (no change of radiance: both sides are outside).
 //
-// Parameters: eta (default 1.5, > 0), thin (default false). Both sides follow from the sign of
-// wo.z, so the shading normal must point outward.
+// Parameters: eta (default 1.5, > 0), thin (default false), and transmittance (default 1), a
+// colour in [0, 1] that every refraction multiplies (tinted glass: a closed object tints the
+// light that crosses it twice, once at each crossing of its surface). Both sides follow from
+// the sign of wo.z, so the shading normal must point outward.
 #pragma once
 #include <optional>
 
@@ -35,6 +37,7 @@ namespace tray {
 struct Dielectric {
   float eta = 1.5f;
   bool thin = false;
+  Rgb transmittance{1.0f};
 
   static constexpr uint8_t flags() { return kLobeReflection | kLobeTransmission | kLobeDelta; }
 
@@ -49,11 +52,11 @@ struct Dielectric {
       return BsdfSample{wi, Rgb(r / std::fabs(wi.z)), r, kLobeReflection | kLobeDelta};
     }
     float t = 1.0f - r;
-    if (thin) return BsdfSample{-wo, Rgb(t / std::fabs(wo.z)), t, kLobeTransmission | kLobeDelta};
+    if (thin) return BsdfSample{-wo, transmittance * (t / std::fabs(wo.z)), t, kLobeTransmission | kLobeDelta};
     auto wi = refract(wo, Vec3(0, 0, 1), eta);
     if (!wi || wi->z == 0) return std::nullopt;
     float etap = relative_eta(wo.z, eta);
-    return BsdfSample{*wi, Rgb(t / (etap * etap * std::fabs(wi->z))), t, kLobeTransmission | kLobeDelta};
+    return BsdfSample{*wi, transmittance * (t / (etap * etap * std::fabs(wi->z))), t, kLobeTransmission | kLobeDelta};
   }
 
   // Reflected fraction of the flux arriving along a direction of cosine cos_o (either side).

@@ -40,6 +40,7 @@ namespace tray {
 struct RoughDielectric {
   float eta = 1.5f;
   TrowbridgeReitz distribution{0.1f, 0.1f};
+  Rgb transmittance{1.0f};  // multiplies every refraction, as Dielectric's
 
   uint8_t flags() const { return kLobeReflection | kLobeTransmission | (is_dirac() ? kLobeDelta : kLobeGlossy); }
 
@@ -49,7 +50,7 @@ struct RoughDielectric {
   Rgb eval(Vec3 wo, Vec3 wi) const {
     Geometry g;
     if (!geometry(wo, wi, g)) return Rgb(0.0f);
-    return Rgb(value(wo, wi, g));
+    return g.reflection ? Rgb(value(wo, wi, g)) : transmittance * value(wo, wi, g);
   }
 
   float pdf(Vec3 wo, Vec3 wi) const {
@@ -59,7 +60,7 @@ struct RoughDielectric {
   }
 
   std::optional<BsdfSample> sample(Vec3 wo, float uc, Vec2 u) const {
-    if (is_dirac()) return Dielectric{eta, false}.sample(wo, uc, u);
+    if (is_dirac()) return Dielectric{eta, false, transmittance}.sample(wo, uc, u);
     if (wo.z == 0) return std::nullopt;
     Vec3 m = distribution.sample_visible(wo, u);
     float f = fresnel_dielectric(dot(wo, m), eta);
@@ -81,7 +82,7 @@ struct RoughDielectric {
     if (!geometry(wo, wi, g)) return std::nullopt;
     float p = density(wo, g);
     if (p == 0) return std::nullopt;
-    return BsdfSample{wi, Rgb(value(wo, wi, g)), p, lobe};
+    return BsdfSample{wi, g.reflection ? Rgb(value(wo, wi, g)) : transmittance * value(wo, wi, g), p, lobe};
   }
 
   // Glass reflects or transmits everything (less what multiple scattering loses).

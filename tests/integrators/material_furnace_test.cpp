@@ -62,5 +62,26 @@ TEST(MaterialFurnace, DiffuseSheetSphereShowsItsClosedForm) {
   EXPECT_GT(m, r + 0.2);
 }
 
+// A thin pane of tinted glass seen straight on in the uniform environment: it reflects
+// R' = 2R / (1 + R) of the sky and lets 1 - R' through, tinted: R' + (1 - R') tint.
+TEST(MaterialFurnace, TintedThinGlassPassesItsTint) {
+  Film film = test::render_json(R"({
+    "render": {"resolution": [8, 8], "spp": 256, "max_depth": 4, "seed": 2},
+    "camera": {"type": "orthographic", "view_size": 1, "look_at": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
+    "materials": [{"name": "m", "type": "dielectric", "eta": 1.5, "thin": true, "transmittance": [0.25, 0.5, 1]}],
+    "shapes": [{"type": "quad", "corner": [-2, -2, 0], "edge_u": [4, 0, 0], "edge_v": [0, 4, 0], "material": "m"}],
+    "lights": [{"type": "infinite", "radiance": 1}]
+  })");
+  const double r = 0.04, rp = 2 * r / (1 + r);  // Fresnel at normal incidence for eta 1.5
+  const double tint[3] = {0.25, 0.5, 1};
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> v;
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) v.push_back(test::pixel_mean(film, x, y, c));
+    auto [m, se] = test::mean_se(v);
+    EXPECT_NEAR(m, rp + (1 - rp) * tint[c], 5 * se + 1e-6) << "channel " << c;
+  }
+}
+
 }  // namespace
 }  // namespace tray

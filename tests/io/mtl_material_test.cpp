@@ -12,7 +12,7 @@ namespace {
 
 ObjMaterial mtl(int illum, Rgb kd, Rgb ks = Rgb(0.0f), float ns = 0) {
   ObjMaterial m;
-  m.name = "m";
+  m.name = std::string(1, 'm');  // not a literal: GCC 12 warns falsely (-Wrestrict) on assigning one here
   m.illum = illum;
   m.kd = kd;
   m.ks = ks;
@@ -188,7 +188,15 @@ TEST(MtlMaterial, WhatCannotBeCarriedOverIsANote) {
   ObjMaterial tinted = mtl(7, Rgb(0.0f), Rgb(1.0f));
   tinted.ior = 1.5f;
   tinted.tf = Rgb(0.5f, 1, 1);
-  EXPECT_EQ(mtl_material(tinted).notes.size(), 1u);
+  // Tf tints the glass's refractions (no note); a black Tf leaves it clear.
+  MtlMaterial t = mtl_material(tinted);
+  EXPECT_TRUE(t.notes.empty());
+  EXPECT_EQ(std::get<Dielectric>(t.material.component(0).brdf).transmittance, Rgb(0.5f, 1, 1));
+  tinted.roughness = 0.2f;
+  EXPECT_EQ(std::get<RoughDielectric>(mtl_material(tinted).material.component(0).brdf).transmittance, Rgb(0.5f, 1, 1));
+  tinted.roughness = 0;
+  tinted.tf = Rgb(0.0f);
+  EXPECT_EQ(std::get<Dielectric>(mtl_material(tinted).material.component(0).brdf).transmittance, Rgb(1.0f));
   ObjMaterial cutout = mtl(2, Rgb(0.5f));
   cutout.unused_maps = {"map_Ks", "bump"};
   MtlMaterial c = mtl_material(cutout);

@@ -147,6 +147,43 @@ TEST(Dielectric, ThinSheet) {
   EXPECT_NEAR(d.reflectance(1), 0.08f / 1.04f, 1e-6f);
 }
 
+// A transmittance tints refraction and nothing else, smooth, thin or rough.
+TEST(Dielectric, TransmittanceTintsRefractionsOnly) {
+  const Rgb tint(0.25f, 0.5f, 1.0f);
+  for (bool thin : {false, true}) {
+    Dielectric clear{1.5f, thin}, tinted{1.5f, thin, tint};
+    for (double theta : {20.0, 160.0}) {
+      const Vec3 wo = direction(theta, 10);
+      for (float uc : {0.0f, 0.9999f}) {  // reflection, then refraction
+        auto a = clear.sample(wo, uc, Vec2(0.5f, 0.5f)), b = tinted.sample(wo, uc, Vec2(0.5f, 0.5f));
+        ASSERT_TRUE(a && b);
+        EXPECT_EQ(a->wi, b->wi);
+        EXPECT_EQ(a->pdf, b->pdf);
+        const Rgb expected = (a->flags & kLobeTransmission) ? a->f * tint : a->f;
+        EXPECT_EQ(b->f, expected) << theta << " " << uc << (thin ? " thin" : "");
+      }
+    }
+  }
+  const RoughDielectric clear{1.5f, {0.3f, 0.3f}}, tinted{1.5f, {0.3f, 0.3f}, tint};
+  int refracted = 0;
+  Pcg32 rng(5, 5);
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 wo = direction(i % 2 ? 30 : 150, 5);
+    const float uc = rng.next_float();
+    const Vec2 u(rng.next_float(), rng.next_float());
+    auto a = clear.sample(wo, uc, u), b = tinted.sample(wo, uc, u);
+    ASSERT_EQ(bool(a), bool(b));
+    if (!a) continue;
+    const bool through = a->wi.z * wo.z < 0;
+    refracted += through;
+    EXPECT_EQ(b->f, through ? a->f * tint : a->f);
+    EXPECT_EQ(tinted.eval(wo, a->wi), through ? clear.eval(wo, a->wi) * tint : clear.eval(wo, a->wi));
+    EXPECT_EQ(tinted.pdf(wo, a->wi), clear.pdf(wo, a->wi));
+  }
+  EXPECT_GT(refracted, 50);
+  brdf_test::expect_sample_matches_eval(tinted, direction(30, 5));
+}
+
 TEST(Dielectric, IsDiracOnly) {
   Dielectric d{1.5f};
   EXPECT_TRUE(is_delta(Brdf(d)));
