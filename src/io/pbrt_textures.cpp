@@ -323,11 +323,18 @@ void PbrtBuilder::texture(Directive& d) {
     p.find("dir");
     averaged("the average of its two textures");
   } else if (cls == "bilerp") {
-    out.average = (value("v00", 0).average + value("v01", 1).average + value("v10", 0).average + value("v11", 1).average) * 0.25f;
+    Value v00 = value("v00", 0), v01 = value("v01", 1), v10 = value("v10", 0), v11 = value("v11", 1);
+    out.average = (v00.average + v01.average + v10.average + v11.average) * 0.25f;
     out.constant = false;
     UvTransform uv;
-    uv_mapping(uv);
-    averaged("the average of its corners");
+    const bool mapped = uv_mapping(uv);
+    if (mapped && v00.constant && v01.constant && v10.constant && v11.constant) {
+      out.scene_texture = int(m_scene.textures.size());
+      m_scene.textures.push_back(BilerpTexture{v00.average, v10.average, v01.average, v11.average, uv});
+      out.average = texture_mean(m_scene.textures.back());
+    } else if (mapped) {
+      averaged("the average of its corners (tray interpolates constant corners only)");
+    }
   } else if (cls == "dots") {
     out.average = (value("inside", 1).average + value("outside", 0).average) * 0.5f;
     out.constant = false;

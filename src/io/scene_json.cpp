@@ -289,10 +289,21 @@ struct Loader {
       }
       c.uv = uv;
       t = c;
+    } else if (type == "bilerp") {
+      BilerpTexture b;
+      JsonPath cp = o.at("colors");
+      const Json& cs = o.required("colors");
+      if (!cs.is_array() || cs.size() != 4) cp.fail("expected 4 colours [at (0, 0), at (1, 0), at (0, 1), at (1, 1)]");
+      b.v00 = read_rgb(cs[0], cp.index(0), 0, 1);
+      b.v10 = read_rgb(cs[1], cp.index(1), 0, 1);
+      b.v01 = read_rgb(cs[2], cp.index(2), 0, 1);
+      b.v11 = read_rgb(cs[3], cp.index(3), 0, 1);
+      b.uv = uv;
+      t = b;
     } else if (type == "constant") {
       t = ConstantTexture{o.rgb("value", 0, 1)};
     } else {
-      o.at("type").fail(fmt::format("unknown texture type \"{}\" (expected image, checkerboard or constant)", type));
+      o.at("type").fail(fmt::format("unknown texture type \"{}\" (expected image, checkerboard, bilerp or constant)", type));
     }
     o.finish();
     scene.textures.push_back(std::move(t));
@@ -338,6 +349,9 @@ struct Loader {
           using T = std::decay_t<decltype(x)>;
           if constexpr (std::is_same_v<T, ConstantTexture>) return x.value;
           if constexpr (std::is_same_v<T, CheckerboardTexture>) return Rgb(std::max(x.a.r, x.b.r), std::max(x.a.g, x.b.g), std::max(x.a.b, x.b.b));
+          if constexpr (std::is_same_v<T, BilerpTexture>)
+            return Rgb(std::max({x.v00.r, x.v10.r, x.v01.r, x.v11.r}), std::max({x.v00.g, x.v10.g, x.v01.g, x.v11.g}),
+                       std::max({x.v00.b, x.v10.b, x.v01.b, x.v11.b}));
           if constexpr (std::is_same_v<T, ImageTexture>) {
             Rgb m(0.0f);
             for (Rgb v : *x.texels) m = Rgb(std::max(m.r, v.r), std::max(m.g, v.g), std::max(m.b, v.b));

@@ -61,6 +61,13 @@ float ImageTexture::eval_alpha(Vec2 st) const {
 Rgb texture_mean(const Texture& t) {
   if (const auto* c = std::get_if<ConstantTexture>(&t)) return c->value;
   if (const auto* k = std::get_if<CheckerboardTexture>(&t)) return (k->a + k->b) * 0.5f;
+  if (const auto* b = std::get_if<BilerpTexture>(&t)) {
+    // Over the unit square of (u, v), which the transform may map anywhere: a 32 x 32 grid.
+    Rgb sum(0.0f);
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i) sum += b->eval(Vec2((float(i) + 0.5f) / 32, (float(j) + 0.5f) / 32));
+    return sum * (1.0f / 1024);
+  }
   const ImageTexture& img = std::get<ImageTexture>(t);
   if (!img.texels || img.texels->empty()) return Rgb(0.0f);
   double sum[3] = {0, 0, 0};

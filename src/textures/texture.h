@@ -1,7 +1,9 @@
 // Textures: colour values that vary over a surface with its (u, v) coordinates. A constant, an
-// image (bilinearly filtered, repeating, with a scale and offset of the coordinates), or a
-// procedural checkerboard. Images are stored linear (sRGB files are decoded when loaded).
+// image (bilinearly filtered, repeating, with a scale and offset of the coordinates), a
+// procedural checkerboard, or four corner colours interpolated bilinearly. Images are stored linear (sRGB files are decoded when loaded).
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <variant>
 #include <vector>
@@ -62,7 +64,21 @@ struct CheckerboardTexture {
   float eval_alpha(Vec2 st) const { return eval(st).average(); }
 };
 
-using Texture = std::variant<ConstantTexture, ImageTexture, CheckerboardTexture>;
+// Four colours at the corners of the unit square of the transformed coordinates, bilinearly
+// interpolated (pbrt-v4's "bilerp"): v00 at (0, 0), v10 at (1, 0), v01 at (0, 1), v11 at
+// (1, 1). Outside the square, the value at its nearest point (no extrapolation).
+struct BilerpTexture {
+  Rgb v00{0.0f}, v10{1.0f}, v01{0.0f}, v11{1.0f};
+  UvTransform uv;
+  Rgb eval(Vec2 st) const {
+    const Vec2 p = uv.apply(st);
+    const float s = p.x >= 0 ? std::min(p.x, 1.0f) : 0.0f, t = p.y >= 0 ? std::min(p.y, 1.0f) : 0.0f;  // NaN: 0
+    return v00 * ((1 - s) * (1 - t)) + v10 * (s * (1 - t)) + v01 * ((1 - s) * t) + v11 * (s * t);
+  }
+  float eval_alpha(Vec2 st) const { return eval(st).average(); }
+};
+
+using Texture = std::variant<ConstantTexture, ImageTexture, CheckerboardTexture, BilerpTexture>;
 
 // The texture's mean over the unit square of (u, v): the texels' mean for images.
 Rgb texture_mean(const Texture& t);

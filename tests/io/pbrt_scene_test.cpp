@@ -719,6 +719,34 @@ Shape "sphere"
 
 // A conductor's textured reflectance, alone or under a coating, is its reflectance at each hit.
 // imagemap's wrap: repeat (the default), clamp and black as tray's wraps.
+// bilerp of constant corners is tray's bilinear texture, with pbrt's defaults and mapping;
+// textured corners are averaged, with a warning.
+TEST_F(PbrtScene, BilerpTextures) {
+  PbrtLoad l = load(R"(WorldBegin
+Texture "b" "spectrum" "bilerp" "rgb v00" [1 0 0] "rgb v11" [0 0 1] "float uscale" 2
+Material "diffuse" "texture reflectance" "b"
+Shape "sphere"
+Texture "f" "float" "bilerp"
+Material "conductor" "texture roughness" "f"
+Shape "sphere"
+Texture "c" "spectrum" "checkerboard"
+Texture "t" "spectrum" "bilerp" "texture v00" "c"
+Material "diffuse" "texture reflectance" "t"
+Shape "sphere"
+)");
+  auto colour = [&](size_t shape, Vec2 uv) {
+    const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
+    return std::get<Lambertian>(m.component(0).brdf).albedo;
+  };
+  EXPECT_EQ(colour(0, Vec2(0, 0)), Rgb(1, 0, 0));
+  EXPECT_EQ(colour(0, Vec2(0.5f, 1)), Rgb(0, 0, 1));  // uscale 2: s = 1 at u = 0.5
+  EXPECT_EQ(colour(0, Vec2(0.5f, 0)), Rgb(0.0f));   // v10's default 0
+  // The float bilerp's defaults are 0 at v = 0 and 1 at v = 1: the roughness varies along v.
+  const Material rough = l.scene.materials[l.scene.shapes[1].material].at(Vec2(0.3f, 1), l.scene.textures);
+  EXPECT_GT(std::get<Conductor>(rough.component(0).brdf).distribution.alpha_x, 0.9f);
+  EXPECT_NE(warning(l, "the average of its corners"), "");
+}
+
 TEST_F(PbrtScene, ImageWrapModes) {
   write_image(path("rb.exr"), Image{2, 1, {1, 0, 0, 0, 0, 1}}, true);
   PbrtLoad l = load(R"(WorldBegin

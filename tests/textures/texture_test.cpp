@@ -232,6 +232,32 @@ namespace tray {
 namespace {
 
 // A JSON conductor given by its reflectance: a colour, or a texture evaluated at each hit.
+// Four corners interpolated bilinearly, held at the edge outside the unit square; its mean
+// over (u, v) follows the coordinate transform.
+TEST(Texture, BilerpInterpolatesItsCorners) {
+  BilerpTexture b{Rgb(0.0f), Rgb(1, 0, 0), Rgb(0, 1, 0), Rgb(0, 0, 1), {}};
+  const Texture t = b;
+  EXPECT_EQ(eval_texture(t, Vec2(0, 0)), Rgb(0.0f));
+  EXPECT_EQ(eval_texture(t, Vec2(1, 0)), Rgb(1, 0, 0));
+  EXPECT_EQ(eval_texture(t, Vec2(0, 1)), Rgb(0, 1, 0));
+  EXPECT_EQ(eval_texture(t, Vec2(1, 1)), Rgb(0, 0, 1));
+  const Rgb mid = eval_texture(t, Vec2(0.25f, 0.5f));  // (1 - s)(1 - t) v00 + s (1 - t) v10 + (1 - s) t v01 + s t v11
+  EXPECT_FLOAT_EQ(mid.r, 0.25f * 0.5f);
+  EXPECT_FLOAT_EQ(mid.g, 0.75f * 0.5f);
+  EXPECT_FLOAT_EQ(mid.b, 0.25f * 0.5f);
+  EXPECT_EQ(eval_texture(t, Vec2(3, -2)), Rgb(1, 0, 0));  // the nearest corner, no extrapolation
+  EXPECT_EQ(eval_texture(t, Vec2(std::nanf(""), 1)), Rgb(0, 1, 0));
+  const Rgb mean = texture_mean(t);
+  EXPECT_NEAR(mean.r, 0.25f, 1e-6f);
+  EXPECT_NEAR(mean.b, 0.25f, 1e-6f);
+  b.uv.scale = Vec2(0.5f, 1);  // only the left half of the square: v10's weight shrinks
+  EXPECT_NEAR(texture_mean(Texture(b)).r, 0.125f, 1e-6f);
+  Scene scene = parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "textures": [{"name": "fade", "type": "bilerp", "colors": [0, [1, 0, 0], [0, 1, 0], [0, 0, 1]], "scale": [2, 1]}],
+    "materials": [{"name": "m", "type": "lambertian", "albedo": {"texture": "fade"}}]})", "t.json");
+  EXPECT_EQ(eval_texture(scene.textures.at(0), Vec2(0.5f, 0)), Rgb(1, 0, 0));
+}
+
 TEST(Texture, ConductorReflectanceIsTexturable) {
   Scene scene = parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
     "textures": [{"name": "r", "type": "checkerboard", "colors": [[0.9, 0.6, 0.2], 0.3]}],
