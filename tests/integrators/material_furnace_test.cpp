@@ -10,6 +10,16 @@
 namespace tray {
 namespace {
 
+// The mean green of the pixels well inside the sphere's image (24 x 24, the sphere at its
+// centre), and its standard error.
+test::MeanSe sphere_mean(const Film& film) {
+  std::vector<double> v;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x)
+      if (std::abs(x - 11.5) < 6 && std::abs(y - 11.5) < 6) v.push_back(test::pixel_mean(film, x, y, 1));
+  return test::mean_se(v);
+}
+
 void expect_invisible(const std::string& material, const char* name) {
   std::string json = fmt::format(R"({{
     "render": {{"resolution": [24, 24], "spp": 64, "max_depth": 64, "seed": 9, "rr_depth": 16}},
@@ -19,11 +29,7 @@ void expect_invisible(const std::string& material, const char* name) {
     "lights": [{{"type": "infinite", "radiance": 1}}]
   }})", material);
   Film film = test::render_json(json);
-  std::vector<double> v;
-  for (int y = 0; y < 24; ++y)
-    for (int x = 0; x < 24; ++x)
-      if (std::abs(x - 11.5) < 6 && std::abs(y - 11.5) < 6) v.push_back(test::pixel_mean(film, x, y, 1));
-  auto [m, se] = test::mean_se(v);
+  auto [m, se] = sphere_mean(film);
   // Paths cut by the depth limit lose a little: 64 bounces inside glass keep > 0.999.
   EXPECT_NEAR(m, 1.0, 5 * se + 2e-3) << name << ": standard error " << se;
 }
@@ -51,11 +57,7 @@ TEST(MaterialFurnace, DiffuseSheetSphereShowsItsClosedForm) {
     "lights": [{"type": "infinite", "radiance": 1}]
   })";
   Film film = test::render_json(json);
-  std::vector<double> v;
-  for (int y = 0; y < 24; ++y)
-    for (int x = 0; x < 24; ++x)
-      if (std::abs(x - 11.5) < 6 && std::abs(y - 11.5) < 6) v.push_back(test::pixel_mean(film, x, y, 1));
-  auto [m, se] = test::mean_se(v);
+  auto [m, se] = sphere_mean(film);
   // 0.8^64 of a path's weight is what the depth limit can cut: under 1e-6.
   EXPECT_NEAR(m, expected, 5 * se + 1e-4) << "standard error " << se;
   // And the reflection alone would be far off: the transmitted light is there.
