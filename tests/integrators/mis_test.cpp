@@ -52,6 +52,25 @@ TEST(Mis, LightSelectionStrategiesAgree) {
   expect_same_expectation(all, bvh, "all vs bvh");
 }
 
+// A ceiling panel of 2 n^2 triangles at y = 2.2 over [-1.5, 1.5]^2, facing down, as OBJ; with
+// `uvs`, texture coordinates from (0, 0) to (1, 1) across it.
+bool write_panel(const std::filesystem::path& obj, int n, bool uvs) {
+  std::FILE* f = std::fopen(obj.c_str(), "w");
+  if (!f) return false;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      fmt::print(f, "v {} 2.2 {}\n", -1.5 + 3.0 * i / n, -1.5 + 3.0 * j / n);
+      if (uvs) fmt::print(f, "vt {} {}\n", double(i) / n, double(j) / n);
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 1, d = c + 1;
+      if (uvs) fmt::print(f, "f {0}/{0} {1}/{1} {2}/{2}\nf {0}/{0} {2}/{2} {3}/{3}\n", a, b, d, c);
+      else fmt::print(f, "f {} {} {}\nf {} {} {}\n", a, b, d, a, d, c);
+    }
+  return std::fclose(f) == 0;
+}
+
 // An emissive mesh of many triangles (a ceiling panel, tessellated), which the bvh selection
 // samples triangle by triangle, over a plane and a sphere: its image agrees with the power
 // selection's (triangles by area) and with its own without MIS, which checks the density MIS
@@ -59,19 +78,7 @@ TEST(Mis, LightSelectionStrategiesAgree) {
 TEST(Mis, MeshLightTrianglesAgreeAcrossSelections) {
   auto dir = test::temp_dir("mesh-light");
   const auto obj = dir / "panel.obj";
-  {
-    std::FILE* f = std::fopen(obj.c_str(), "w");
-    ASSERT_TRUE(f);
-    const int n = 6;
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) fmt::print(f, "v {} 2.2 {}\n", -1.5 + 3.0 * i / n, -1.5 + 3.0 * j / n);
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 1, d = c + 1;
-        fmt::print(f, "f {} {} {}\nf {} {} {}\n", a, b, d, a, d, c);  // facing down
-      }
-    std::fclose(f);
-  }
+  ASSERT_TRUE(write_panel(obj, 6, false));
   auto render = [&](const std::string& settings) {
     return test::render_json(fmt::format(R"({{
       "render": {{"resolution": [16, 12], "spp": 512, "max_depth": 3, "seed": 21 {}}},
@@ -99,18 +106,7 @@ TEST(Mis, TexturedMeshLightTrianglesWeighTheirOwnTexels) {
   auto dir = test::temp_dir("mesh-light-texture");
   const auto obj = dir / "panel.obj";
   const int n = 6;
-  {
-    std::FILE* f = std::fopen(obj.c_str(), "w");
-    ASSERT_TRUE(f);
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) fmt::print(f, "v {} 2.2 {}\nvt {} {}\n", -1.5 + 3.0 * i / n, -1.5 + 3.0 * j / n, double(i) / n, double(j) / n);
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 1, d = c + 1;
-        fmt::print(f, "f {0}/{0} {1}/{1} {2}/{2}\nf {0}/{0} {2}/{2} {3}/{3}\n", a, b, d, c);  // facing down
-      }
-    std::fclose(f);
-  }
+  ASSERT_TRUE(write_panel(obj, n, true));
   auto scene_text = [&](const std::string& settings) {
     return fmt::format(R"({{
       "render": {{"resolution": [16, 12], "spp": 512, "max_depth": 3, "seed": 23 {}}},
