@@ -143,16 +143,20 @@ TEST(Distributed, StoppedRanksResumeToTheBitsOfOneProcess) {
   ASSERT_EQ(m.status, 0) << m.output;
   EXPECT_EQ(read(at("one.exr")), read(at("m.exr")));
 
-  // Stopped by SIGTERM, as a scheduler ends a job (mpirun passes it on to the ranks), once
-  // the ranks have begun (their first checkpoints are there), in a render that takes about 4 s
-  // on one process on this machine, sanitized or not.
+  // Stopped by SIGTERM, as a scheduler ends a job (it signals mpirun and the ranks), once the
+  // ranks have begun (their first checkpoints are there), in a render that takes about 4 s on
+  // one process on this machine, sanitized or not. mpirun passes the signal on after its
+  // odls_base_sigkill_timeout and kills the ranks after another; 2 s each leave the ranks 4 s
+  // to save, also on a busy machine (the default, 1 s, can be too short for a disk that is
+  // flushing a build).
   const long spp = std::clamp(long(3000 * 4.0 / seconds_3000), 3000l, 1l << 24);
   const std::string many = " -q --exr-float --threads 1 --spp " + std::to_string(spp) + " -o ";
   ASSERT_EQ(test::run(test::tray_binary() + " render " + scene + many + at("long.exr")).status, 0);
   const std::string ck = at("sig.ckpt.exr");
-  auto s = test::run("sh -c '" + kMpirun + "2" + tray + scene + many + at("sig.exr") + " --checkpoint " + ck +
+  const std::string patient = "mpirun --mca odls_base_sigkill_timeout 2" + kMpirun.substr(kMpirun.find(' '));
+  auto s = test::run("sh -c '" + patient + "2" + tray + scene + many + at("sig.exr") + " --checkpoint " + ck +
                      " --checkpoint-every 0.2s & pid=$!; i=0; while [ ! -e " + at("sig.ckpt.rank1.exr") +
-                     " ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; kill -TERM $pid; wait $pid'");
+                     " ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; kill -TERM $pid; pkill -TERM -P $pid; wait $pid'");
   if (s.output.find("interrupted") == std::string::npos) {
     if (!stopped) GTEST_SKIP() << "neither render was stopped before it ended";
     return;
