@@ -57,7 +57,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   render->add_flag("-q,--quiet", ra.quiet, "No progress bar");
 
   tray::MergeArgs ma;
-  auto* merge = app.add_subcommand("merge", "Add partial renders (--spp-range) of one scene into one image");
+  auto* merge = app.add_subcommand("merge", "Add partial renders (--spp-range) of one scene into one image, stitching crops of it side by side");
   merge->add_option("parts", ma.parts, "Partial films (.exr)")->required();
   merge->add_option("-o,--output", ma.outputs, "Output image(s): .exr or .png")->required();
   merge->add_option("--aovs", ma.aovs, "Also write the merged separate accounts (parts rendered with --aovs) to this .exr (or PREFIX.LAYER.pfm files)");

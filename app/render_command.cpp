@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <map>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -112,12 +113,9 @@ uint64_t scene_hash(const std::string& text, const RenderSettings& s) {
   for (uint64_t v : {uint64_t(s.width), uint64_t(s.height), uint64_t(s.max_depth), uint64_t(s.rr_depth),
                      uint64_t(s.rr_probability * 1e6f), uint64_t(s.light_samples)})
     h = hash_combine(h, v);
-  // Only a crop changes this, so that the films of whole renders keep their hashes.
-  const PixelBounds b = render_bounds(s);
-  if (b != PixelBounds{0, s.width, 0, s.height})
-    for (int v : {b.x0, b.x1, b.y0, b.y1}) h = hash_combine(h, uint64_t(v) + 0x63726f70ull);
-  // So does a filter other than the box of one pixel (pbrt scenes without a PixelFilter have
-  // pbrt's Gaussian, where their films of earlier versions of tray had the box).
+  // A crop is not in it (films keep their window), so that crops of one image merge. A filter
+  // other than the box of one pixel is (pbrt scenes without a PixelFilter have pbrt's
+  // Gaussian, where their films of earlier versions of tray had the box).
   const FilterDesc& f = s.filter;
   if (!PixelFilter(f).is_pixel_box())
     for (float v : {float(int(f.kind)), f.radius.x, f.radius.y, f.sigma, f.b, f.c, f.tau}) {
@@ -431,7 +429,9 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
       for (const auto& o : outputs) check_writable(o);
     if (args.checkpoint) check_writable(my_checkpoint);
     scene.prepare();
-    switch (agree_to_start(dist, true, info.scene_hash ^ mix64(info.seed))) {
+    // The ranks must agree on the crop too (it is not in the scene hash).
+    const uint64_t crop_key = hash_combine(hash_combine(hash_combine(uint64_t(bounds.x0), uint64_t(bounds.x1)), uint64_t(bounds.y0)), uint64_t(bounds.y1));
+    switch (agree_to_start(dist, true, info.scene_hash ^ mix64(info.seed) ^ crop_key)) {
       case Agreement::kStart: break;
       case Agreement::kFailed: phase = Phase::kDone; return fail(2);  // the rank that failed says why
       case Agreement::kDiffer:
@@ -594,35 +594,97 @@ int run_merge(const MergeArgs& args) {
         throw InputError(located(path, 0, "the part keeps no separate accounts, which --aovs and --denoise need (render the parts with --aovs)"));
       return f;
     };
+    // Parts of the same window (sample ranges of one crop, or of the whole image) add up; the
+    // sums of different windows (crops rendered apart) are then placed side by side.
+    struct Crop {
+      Film sum;
+      AovFilm accounts;
+      std::vector<std::pair<uint64_t, uint64_t>> ranges;
+      std::string first_part;
+    };
+    std::vector<Crop> crops;
+    std::map<std::array<int, 4>, size_t> crop_of;
     FilmInfo first;
-    AovFilm account_sum;
-    Film sum = read_part(parts[0], first, account_sum);
-    std::vector<std::pair<uint64_t, uint64_t>> ranges{{first.sample_begin, first.sample_begin + min_count(sum)}};
-    for (size_t i = 1; i < parts.size(); ++i) {
+    for (size_t i = 0; i < parts.size(); ++i) {
       FilmInfo info;
       AovFilm a;
       Film f = read_part(parts[i], info, a);
-      if (info.scene_hash != first.scene_hash || info.seed != first.seed)
-        throw InputError(located(parts[i], 0, fmt::format("a part of another scene or seed than {}", parts[0])));
-      if (f.width() != sum.width() || f.height() != sum.height() || f.x0() != sum.x0() || f.y0() != sum.y0() ||
-          f.full_width() != sum.full_width() || f.full_height() != sum.full_height())
-        throw InputError(located(parts[i], 0, fmt::format("the part's size or crop differs from {}'s", parts[0])));
-      ranges.push_back({info.sample_begin, info.sample_begin + min_count(f)});
+      if (i == 0) {
+        first = info;
+      } else {
+        if (info.scene_hash != first.scene_hash || info.seed != first.seed)
+          throw InputError(located(parts[i], 0, fmt::format("a part of another scene or seed than {}", parts[0])));
+        if (f.full_width() != crops[0].sum.full_width() || f.full_height() != crops[0].sum.full_height())
+          throw InputError(located(parts[i], 0, fmt::format("the part's image size differs from {}'s", parts[0])));
+      }
+      const std::pair<uint64_t, uint64_t> range{info.sample_begin, info.sample_begin + min_count(f)};
+      auto [it, fresh] = crop_of.try_emplace({f.x0(), f.y0(), f.width(), f.height()}, crops.size());
+      if (fresh) {
+        crops.push_back(Crop{std::move(f), std::move(a), {range}, parts[i]});
+        continue;
+      }
+      Crop& c = crops[it->second];
+      c.ranges.push_back(range);
       // Parts of one render hold at most its samples in all; more (overlapping parts) could
       // overflow the exact sums before the overlap is found below.
-      if (max_count(sum) + max_count(f) > kMaxFilmSamples)
+      if (max_count(c.sum) + max_count(f) > kMaxFilmSamples)
         throw InputError(located(parts[i], 0, fmt::format("with the parts before it, a pixel has more than {} samples (do the parts overlap?)", kMaxFilmSamples)));
-      sum.merge(f);
-      if (accounts) account_sum.merge(a);
+      c.sum.merge(f);
+      if (accounts) c.accounts.merge(a);
     }
-    std::sort(ranges.begin(), ranges.end());
-    for (size_t i = 1; i < ranges.size(); ++i)
-      if (ranges[i].first < ranges[i - 1].second)
-        throw InputError(fmt::format("tray merge: error: the parts overlap (samples {}:{} and {}:{})", ranges[i - 1].first,
-                                     ranges[i - 1].second, ranges[i].first, ranges[i].second));
+    auto window = [](const Film& f) { return fmt::format("{}x{} at ({}, {})", f.width(), f.height(), f.x0(), f.y0()); };
+    for (Crop& c : crops) {
+      std::sort(c.ranges.begin(), c.ranges.end());
+      for (size_t i = 1; i < c.ranges.size(); ++i)
+        if (c.ranges[i].first < c.ranges[i - 1].second)
+          throw InputError(fmt::format("tray merge: error: the parts {}overlap (samples {}:{} and {}:{})",
+                                       crops.size() > 1 ? "of the crop " + window(c.sum) + " " : "", c.ranges[i - 1].first,
+                                       c.ranges[i - 1].second, c.ranges[i].first, c.ranges[i].second));
+    }
+    // Different crops must not share pixels: theirs would count the same samples twice.
+    int bx0 = crops[0].sum.x0(), by0 = crops[0].sum.y0(), bx1 = bx0, by1 = by0;
+    uint64_t covered = 0;
+    for (size_t i = 0; i < crops.size(); ++i) {
+      const Film& f = crops[i].sum;
+      for (size_t j = 0; j < i; ++j) {
+        const Film& g = crops[j].sum;
+        if (f.x0() < g.x0() + g.width() && g.x0() < f.x0() + f.width() && f.y0() < g.y0() + g.height() && g.y0() < f.y0() + f.height())
+          throw InputError(fmt::format("tray merge: error: the crops {} ({}) and {} ({}) overlap", window(g), crops[j].first_part,
+                                       window(f), crops[i].first_part));
+      }
+      bx0 = std::min(bx0, f.x0()), by0 = std::min(by0, f.y0());
+      bx1 = std::max(bx1, f.x0() + f.width()), by1 = std::max(by1, f.y0() + f.height());
+      covered += uint64_t(f.width()) * uint64_t(f.height());
+    }
+    Film sum;
+    AovFilm account_sum;
+    uint64_t fewest = kMaxFilmSamples, most = 0;
+    for (const Crop& c : crops) fewest = std::min(fewest, min_count(c.sum)), most = std::max(most, min_count(c.sum));
+    if (crops.size() == 1) {
+      sum = std::move(crops[0].sum);
+      account_sum = std::move(crops[0].accounts);
+    } else {
+      sum = Film(bx1 - bx0, by1 - by0);
+      sum.set_window(bx0, by0, crops[0].sum.full_width(), crops[0].sum.full_height());
+      if (accounts) account_sum = AovFilm(sum.width(), sum.height());
+      for (Crop& c : crops) {
+        sum.add_window(c.sum);
+        if (accounts) account_sum.add_window(c.accounts, c.sum.x0() - bx0, c.sum.y0() - by0);
+        c = Crop{};  // its memory is not needed any more
+      }
+      const uint64_t holes = uint64_t(sum.width()) * uint64_t(sum.height()) - covered;
+      if (holes > 0)
+        fmt::print(stderr, "tray merge: warning: {} of the {} pixels of the merged window {} are in no part's crop; they stay black\n",
+                   holes, uint64_t(sum.width()) * uint64_t(sum.height()), window(sum));
+    }
     for (const auto& o : outputs) check_writable(o);
     write_outputs(outputs, sum, accounts ? &account_sum : nullptr, nullptr, denoiser, args.aovs, args.exr_float32);
-    fmt::print(stderr, "tray: merged {} parts ({} samples per pixel) into {}\n", parts.size(), min_count(sum), outputs[0]);
+    const std::string spp = fewest == most ? fmt::format("{}", most) : fmt::format("{} to {}", fewest, most);
+    if (crops.size() == 1)
+      fmt::print(stderr, "tray: merged {} parts ({} samples per pixel) into {}\n", parts.size(), spp, outputs[0]);
+    else
+      fmt::print(stderr, "tray: merged {} parts ({} crops, together {} of the {}x{} image; {} samples per pixel) into {}\n",
+                 parts.size(), crops.size(), window(sum), sum.full_width(), sum.full_height(), spp, outputs[0]);
     return 0;
   });
 }

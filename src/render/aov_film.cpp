@@ -20,4 +20,14 @@ void AovFilm::merge(const AovFilm& other) {
   for (size_t i = 0; i < m_sums.size(); ++i) m_sums[i].add(other.m_sums[i]);
 }
 
+void AovFilm::add_window(const AovFilm& part, int dx, int dy) {
+  if (dx < 0 || dy < 0 || dx + part.m_width > m_width || dy + part.m_height > m_height)
+    throw std::invalid_argument("the account film is not a window inside this one");
+  for (int y = 0; y < part.m_height; ++y) {
+    const ExactSum* from = part.pixel(0, y);
+    ExactSum* to = &m_sums[(size_t(dy + y) * m_width + dx) * kChannels];
+    for (size_t i = 0; i < size_t(part.m_width) * kChannels; ++i) to[i].add(from[i]);
+  }
+}
+
 }  // namespace tray

@@ -36,6 +36,8 @@ class AovFilm {
   void add(int x, int y, const PathAovs& a);
   // Adds another account film's sums (of the same size) to this one.
   void merge(const AovFilm& other);
+  // Adds the sums of a smaller account film whose pixel (0, 0) is this one's (dx, dy).
+  void add_window(const AovFilm& part, int dx, int dy);
   // A pixel's kChannels sums: emitted, direct, indirect, diffuse2, albedo (RGB each), normal
   // (x, y, z), depth. Divided by the film pixel's sample count they are the accounts' means.
   const ExactSum* pixel(int x, int y) const { return &m_sums[(size_t(y) * m_width + x) * kChannels]; }

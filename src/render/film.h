@@ -50,6 +50,9 @@ class Film {
   }
   // Adds another film's sums (of the same size and window) to this one.
   void merge(const Film& other);
+  // Adds the sums of a window of the same image that lies inside this film's window at its
+  // place: crops of one image rendered apart stitch into one film.
+  void add_window(const Film& part);
 
   // The estimate of each pixel: the mean of its samples, as RGB floats, row-major from the top.
   std::vector<float> mean_rgb() const;

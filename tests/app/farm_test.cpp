@@ -93,10 +93,13 @@ TEST_F(Farm, CropsHaveTheWholeRendersPixelsAlsoSplitAndResumed) {
   auto m = test::run(tray("merge " + path("a.exr") + " " + path("b.exr") + " --exr-float -o " + path("merged.exr")));
   ASSERT_EQ(m.status, 0) << m.output;
   EXPECT_EQ(bytes(path("crop.exr")), bytes(path("merged.exr")));
-  // A part of the whole image does not merge with a crop's.
+  // A part of the whole image does not merge with a crop's: they share pixels.
   ASSERT_EQ(test::run(tray("render " + scene + " -q --spp-range 16:40 -o " + path("w.exr"))).status, 0);
   auto bad = test::run(tray("merge " + path("a.exr") + " " + path("w.exr") + " -o " + path("bad.exr")));
   EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find(fmt::format("the crops 24x17 at (5, 3) ({}) and 48x36 at (0, 0) ({}) overlap", path("a.exr"), path("w.exr"))),
+            std::string::npos)
+      << bad.output;
   EXPECT_FALSE(fs::exists(path("bad.exr")));
 
   // Stopped by a time budget and resumed without naming the crop again.
@@ -109,9 +112,74 @@ TEST_F(Farm, CropsHaveTheWholeRendersPixelsAlsoSplitAndResumed) {
   EXPECT_EQ(ck.x0(), 5);
   EXPECT_EQ(ck.y0(), 3);
   EXPECT_LT(ck.at(0, 0).count, 12000u) << "the budget ended the render early";
+  // Another crop named on resuming is refused.
+  auto other = test::run(tray("render --resume " + path("ck.exr") + " -q --pixel-bounds 0,10,0,10 -o " + path("other.exr")));
+  EXPECT_EQ(other.status, 2) << other.output;
+  EXPECT_NE(other.output.find("does not match the render's resolution, crop or sample range"), std::string::npos) << other.output;
   auto res = test::run(tray("render --resume " + path("ck.exr") + " -q -o " + path("resumed.exr")));
   ASSERT_EQ(res.status, 0) << res.output;
   EXPECT_EQ(bytes(path("long.exr")), bytes(path("resumed.exr")));
+}
+
+// An image rendered as crops on different machines (tiles of any shape, each whole or in
+// sample ranges) stitches into the whole render's image and accounts, bit for bit.
+TEST_F(Farm, CropsRenderedApartStitchIntoTheWholeImage) {
+  const std::string aovs = " --exr-float --aovs ";
+  ASSERT_EQ(test::run(tray("render " + scene + " -q" + aovs + path("whole-aovs.exr") + " -o " + path("whole.exr"))).status, 0);
+  struct Part {
+    const char* bounds;
+    const char* range;
+  };
+  const Part tiles[] = {{"0,20,0,36", "0:40"}, {"20,48,0,15", "0:40"}, {"20,48,15,36", "0:16"}, {"20,48,15,36", "16:40"}};
+  std::vector<std::string> films;
+  for (const Part& t : tiles) {
+    films.push_back(path(fmt::format("tile{}.exr", films.size())));
+    auto r = test::run(tray(fmt::format("render {} -q --aovs {} --pixel-bounds {} --spp-range {} -o {}", scene,
+                                        path(fmt::format("tile-aovs{}.exr", films.size())), t.bounds, t.range, films.back())));
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  // In any order.
+  auto m = test::run(tray("merge " + films[2] + " " + films[0] + " " + films[3] + " " + films[1] + aovs + path("m-aovs.exr") +
+                          " -o " + path("m.exr")));
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_NE(m.output.find("merged 4 parts (3 crops, together 48x36 at (0, 0) of the 48x36 image; 40 samples per pixel)"), std::string::npos)
+      << m.output;
+  EXPECT_EQ(bytes(path("whole.exr")), bytes(path("m.exr")));
+  EXPECT_EQ(bytes(path("whole-aovs.exr")), bytes(path("m-aovs.exr")));
+
+  // Crops that leave a hole: the merged window is the smallest that holds them, the hole black
+  // (with a warning), the crops' pixels those of the whole render.
+  auto h = test::run(tray("merge " + films[0] + " " + films[1] + " --exr-float -o " + path("holes.exr")));
+  ASSERT_EQ(h.status, 0) << h.output;
+  EXPECT_NE(h.output.find("warning: 588 of the 1728 pixels of the merged window 48x36 at (0, 0) are in no part's crop"), std::string::npos)
+      << h.output;
+  Image whole = read_exr(path("whole.exr")), holes = read_exr(path("holes.exr"));
+  ASSERT_EQ(holes.width, 48);
+  ASSERT_EQ(holes.height, 36);
+  int wrong = 0;
+  for (int y = 0; y < 36; ++y)
+    for (int x = 0; x < 48; ++x)
+      for (int k = 0; k < 3; ++k) {
+        const size_t i = (size_t(y) * 48 + x) * 3 + k;
+        wrong += holes.rgb[i] != (x >= 20 && y >= 15 ? 0.0f : whole.rgb[i]);
+      }
+  EXPECT_EQ(wrong, 0);
+  // Only the upper right: a crop of its own.
+  auto b = test::run(tray("merge " + films[1] + " --exr-float -o " + path("one.exr")));
+  ASSERT_EQ(b.status, 0) << b.output;
+  Imf::InputFile one(path("one.exr").c_str());
+  EXPECT_EQ(one.header().dataWindow(), Imath::Box2i(Imath::V2i(20, 0), Imath::V2i(47, 14)));
+
+  // Crops that share pixels count their samples twice: refused, as are sample ranges of one
+  // crop that overlap.
+  ASSERT_EQ(test::run(tray("render " + scene + " -q --pixel-bounds 10,30,0,10 --spp-range 0:40 -o " + path("across.exr"))).status, 0);
+  auto o = test::run(tray("merge " + films[0] + " " + path("across.exr") + " -o " + path("bad.exr")));
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("overlap"), std::string::npos) << o.output;
+  auto r = test::run(tray("merge " + films[2] + " " + films[2] + " " + films[0] + " -o " + path("bad.exr")));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("the parts of the crop 28x21 at (20, 15) overlap (samples 0:16 and 0:16)"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("bad.exr")));
 }
 
 // A pixel filter's samples stay in their pixel: split renders merge to the bits of one render,
@@ -146,7 +214,7 @@ TEST_F(Farm, AccountsAndFilteredImagesOfSplitMergedAndResumedRendersEqualOneRend
   const char* ranges[3] = {"0:700", "700:2900", "2900:4000"};
   for (int k = 0; k < 3; ++k)
     ASSERT_EQ(test::run(tray("render " + scene + " -q --spp 4000 --spp-range " + ranges[k] + " --aovs " +
-                             path("p" + std::to_string(k) + "-aovs.exr") + " -o " + path("p" + std::to_string(k) + ".exr")))
+                             path(fmt::format("p{}-aovs.exr", k)) + " -o " + path(fmt::format("p{}.exr", k))))
                   .status,
               0);
   auto m = test::run(tray("merge " + path("p2.exr") + " " + path("p0.exr") + " " + path("p1.exr") +
