@@ -40,6 +40,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   render->add_option("--resolution", ra.resolution, "Image size WxH, e.g. 640x480");
   render->add_option("--crop-window", ra.crop_window, "Render only this part of the image, x0,x1,y0,y1 in fractions of it (0,1,0,1 is all), e.g. 0.25,0.75,0,0.5");
   render->add_option("--pixel-bounds", ra.pixel_bounds, "Render only the pixels x0..x1-1, y0..y1-1 of the image, given as x0,x1,y0,y1");
+  render->add_option("--up", ra.up, "For a mesh on its own: its axis that points up, y (default), z, x, -y, -z or -x");
   render->add_option("--accel", ra.accel, "Accelerator: bvh (default), lbvh, embree or brute");
   render->add_option("--sampler", ra.sampler, "Sampler: independent, stratified, lhs or sobol (default)");
   render->add_option("--light-selection", ra.light_selection,

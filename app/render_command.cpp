@@ -140,6 +140,7 @@ std::string settings_json(const RenderArgs& a, const Distributed& dist) {
   if (a.resolution) j["resolution"] = *a.resolution;
   if (a.crop_window) j["crop_window"] = *a.crop_window;
   if (a.pixel_bounds) j["pixel_bounds"] = *a.pixel_bounds;
+  if (a.up) j["up"] = *a.up;
   if (a.accel) j["accel"] = *a.accel;
   if (a.sampler) j["sampler"] = *a.sampler;
   if (a.light_selection) j["light_selection"] = *a.light_selection;
@@ -170,6 +171,7 @@ void apply_settings_json(const std::string& text, RenderArgs& a, const std::stri
       if (j.contains("crop_window")) a.crop_window = j["crop_window"].get<std::string>();
       if (j.contains("pixel_bounds")) a.pixel_bounds = j["pixel_bounds"].get<std::string>();
     }
+    if (!a.up && j.contains("up")) a.up = j["up"].get<std::string>();
     if (!a.accel && j.contains("accel")) a.accel = j["accel"].get<std::string>();
     if (!a.sampler && j.contains("sampler")) a.sampler = j["sampler"].get<std::string>();
     if (!a.light_selection && j.contains("light_selection")) a.light_selection = j["light_selection"].get<std::string>();
@@ -328,11 +330,14 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
 
     std::string text;  // identifies the scene for checkpoints: its file and every file it includes
     Scene scene;
+    if (args.up && !is_mesh_file(args.scene))
+      throw InputError(fmt::format("--up: only for a mesh rendered on its own (.obj, .ply, .ply.gz); {} is a scene, which says where up is", args.scene));
     if (is_pbrt_scene(args.scene)) {
       scene = load_scene_pbrt(args.scene, &text);
     } else if (is_mesh_file(args.scene)) {
-      scene = mesh_preview_scene(args.scene, &text);
-      fmt::print(stderr, "tray: {} is a mesh, shown in a default scene (a floor, a sky and a sun)\n", args.scene);
+      scene = mesh_preview_scene(args.scene, &text, args.up.value_or("y"));
+      fmt::print(stderr, "tray: {} is a mesh, shown in a default scene (a floor, a sky and a sun; its {} axis up{})\n", args.scene,
+                 args.up.value_or("y"), args.up ? "" : ", --up to change");
     } else {
       text = read_text_file(args.scene);
       scene = parse_scene_json(text, args.scene);

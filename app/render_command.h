@@ -17,6 +17,7 @@ struct RenderArgs {
   std::optional<std::string> resolution;  // "WxH"
   std::optional<std::string> crop_window;   // "x0,x1,y0,y1" in fractions of the image
   std::optional<std::string> pixel_bounds;  // "x0,x1,y0,y1" in pixels
+  std::optional<std::string> up;            // a mesh on its own: its axis that points up
   std::optional<std::string> accel;
   std::optional<std::string> sampler;
   std::optional<std::string> light_selection;  // bvh, power, uniform or all

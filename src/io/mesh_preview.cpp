@@ -44,13 +44,27 @@ bool is_mesh_file(const std::string& path) {
   return ends(".obj") || ends(".ply") || ends(".ply.gz");
 }
 
-Scene mesh_preview_scene(const std::string& path, std::string* text) {
+Scene mesh_preview_scene(const std::string& path, std::string* text, const std::string& up) {
+  // The right-handed rotation that turns the mesh's up axis to +y.
+  struct Turn {
+    const char* axis_name;
+    int axis[3];
+    int angle;
+  };
+  static constexpr Turn kTurns[] = {{"y", {0, 0, 1}, 0},   {"z", {1, 0, 0}, -90}, {"x", {0, 0, 1}, 90},
+                                    {"-y", {1, 0, 0}, 180}, {"-z", {1, 0, 0}, 90}, {"-x", {0, 0, 1}, -90}};
+  const Turn* turn = nullptr;
+  for (const Turn& t : kTurns)
+    if (up == t.axis_name || (t.axis_name[0] != '-' && up.size() == 2 && up[0] == '+' && up.substr(1) == t.axis_name)) turn = &t;
+  if (!turn) throw InputError(fmt::format("--up: expected the mesh's axis that points up: x, y, z, -x, -y or -z, not \"{}\"", up));
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(fmt::format("{}: error: cannot open the mesh file", path));
   const std::string abs = fs::absolute(path, ec).lexically_normal().string();
   const bool own_materials = lower(path).ends_with(".obj") && names_mtl_library(path);
   nlohmann::json mesh = {{"type", "mesh"}, {"file", abs}};
   if (!own_materials) mesh["material"] = "grey";
+  if (turn->angle != 0)
+    mesh["transform"] = {{{"rotate", {{"axis", {turn->axis[0], turn->axis[1], turn->axis[2]}}, {"angle", turn->angle}}}}};
   nlohmann::json j = {
       {"render", {{"resolution", {768, 576}}, {"spp", 64}, {"max_depth", 8}}},
       {"camera", {{"fov", 35}, {"look_at", {{"eye", {0, 0, 1}}, {"target", {0, 0, 0}}}}}},

@@ -123,7 +123,19 @@ TEST_F(Cli, RendersAMeshFileOnItsOwn) {
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("is a mesh, shown in a default scene"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("16x12, 1 spp"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("its y axis up, --up to change"), std::string::npos) << r.output;
   EXPECT_TRUE(output_exists());
+  auto z = test::run(test::tray_binary() + " render '" + m.string() + "' -o '" + (dir / "z.exr").string() + "' --spp 1 --resolution 16x12 --up z");
+  EXPECT_EQ(z.status, 0) << z.output;
+  EXPECT_NE(z.output.find("its z axis up)"), std::string::npos) << z.output;
+  auto w = test::run(test::tray_binary() + " render '" + m.string() + "' -o '" + (dir / "w.exr").string() + "' --up w");
+  EXPECT_EQ(w.status, 2) << w.output;
+  EXPECT_FALSE(fs::exists(dir / "w.exr"));
+  // A scene says where up is itself.
+  auto scene = test::run(test::tray_binary() + " render '" + write("good.json", kGood).string() + "' -o '" + (dir / "s.exr").string() + "' --up z");
+  EXPECT_EQ(scene.status, 2) << scene.output;
+  EXPECT_NE(scene.output.find("--up: only for a mesh rendered on its own"), std::string::npos) << scene.output;
+  EXPECT_FALSE(fs::exists(dir / "s.exr"));
   fs::path bad = write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 1\nend_header\n");
   auto b = test::run(test::tray_binary() + " render '" + bad.string() + "' -o '" + (dir / "bad.exr").string() + "'");
   EXPECT_EQ(b.status, 2) << b.output;
