@@ -665,6 +665,13 @@ int run_merge(const MergeArgs& args) {
     AovFilm account_sum;
     uint64_t fewest = kMaxFilmSamples, most = 0;
     for (const Crop& c : crops) fewest = std::min(fewest, min_count(c.sum)), most = std::max(most, min_count(c.sum));
+    // A few small crops far apart would make a large, mostly empty image: its memory is
+    // bounded by what the crops hold (a hostile set of tiny films cannot ask for gigabytes).
+    const uint64_t window_pixels = uint64_t(bx1 - bx0) * uint64_t(by1 - by0);
+    if (window_pixels > std::max<uint64_t>(2 * covered, uint64_t(1) << 20))
+      throw InputError(fmt::format("tray merge: error: the crops hold {} of the {} pixels of the smallest window that holds them all "
+                                   "({}x{} at ({}, {})); merge crops that lie together, or all of the image's",
+                                   covered, window_pixels, bx1 - bx0, by1 - by0, bx0, by0));
     if (crops.size() == 1) {
       sum = std::move(crops[0].sum);
       account_sum = std::move(crops[0].accounts);

@@ -170,6 +170,21 @@ TEST_F(Farm, CropsRenderedApartStitchIntoTheWholeImage) {
   Imf::InputFile one(path("one.exr").c_str());
   EXPECT_EQ(one.header().dataWindow(), Imath::Box2i(Imath::V2i(20, 0), Imath::V2i(47, 14)));
 
+  // Two small crops far apart in a large image: refused, rather than an image of 2^21 pixels
+  // that would be nearly all hole.
+  for (const char* corner : {"0,4,0,4", "2044,2048,1020,1024"}) {
+    films.push_back(path(fmt::format("corner{}.exr", films.size())));
+    auto r = test::run(tray(fmt::format("render {} -q --resolution 2048x1024 --spp 1 --spp-range 0:1 --pixel-bounds {} -o {}", scene,
+                                        corner, films.back())));
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  auto far = test::run(tray("merge " + films[films.size() - 2] + " " + films.back() + " -o " + path("far.exr")));
+  EXPECT_EQ(far.status, 2) << far.output;
+  EXPECT_NE(far.output.find("the crops hold 32 of the 2097152 pixels of the smallest window that holds them all (2048x1024 at (0, 0))"),
+            std::string::npos)
+      << far.output;
+  EXPECT_FALSE(fs::exists(path("far.exr")));
+
   // Crops that share pixels count their samples twice: refused, as are sample ranges of one
   // crop that overlap.
   ASSERT_EQ(test::run(tray("render " + scene + " -q --pixel-bounds 10,30,0,10 --spp-range 0:40 -o " + path("across.exr"))).status, 0);
