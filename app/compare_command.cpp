@@ -59,7 +59,9 @@ Image read_any_image(const std::string& path) {
   switch (image_format_for(path)) {
     case ImageFormat::kExr: return read_exr(path);
     case ImageFormat::kPfm: return read_pfm(path);
-    case ImageFormat::kPng: return read_image(path, true);
+    case ImageFormat::kPng:
+    case ImageFormat::kJpeg: return read_image(path, true);
+    case ImageFormat::kHdr: return read_image(path, false);
   }
   throw InputError(fmt::format("{}: error: unsupported image format", path));
 }

@@ -32,7 +32,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   tray::RenderArgs ra;
   auto* render = app.add_subcommand("render", "Render a scene file to one or more images");
   render->add_option("scene", ra.scene, "Scene file (.json or .pbrt), or a mesh (.obj, .ply, .ply.gz) to see in a default scene; optional with --resume");
-  render->add_option("-o,--output", ra.outputs, "Output image(s): .exr (linear) or .png (sRGB); default SCENE.exr");
+  render->add_option("-o,--output", ra.outputs, "Output image(s): .exr, .hdr or .pfm (linear), .png or .jpg (sRGB); default SCENE.exr");
   render->add_option("--spp", ra.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
   render->add_option("--threads", ra.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
   render->add_option("--seed", ra.seed, "Random seed");
@@ -60,7 +60,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   tray::MergeArgs ma;
   auto* merge = app.add_subcommand("merge", "Add partial renders (--spp-range) of one scene into one image, stitching crops of it side by side");
   merge->add_option("parts", ma.parts, "Partial films (.exr)")->required();
-  merge->add_option("-o,--output", ma.outputs, "Output image(s): .exr or .png")->required();
+  merge->add_option("-o,--output", ma.outputs, "Output image(s): .exr, .hdr, .pfm, .png or .jpg")->required();
   merge->add_option("--aovs", ma.aovs, "Also write the merged separate accounts (parts rendered with --aovs) to this .exr (or PREFIX.LAYER.pfm files)");
   merge->add_option("--denoise", ma.denoise, "Noise filter of the merged image: none (default), jensen or atrous (parts rendered with --aovs)");
   merge->add_flag("--exr-float", ma.exr_float32, "Write 32-bit float EXR instead of half");
@@ -68,14 +68,14 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   std::string compare_a, compare_b;
   std::optional<std::string> compare_error;
   auto* compare = app.add_subcommand("compare", "Error of image A against the reference B: MSE, RMSE, relMSE, MAE, largest difference");
-  compare->add_option("image", compare_a, "Image to measure (.exr, .png or .pfm)")->required();
+  compare->add_option("image", compare_a, "Image to measure (.exr, .hdr, .pfm, .png or .jpg)")->required();
   compare->add_option("reference", compare_b, "Reference image of the same size")->required();
-  compare->add_option("--error-image", compare_error, "Write the per-pixel relative error in false colour (.png or .exr)");
+  compare->add_option("--error-image", compare_error, "Write the per-pixel relative error in false colour (.png, .jpg, .exr, ...)");
 
   tray::ConvergeArgs ca;
   auto* converge = app.add_subcommand("converge", "Error against a reference versus time, at 1, 2, 4, ... spp, per sampler and denoiser");
   converge->add_option("scene", ca.scene, "Scene file")->required();
-  converge->add_option("--ref", ca.reference, "Reference image (.exr, .png or .pfm); the renders take its size")->required();
+  converge->add_option("--ref", ca.reference, "Reference image (.exr, .hdr, .pfm, .png or .jpg); the renders take its size")->required();
   converge->add_option("--sampler", ca.samplers, "Samplers, comma-separated: independent, stratified, lhs, sobol")->delimiter(',');
   converge->add_option("--denoise", ca.denoisers, "Denoisers, comma-separated: none, jensen, atrous")->delimiter(',');
   converge->add_option("--max-spp", ca.max_spp, "Largest sample count (default 64)")->check(CLI::Range(1, 1 << 24));

@@ -144,25 +144,53 @@ void write_exr(const std::string& tmp, const Image& img, bool float32) {
   file.writePixels(img.height);
 }
 
-void write_png(const std::string& tmp, const Image& img) {
+// The 8-bit sRGB encoding of an image, clamped to [0, 1].
+std::vector<unsigned char> srgb8(const Image& img) {
   std::vector<unsigned char> px(size_t(img.width) * img.height * 3);
   for (size_t i = 0; i < px.size(); ++i) {
     float v = img.rgb[i];
     if (!(v > 0)) v = 0;  // also maps NaN to black
     px[i] = static_cast<unsigned char>(std::lround(255.0f * linear_to_srgb(std::min(v, 1.0f))));
   }
+  return px;
+}
+
+// Runs an stb encoder that writes through a callback, then writes its bytes to the file.
+template <typename Encode>
+void write_encoded(const std::string& tmp, const char* format, Encode encode) {
   std::vector<unsigned char> bytes;
   auto sink = [](void* ctx, void* data, int size) {
     auto* out = static_cast<std::vector<unsigned char>*>(ctx);
     auto* d = static_cast<unsigned char*>(data);
     out->insert(out->end(), d, d + size);
   };
-  if (!stbi_write_png_to_func(sink, &bytes, img.width, img.height, 3, px.data(), img.width * 3))
-    throw std::runtime_error("PNG encoding failed");
+  if (!encode(+sink, &bytes)) throw std::runtime_error(fmt::format("{} encoding failed", format));
   std::ofstream f(tmp, std::ios::binary);
   f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   f.flush();
   if (!f) throw std::runtime_error("write failed");
+}
+
+void write_png(const std::string& tmp, const Image& img) {
+  const std::vector<unsigned char> px = srgb8(img);
+  write_encoded(tmp, "PNG", [&](stbi_write_func* sink, void* ctx) {
+    return stbi_write_png_to_func(sink, ctx, img.width, img.height, 3, px.data(), img.width * 3);
+  });
+}
+
+void write_jpeg(const std::string& tmp, const Image& img) {
+  const std::vector<unsigned char> px = srgb8(img);
+  write_encoded(tmp, "JPEG", [&](stbi_write_func* sink, void* ctx) {
+    return stbi_write_jpg_to_func(sink, ctx, img.width, img.height, 3, px.data(), 95);
+  });
+}
+
+void write_hdr(const std::string& tmp, const Image& img) {
+  std::vector<float> px(img.rgb.size());
+  for (size_t i = 0; i < px.size(); ++i) px[i] = img.rgb[i] > 0 ? std::min(img.rgb[i], 3.0e38f) : 0.0f;  // NaN as 0 too
+  write_encoded(tmp, "Radiance HDR", [&](stbi_write_func* sink, void* ctx) {
+    return stbi_write_hdr_to_func(sink, ctx, img.width, img.height, 3, px.data());
+  });
 }
 
 // stb_image (2.27) loops forever on a run-length count of 0 in a Radiance .hdr scanline, and
@@ -514,7 +542,9 @@ ImageFormat image_format_for(const std::string& path) {
   if (ext == ".exr") return ImageFormat::kExr;
   if (ext == ".png") return ImageFormat::kPng;
   if (ext == ".pfm") return ImageFormat::kPfm;
-  throw InputError(fmt::format("{}: error: unsupported image format \"{}\" (expected .exr, .png or .pfm)", path, ext));
+  if (ext == ".jpg" || ext == ".jpeg") return ImageFormat::kJpeg;
+  if (ext == ".hdr") return ImageFormat::kHdr;
+  throw InputError(fmt::format("{}: error: unsupported image format \"{}\" (expected .exr, .png, .jpg, .hdr or .pfm)", path, ext));
 }
 
 void write_image(const std::string& path, const Image& img, bool exr_float32) {
@@ -522,10 +552,13 @@ void write_image(const std::string& path, const Image& img, bool exr_float32) {
   if (format == ImageFormat::kPfm) return write_pfm(path, img.width, img.height, 3, img.rgb);
   std::string tmp = temp_path_for(path);
   try {
-    if (format == ImageFormat::kExr)
-      write_exr(tmp, img, exr_float32);
-    else
-      write_png(tmp, img);
+    switch (format) {
+      case ImageFormat::kExr: write_exr(tmp, img, exr_float32); break;
+      case ImageFormat::kPng: write_png(tmp, img); break;
+      case ImageFormat::kJpeg: write_jpeg(tmp, img); break;
+      case ImageFormat::kHdr: write_hdr(tmp, img); break;
+      case ImageFormat::kPfm: break;  // written above
+    }
   } catch (const std::exception& e) {
     discard_file(tmp);
     throw std::runtime_error(fmt::format("{}: cannot write the image: {}", path, e.what()));

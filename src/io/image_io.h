@@ -1,4 +1,5 @@
-// Reading and writing images: linear OpenEXR (half or float) and sRGB-encoded 8-bit PNG.
+// Reading and writing images: linear OpenEXR (half or float), Radiance .hdr and PFM, and
+// sRGB-encoded 8-bit PNG and JPEG.
 // Every write goes to a temporary file in the target's folder, which is then renamed over the
 // target, so a failure never leaves a truncated or partial image behind.
 #pragma once
@@ -14,16 +15,20 @@ struct Image {
   // whose values are not all 1 (read_image only; write_image ignores it).
   std::vector<float> alpha{};
   // A crop of a larger image lies at (x0, y0) of a full_width x full_height image (0: the
-  // image is whole). EXR keeps the place (data and display windows); PNG and PFM hold the crop.
+  // image is whole). EXR keeps the place (data and display windows); the other formats hold
+  // the crop alone.
   int x0 = 0, y0 = 0, full_width = 0, full_height = 0;
 };
 
-enum class ImageFormat { kExr, kPng, kPfm };
+enum class ImageFormat { kExr, kPng, kPfm, kJpeg, kHdr };
 
-// The format a path's extension names (.exr, .png or .pfm, any case); throws InputError otherwise.
+// The format a path's extension names (.exr, .png, .pfm, .jpg or .jpeg, .hdr; any case);
+// throws InputError otherwise.
 ImageFormat image_format_for(const std::string& path);
 
-// Writes img to path in the format of its extension. EXR: half floats unless float32 is set.
+// Writes img to path in the format of its extension. EXR: half floats unless float32 is set;
+// PNG and JPEG (quality 95): sRGB-encoded, clamped to [0, 1]; .hdr: linear RGBE (8 bits of
+// mantissa shared by the three channels), negative values as 0.
 // Throws std::runtime_error naming the file when writing fails.
 void write_image(const std::string& path, const Image& img, bool exr_float32 = false);
 

@@ -2,6 +2,8 @@
 // output file when the input is bad.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "io/image_io.h"
@@ -45,6 +47,22 @@ TEST_F(Cli, RendersAGoodSceneToExrAndPng) {
   Image img = read_exr((dir / "a.exr").string());
   EXPECT_EQ(img.width, 10);
   EXPECT_EQ(img.height, 7);
+  // JPEG and Radiance .hdr too: the same pixels within their encodings' precision.
+  auto j = test::run(test::tray_binary() + " render '" + s.string() + "' -q -o '" + (dir / "a.jpg").string() + "' -o '" +
+                     (dir / "a.hdr").string() + "' --spp 3 --threads 2 --seed 4 --max-depth 3 --resolution 10x7");
+  ASSERT_EQ(j.status, 0) << j.output;
+  Image hdr = read_image((dir / "a.hdr").string(), false), jpg = read_image((dir / "a.jpg").string(), true);
+  ASSERT_EQ(hdr.rgb.size(), img.rgb.size());
+  ASSERT_EQ(jpg.rgb.size(), img.rgb.size());
+  double hdr_err = 0, jpg_err = 0;
+  for (size_t i = 0; i < img.rgb.size(); ++i) {
+    const size_t p = i - i % 3;  // RGBE's error is a share of the pixel's largest channel
+    const float largest = std::max({img.rgb[p], img.rgb[p + 1], img.rgb[p + 2]});
+    hdr_err = std::max(hdr_err, double(std::abs(hdr.rgb[i] - img.rgb[i])) / (largest + 1e-3));
+    jpg_err += std::abs(linear_to_srgb(std::min(img.rgb[i], 1.0f)) - linear_to_srgb(jpg.rgb[i]));
+  }
+  EXPECT_LT(hdr_err, 0.02);  // half floats against 8 bits of shared mantissa
+  EXPECT_LT(jpg_err / double(img.rgb.size()), 0.03);
   // No temporary files left behind.
   for (auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos);
 }

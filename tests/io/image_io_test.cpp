@@ -17,6 +17,8 @@
 #include <turbojpeg.h>
 #include <zlib.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -362,6 +364,73 @@ std::vector<unsigned char> png16_row(const std::vector<uint16_t>& samples) {
   chunk("IDAT", z);
   chunk("IEND", {});
   return out;
+}
+
+// Renders written as JPEG (sRGB, quality 95) and Radiance .hdr (linear RGBE) read back as
+// written, within each encoding's precision; a crop holds its own pixels alone.
+TEST(ImageIo, JpegAndHdrOutputsReadBackAsWritten) {
+  EXPECT_EQ(image_format_for("a/B.JPG"), ImageFormat::kJpeg);
+  EXPECT_EQ(image_format_for("b.jpeg"), ImageFormat::kJpeg);
+  EXPECT_EQ(image_format_for("c.Hdr"), ImageFormat::kHdr);
+  try {
+    image_format_for("d.tga");
+    ADD_FAILURE() << ".tga accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(expected .exr, .png, .jpg, .hdr or .pfm)"), std::string::npos) << e.what();
+  }
+  auto dir = test::temp_dir("jpeg-hdr");
+  const int w = 40, h = 24;
+  Image img;
+  img.width = w, img.height = h;
+  img.rgb.resize(size_t(w) * h * 3);
+  // Smooth in [0, 1] for JPEG's sake; the .hdr image scales it over eight decades.
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) img.rgb[(size_t(y) * w + x) * 3 + c] = float(x + 2 * c) / float(w + 4) * (0.3f + 0.7f * float(y) / float(h));
+  // JPEG: the sRGB codes of what was written, give or take JPEG's loss on a smooth image.
+  write_image((dir / "a.jpg").string(), img);
+  Image jpg = read_image((dir / "a.jpg").string(), true);
+  ASSERT_EQ(jpg.width, w);
+  ASSERT_EQ(jpg.height, h);
+  double worst = 0, total = 0;
+  for (size_t i = 0; i < img.rgb.size(); ++i) {
+    const double d = std::abs(255.0 * (linear_to_srgb(jpg.rgb[i]) - linear_to_srgb(img.rgb[i])));
+    worst = std::max(worst, d);
+    total += d;
+  }
+  EXPECT_LT(total / double(img.rgb.size()), 1.0) << "mean error in 8-bit codes";
+  EXPECT_LT(worst, 6.0) << "largest error in 8-bit codes";
+  // .hdr: a shared 8-bit mantissa, so each channel is within 1/128 of its pixel's largest.
+  Image hdr_in = img;
+  for (size_t i = 0; i < hdr_in.rgb.size(); ++i) hdr_in.rgb[i] *= std::pow(10.0f, float(i % 9) - 4.0f);
+  hdr_in.rgb[0] = -1.0f;                     // negative: written as 0
+  hdr_in.rgb[4] = std::nanf("");             // NaN: written as 0
+  write_image((dir / "a.hdr").string(), hdr_in);
+  Image hdr = read_image((dir / "a.hdr").string(), false);
+  ASSERT_EQ(hdr.width, w);
+  ASSERT_EQ(hdr.height, h);
+  int off = 0;
+  for (size_t p = 0; p < size_t(w) * h; ++p) {
+    float largest = 0;
+    for (int c = 0; c < 3; ++c) largest = std::max(largest, hdr_in.rgb[3 * p + c] > 0 ? hdr_in.rgb[3 * p + c] : 0.0f);
+    for (int c = 0; c < 3; ++c) {
+      const float want = hdr_in.rgb[3 * p + c] > 0 ? hdr_in.rgb[3 * p + c] : 0.0f;
+      off += !(std::abs(hdr.rgb[3 * p + c] - want) <= largest / 128.0f);
+    }
+  }
+  EXPECT_EQ(off, 0);
+  EXPECT_EQ(hdr.rgb[0], 0.0f);
+  EXPECT_EQ(hdr.rgb[4], 0.0f);
+  // A crop holds its pixels alone.
+  Image crop = img;
+  crop.x0 = 5, crop.y0 = 7, crop.full_width = 100, crop.full_height = 80;
+  for (const char* name : {"c.jpg", "c.hdr"}) {
+    write_image((dir / name).string(), crop);
+    Image back = read_image((dir / name).string(), std::string(name).ends_with(".jpg"));
+    EXPECT_EQ(back.width, w) << name;
+    EXPECT_EQ(back.height, h) << name;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ImageIo, SixteenBitSamplesKeepTheirLowByte) {
