@@ -348,11 +348,15 @@ TEST_F(Farm, TimeBudgetStopsWithinOnePass) {
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(r.status, 0) << r.output;
   // Passes last about a tenth of the budget, and the last ones shrink to what is left of it: the
-  // render ends within one pass (0.15 s, or a few times that on a loaded machine) plus the
-  // start-up and the writing of the image.
-  EXPECT_LT(wall, 1.5 + 1.0) << r.output;
-  EXPECT_GT(wall, 1.0) << r.output;
-  EXPECT_NE(r.output.find(" spp, "), std::string::npos);
+  // rendering (the time the summary line gives) ends within one pass, 0.15 s, or a few times
+  // that on a loaded machine. The wall clock adds the start-up and the writing of the image,
+  // which a disk busy with other work can hold up.
+  const size_t spp = r.output.find(" spp, ");
+  ASSERT_NE(spp, std::string::npos) << r.output;
+  const double rendering = std::stod(r.output.substr(spp + 6));
+  EXPECT_LT(rendering, 1.5 + 0.75) << r.output;
+  EXPECT_GT(rendering, 1.0) << r.output;
+  EXPECT_LT(wall, 1.5 + 5.0) << r.output;
 }
 
 }  // namespace
