@@ -321,7 +321,6 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     if (args.scene.empty()) throw InputError("tray render: no scene file given");
 
     std::vector<std::string> outputs = args.outputs;
-    if (outputs.empty()) outputs.push_back(fs::path(args.scene).stem().string() + ".exr");
     bool partial = args.spp_range.has_value();
     for (const auto& o : outputs) {
       if (image_format_for(o) != ImageFormat::kExr && partial)
@@ -343,6 +342,10 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
       scene = parse_scene_json(text, args.scene);
     }
     RenderSettings& s = scene.settings;
+    // Without -o: the image the scene names (a pbrt film's filename), else the scene's name
+    // with .exr. A partial render is a film, always .exr.
+    if (outputs.empty())
+      outputs.push_back(!s.output.empty() && !partial ? s.output : fs::path(args.scene).stem().string() + ".exr");
     if (args.spp) s.spp = *args.spp;
     if (args.max_depth) s.max_depth = *args.max_depth;
     if (args.seed) s.seed = *args.seed;

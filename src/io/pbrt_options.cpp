@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/math.h"
+#include "io/image_io.h"
 #include "io/pbrt_builder.h"
 
 namespace tray {
@@ -133,8 +134,19 @@ void PbrtBuilder::film(Directive& d) {
     pbrt_error(d.loc, fmt::format("the resolution {}x{} is out of range (1..{} a side, at most 2^27 pixels)", w, h, kMaxResolution));
   m_scene.settings.width = w;
   m_scene.settings.height = h;
-  // The output file is chosen on tray's command line; the film's precision does not matter.
-  p.find("filename");
+  // The image goes where the film says unless the command line says otherwise (relative to the
+  // current folder, as pbrt writes it); the film's precision does not matter.
+  if (const Param* f = p.find("filename")) {
+    const std::string name = p.get_string("filename", "");
+    try {
+      image_format_for(name);
+      m_scene.settings.output = name;
+    } catch (const InputError&) {
+      m_diag.warn(f->loc, fmt::format("{}: tray does not write images like \"{}\" (.exr, .png, .jpg, .hdr or .pfm); "
+                                      "without -o the image is the scene's name with .exr",
+                                      what, name));
+    }
+  }
   p.find("savefp16");
   p.find("diagonal");  // used by the realistic camera only
   m_iso = float(p.get_float("iso", 100));

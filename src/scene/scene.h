@@ -46,6 +46,9 @@ struct RenderSettings {
   std::array<double, 4> crop_window{0, 1, 0, 1};
   std::optional<PixelBounds> pixel_bounds;
   FilterDesc filter;  // the pixel filter (filters/pixel_filter.h): the box of one pixel by default
+  // The image the scene file names (pbrt's Film "filename"), written when the command line
+  // names none; empty: the scene's own name with .exr.
+  std::string output;
 };
 
 // The pixels to render: the pixel bounds clipped to the image, or the crop window's, whose

@@ -161,6 +161,36 @@ TEST_F(Cli, RendersAMeshFileOnItsOwn) {
   EXPECT_FALSE(fs::exists(dir / "bad.exr"));
 }
 
+// Without -o, a pbrt scene's image goes where its film says (relative to the current folder,
+// as pbrt writes it), or to the scene's name with .exr; a partial render always to .exr.
+TEST_F(Cli, APbrtFilmsFilenameIsTheDefaultOutput) {
+  const std::string body = "Film \"rgb\" \"integer xresolution\" 8 \"integer yresolution\" 6 FILENAME\n"
+                           "Sampler \"independent\" \"integer pixelsamples\" 2\nWorldBegin\n"
+                           "LightSource \"infinite\" \"rgb L\" [0.5 0.5 0.5]\nShape \"sphere\"\n";
+  auto scene = [&](const std::string& name, const std::string& filename) {
+    std::string text = body;
+    text.replace(text.find("FILENAME"), 8, filename);
+    return write(name, text).string();
+  };
+  fs::create_directories(dir / "run");
+  auto in_run = [&](const std::string& args) { return test::run("cd '" + (dir / "run").string() + "' && " + test::tray_binary() + " render " + args + " -q"); };
+  auto named = in_run(scene("named.pbrt", "\"string filename\" \"film.png\""));
+  ASSERT_EQ(named.status, 0) << named.output;
+  EXPECT_TRUE(fs::exists(dir / "run" / "film.png"));
+  EXPECT_NE(named.output.find("wrote film.png"), std::string::npos) << named.output;
+  auto unnamed = in_run(scene("plain.pbrt", ""));
+  ASSERT_EQ(unnamed.status, 0) << unnamed.output;
+  EXPECT_TRUE(fs::exists(dir / "run" / "plain.exr"));
+  auto part = in_run(scene("part.pbrt", "\"string filename\" \"part.png\"") + " --spp-range 0:1");
+  ASSERT_EQ(part.status, 0) << part.output;
+  EXPECT_TRUE(fs::exists(dir / "run" / "part.exr"));
+  EXPECT_FALSE(fs::exists(dir / "run" / "part.png"));
+  auto given = in_run(scene("given.pbrt", "\"string filename\" \"not.png\"") + " -o given.jpg");
+  ASSERT_EQ(given.status, 0) << given.output;
+  EXPECT_TRUE(fs::exists(dir / "run" / "given.jpg"));
+  EXPECT_FALSE(fs::exists(dir / "run" / "not.png"));
+}
+
 // --light-selection overrides the scene's: the same image as the scene file's setting, and a
 // different one (the same expectation, other noise) from the default's.
 TEST_F(Cli, LightSelectionOverridesTheScene) {

@@ -303,6 +303,19 @@ TEST_F(PbrtScene, CropWindowsAndPixelBounds) {
   EXPECT_NE(error(film + "\"integer pixelbounds\" [1 2 3]\nWorldBegin").find("pixelbounds: expected 4 integers"), std::string::npos);
 }
 
+// The film's filename is where the image goes without -o; a format tray does not write is a
+// warning, and the default stays.
+TEST_F(PbrtScene, TheFilmsFilenameIsTheDefaultOutput) {
+  PbrtLoad none = load("Film \"rgb\"\nWorldBegin");
+  EXPECT_EQ(none.scene.settings.output, "");
+  PbrtLoad png = load("Film \"rgb\" \"string filename\" \"images/box.PNG\"\nWorldBegin");
+  EXPECT_EQ(png.scene.settings.output, "images/box.PNG");
+  EXPECT_TRUE(png.warnings.empty()) << png.warnings[0];
+  PbrtLoad qoi = load("Film \"rgb\" \"string filename\" \"box.qoi\"\nWorldBegin");
+  EXPECT_EQ(qoi.scene.settings.output, "");
+  EXPECT_NE(warning(qoi, "tray does not write images like \"box.qoi\""), "");
+}
+
 TEST_F(PbrtScene, OrthographicAndSphericalCameras) {
   // The window spans [-2, 2] in camera space, which the camera transform scales by 3.
   PbrtLoad l = load("Scale 3 3 3\nCamera \"orthographic\" \"float screenwindow\" [-2 2 -2 2] \"float lensradius\" 0.1\n"
