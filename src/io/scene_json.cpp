@@ -209,6 +209,14 @@ struct Loader {
     }
     s.clamp = float(o.number("clamp", 0, 0, 1e30));
     if (const Json* f = o.optional("filter")) s.filter = filter(*f, o.at("filter"));
+    if (const Json* out = o.optional("output")) {
+      s.output = read_string(*out, o.at("output"));
+      try {
+        image_format_for(s.output);
+      } catch (const InputError&) {
+        o.at("output").fail(fmt::format("\"{}\" is not an image tray writes (.exr, .png, .jpg, .hdr or .pfm)", s.output));
+      }
+    }
     const Json* cw = o.optional("crop_window");
     const Json* pb = o.optional("pixel_bounds");
     if (cw && pb) o.at("pixel_bounds").fail("give crop_window or pixel_bounds, not both");

@@ -161,9 +161,10 @@ TEST_F(Cli, RendersAMeshFileOnItsOwn) {
   EXPECT_FALSE(fs::exists(dir / "bad.exr"));
 }
 
-// Without -o, a pbrt scene's image goes where its film says (relative to the current folder,
-// as pbrt writes it), or to the scene's name with .exr; a partial render always to .exr.
-TEST_F(Cli, APbrtFilmsFilenameIsTheDefaultOutput) {
+// Without -o, a pbrt scene's image goes where its film says (a JSON scene's, where its
+// render.output says), relative to the current folder as pbrt writes it, or to the scene's
+// name with .exr; a partial render always to .exr.
+TEST_F(Cli, TheImageTheSceneNamesIsTheDefaultOutput) {
   const std::string body = "Film \"rgb\" \"integer xresolution\" 8 \"integer yresolution\" 6 FILENAME\n"
                            "Sampler \"independent\" \"integer pixelsamples\" 2\nWorldBegin\n"
                            "LightSource \"infinite\" \"rgb L\" [0.5 0.5 0.5]\nShape \"sphere\"\n";
@@ -189,6 +190,12 @@ TEST_F(Cli, APbrtFilmsFilenameIsTheDefaultOutput) {
   ASSERT_EQ(given.status, 0) << given.output;
   EXPECT_TRUE(fs::exists(dir / "run" / "given.jpg"));
   EXPECT_FALSE(fs::exists(dir / "run" / "not.png"));
+  // A JSON scene's render.output alike.
+  std::string json = kGood;
+  json.replace(json.find("\"render\": {") + 11, 0, "\"output\": \"json.hdr\", ");
+  auto j = in_run(write("j.json", json).string());
+  ASSERT_EQ(j.status, 0) << j.output;
+  EXPECT_TRUE(fs::exists(dir / "run" / "json.hdr"));
 }
 
 // --light-selection overrides the scene's: the same image as the scene file's setting, and a
