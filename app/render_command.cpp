@@ -612,6 +612,7 @@ int run_merge(const MergeArgs& args) {
     };
     std::vector<Crop> crops;
     std::map<std::array<int, 4>, size_t> crop_of;
+    auto window = [](const Film& f) { return fmt::format("{}x{} at ({}, {})", f.width(), f.height(), f.x0(), f.y0()); };
     FilmInfo first;
     for (size_t i = 0; i < parts.size(); ++i) {
       FilmInfo info;
@@ -628,6 +629,13 @@ int run_merge(const MergeArgs& args) {
       const std::pair<uint64_t, uint64_t> range{info.sample_begin, info.sample_begin + min_count(f)};
       auto [it, fresh] = crop_of.try_emplace({f.x0(), f.y0(), f.width(), f.height()}, crops.size());
       if (fresh) {
+        // Different crops must not share pixels: theirs would count the same samples twice.
+        // Checked as they come, so that the crops held at once never hold more than the image.
+        for (const Crop& c : crops) {
+          const Film& g = c.sum;
+          if (f.x0() < g.x0() + g.width() && g.x0() < f.x0() + f.width() && f.y0() < g.y0() + g.height() && g.y0() < f.y0() + f.height())
+            throw InputError(fmt::format("tray merge: error: the crops {} ({}) and {} ({}) overlap", window(g), c.first_part, window(f), parts[i]));
+        }
         crops.push_back(Crop{std::move(f), std::move(a), {range}, parts[i]});
         continue;
       }
@@ -640,7 +648,6 @@ int run_merge(const MergeArgs& args) {
       c.sum.merge(f);
       if (accounts) c.accounts.merge(a);
     }
-    auto window = [](const Film& f) { return fmt::format("{}x{} at ({}, {})", f.width(), f.height(), f.x0(), f.y0()); };
     for (Crop& c : crops) {
       std::sort(c.ranges.begin(), c.ranges.end());
       for (size_t i = 1; i < c.ranges.size(); ++i)
@@ -649,17 +656,10 @@ int run_merge(const MergeArgs& args) {
                                        crops.size() > 1 ? "of the crop " + window(c.sum) + " " : "", c.ranges[i - 1].first,
                                        c.ranges[i - 1].second, c.ranges[i].first, c.ranges[i].second));
     }
-    // Different crops must not share pixels: theirs would count the same samples twice.
     int bx0 = crops[0].sum.x0(), by0 = crops[0].sum.y0(), bx1 = bx0, by1 = by0;
     uint64_t covered = 0;
-    for (size_t i = 0; i < crops.size(); ++i) {
-      const Film& f = crops[i].sum;
-      for (size_t j = 0; j < i; ++j) {
-        const Film& g = crops[j].sum;
-        if (f.x0() < g.x0() + g.width() && g.x0() < f.x0() + f.width() && f.y0() < g.y0() + g.height() && g.y0() < f.y0() + f.height())
-          throw InputError(fmt::format("tray merge: error: the crops {} ({}) and {} ({}) overlap", window(g), crops[j].first_part,
-                                       window(f), crops[i].first_part));
-      }
+    for (const Crop& c : crops) {
+      const Film& f = c.sum;
       bx0 = std::min(bx0, f.x0()), by0 = std::min(by0, f.y0());
       bx1 = std::max(bx1, f.x0() + f.width()), by1 = std::max(by1, f.y0() + f.height());
       covered += uint64_t(f.width()) * uint64_t(f.height());
