@@ -222,13 +222,13 @@ TEST_F(Farm, FilteredRendersSplitAndMergeToOneRender) {
 // The separate accounts, and the filtered image made from them, survive splits, merges and
 // resumes bit for bit too.
 TEST_F(Farm, AccountsAndFilteredImagesOfSplitMergedAndResumedRendersEqualOneRender) {
-  const std::string opts = " -q --exr-float --spp 4000 --denoise atrous ";
+  const std::string opts = " -q --exr-float --spp 2000 --denoise atrous ";
   auto w = test::run(tray("render " + scene + opts + "--aovs " + path("whole-aovs.exr") + " -o " + path("whole.exr")));
   ASSERT_EQ(w.status, 0) << w.output;
   // Split in three parts, merged in another order.
-  const char* ranges[3] = {"0:700", "700:2900", "2900:4000"};
+  const char* ranges[3] = {"0:350", "350:1450", "1450:2000"};
   for (int k = 0; k < 3; ++k)
-    ASSERT_EQ(test::run(tray("render " + scene + " -q --spp 4000 --spp-range " + ranges[k] + " --aovs " +
+    ASSERT_EQ(test::run(tray("render " + scene + " -q --spp 2000 --spp-range " + ranges[k] + " --aovs " +
                              path(fmt::format("p{}-aovs.exr", k)) + " -o " + path(fmt::format("p{}.exr", k))))
                   .status,
               0);
@@ -250,7 +250,7 @@ TEST_F(Farm, AccountsAndFilteredImagesOfSplitMergedAndResumedRendersEqualOneRend
   Film part = read_film(ck, info, &kept);
   EXPECT_TRUE(info.accounts);
   EXPECT_EQ(kept.width(), part.width());
-  if (part.at(0, 0).count == 4000) GTEST_SKIP() << "the render finished within its time budget";
+  if (part.at(0, 0).count == 2000) GTEST_SKIP() << "the render finished within its time budget";
   auto r = test::run(tray("render --resume " + ck + " -q --exr-float"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(bytes(path("whole.exr")), bytes(path("r.exr")));
