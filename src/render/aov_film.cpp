@@ -17,7 +17,7 @@ void AovFilm::add(int x, int y, const PathAovs& a) {
 
 void AovFilm::merge(const AovFilm& other) {
   if (other.m_width != m_width || other.m_height != m_height) throw std::invalid_argument("account films differ in size");
-  for (size_t i = 0; i < m_sums.size(); ++i) m_sums[i].add(other.m_sums[i]);
+  add_window(other, 0, 0);
 }
 
 void AovFilm::add_window(const AovFilm& part, int dx, int dy) {

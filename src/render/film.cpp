@@ -17,11 +17,7 @@ void Film::merge(const Film& other) {
   if (other.m_width != m_width || other.m_height != m_height) throw std::invalid_argument("films differ in size");
   if (other.m_x0 != m_x0 || other.m_y0 != m_y0 || other.m_full_width != m_full_width || other.m_full_height != m_full_height)
     throw std::invalid_argument("films are windows of different places or images");
-  for (size_t i = 0; i < m_pixels.size(); ++i) {
-    for (int c = 0; c < 3; ++c) m_pixels[i].sum[c].add(other.m_pixels[i].sum[c]);
-    m_pixels[i].count += other.m_pixels[i].count;
-    m_pixels[i].sum_sq.add(other.m_pixels[i].sum_sq);
-  }
+  add_window(other);
 }
 
 void Film::add_window(const Film& part) {
