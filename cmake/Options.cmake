@@ -17,6 +17,23 @@ if(TRAY_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_compile_options(tray_options INTERFACE -march=x86-64-v3)
   target_compile_definitions(tray_options INTERFACE TRAY_SIMD_AVX2=1)
 endif()
+# Profile-guided optimisation, in two builds of the same directory (scripts/release): an
+# instrumented build ("generate") whose runs write a profile to TRAY_PGO_DIR, then the release
+# ("use") compiled with it. The profile only moves code and decides inlining and unrolling;
+# floating point is untouched (no contraction, above), so the images are the same bits.
+set(TRAY_PGO "" CACHE STRING "Profile-guided optimisation: generate or use (scripts/release runs both)")
+set(TRAY_PGO_DIR "${CMAKE_BINARY_DIR}/pgo-profile" CACHE PATH "Where the PGO profile is written and read")
+if(TRAY_PGO STREQUAL "generate")
+  target_compile_options(tray_options INTERFACE -fprofile-generate "-fprofile-dir=${TRAY_PGO_DIR}")
+  target_link_options(tray_options INTERFACE -fprofile-generate)
+elseif(TRAY_PGO STREQUAL "use")
+  # Code the training never ran is optimised as usual, not for size; files without a profile
+  # (the tests, say) are no reason to warn.
+  target_compile_options(tray_options INTERFACE -fprofile-use "-fprofile-dir=${TRAY_PGO_DIR}"
+                         -fprofile-partial-training -Wno-missing-profile)
+elseif(NOT TRAY_PGO STREQUAL "")
+  message(FATAL_ERROR "TRAY_PGO is '${TRAY_PGO}': expected generate, use or nothing")
+endif()
 if(TRAY_SANITIZE)
   target_compile_options(tray_options INTERFACE -fsanitize=${TRAY_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(tray_options INTERFACE -fsanitize=${TRAY_SANITIZE})
