@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/hash_permute.h"
+#include "materials/opacity.h"
 
 namespace tray {
 
@@ -56,9 +57,7 @@ bool SceneGeometry::alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv
       st = mesh.geom.uvs[i[0]] * (1 - uv.x - uv.y) + mesh.geom.uvs[i[1]] * uv.x + mesh.geom.uvs[i[2]] * uv.y;
     }
   }
-  const Material& mat = m_materials[material];
-  float a = mat.alpha();
-  if (mat.alpha_texture() >= 0) a *= eval_texture_alpha(m_textures[size_t(mat.alpha_texture())], st);
+  const float a = opacity(m_materials[material], m_textures, st);
   if (a >= 1) return true;
   if (!(a > 0)) return false;
   // A uniform number from the ray's origin and direction (pbrt-v4's HashFloat(r.o, r.d)).

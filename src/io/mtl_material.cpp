@@ -51,13 +51,10 @@ MtlMaterial mtl_material(const ObjMaterial& m, bool textured, bool roughness_map
     if (textured) note("map_Kd does not apply to glass");
     return out;
   }
-  if (!m.ke.is_black()) {
-    if (m.dissolve < 1 || !m.map_d.empty()) note("d and map_d do not apply to emitters; the surface is opaque");
-  } else {
-    out.cut_out = true;
-    if (m.dissolve <= 0 && m.map_d.empty())
-      note("d 0 (or Tr 1) would make the surface invisible; it is taken as opaque, as the exporters that write it mean");
-  }
+  // A cut-out, emitters included: an emitter's light samples then carry its opacity.
+  out.cut_out = true;
+  if (m.dissolve <= 0 && m.map_d.empty())
+    note("d 0 (or Tr 1) would make the surface invisible; it is taken as opaque, as the exporters that write it mean");
 
   // The non-metallic part: diffuse and specular, scaled together to conserve energy.
   const bool mirror = is_mirror(m.illum);

@@ -16,8 +16,9 @@
 //                                   place of Pr (which then only decides that they exist: a
 //                                   map without Pr > 0 counts as Pr 0.5)
 //   d (or 1 - Tr) in (0, 1), map_d  the opacity of a cut-out (Material::set_alpha), except
-//                                   for glass and emitters; d 0 without map_d is taken as
-//                                   opaque (a note), as the exporters that write it mean
+//                                   for glass; an emitter sends light where it is opaque;
+//                                   d 0 without map_d is taken as opaque (a note), as the
+//                                   exporters that write it mean
 //
 // Roughness follows tray's convention (alpha = sqrt(roughness), as pbrt-v4's remapped
 // roughness). Where Kd + Ks exceeds 1 in a channel (common in MTL files), both are scaled by

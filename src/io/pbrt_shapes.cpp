@@ -150,7 +150,9 @@ void PbrtBuilder::add_geometry(const ShapeGeometry& g, float area, const ShapeTa
       pbrt_error(a.loc, "AreaLightSource: the emitted light is beyond the range of 32-bit floats for this shape");
     if (!(Le * a.texture_max).is_black()) {
       s.light = int32_t(m_scene.lights.size());
-      m_scene.lights.push_back(AreaLight{g, Le, a.two_sided, a.texture, a.texture_mean});
+      AreaLight light{g, Le, a.two_sided, a.texture, a.texture_mean};
+      light.material = int32_t(t.material);
+      m_scene.lights.push_back(std::move(light));
     }
   }
   m_scene.shapes.push_back(s);
@@ -264,12 +266,7 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
   } else {
     target.material = material_index(ref);
   }
-  if (alpha < 1 || alpha_texture >= 0) {
-    if (light)
-      m_diag.warn(alpha_param->loc, fmt::format("{}: alpha does not apply to emitters; the shape is opaque", what));
-    else
-      target.material = cut_out_material(target.material, std::min(alpha, 1.0f), alpha_texture);
-  }
+  if (alpha < 1 || alpha_texture >= 0) target.material = cut_out_material(target.material, std::min(alpha, 1.0f), alpha_texture);
 
   const bool ro = gs.reverse_orientation, swaps = ctm.swaps_handedness();
   double sim = 0;

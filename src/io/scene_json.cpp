@@ -758,8 +758,6 @@ struct Loader {
     } else {
       at.fail("missing required field \"material\" (the mesh file has no materials)");
     }
-    if (em && scene.materials[m.material].has_alpha())
-      o.at("material").fail("an emitter's material cannot have an opacity below 1 (light would leave the parts that are cut out)");
     if (em) {
       const Emission e = emission(*em, o.at("emission"));
       light.two_sided = e.two_sided;
@@ -888,14 +886,14 @@ struct Loader {
     } else {
       at.fail("missing required field \"material\"");
     }
-    if (em && scene.materials[s.material].has_alpha())
-      o.at("material").fail("an emitter's material cannot have an opacity below 1 (light would leave the parts that are cut out)");
     if (em) {
       const Emission e = emission(*em, o.at("emission"));
       if (!(e.Le * e.max).is_black()) {
         check_emitter(s.area(), e.Le * e.max, at, o.at("emission"));
         s.light = int32_t(scene.lights.size());
-        scene.lights.push_back(AreaLight{s.geometry, e.Le, e.two_sided, e.texture, e.mean});
+        AreaLight light{s.geometry, e.Le, e.two_sided, e.texture, e.mean};
+        light.material = int32_t(s.material);
+        scene.lights.push_back(std::move(light));
       }
     }
     o.finish();

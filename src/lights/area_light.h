@@ -8,6 +8,7 @@
 #include "core/frame.h"
 #include "geometry/shape.h"
 #include "lights/light_sample.h"
+#include "materials/opacity.h"
 #include "textures/texture.h"
 
 namespace tray {
@@ -19,6 +20,13 @@ struct AreaLight {
   int32_t texture = -1;              // a scene texture that multiplies Le, or -1
   Rgb texture_mean{1.0f};            // its mean (texture_mean), which weighs the light's choice
   const Texture* emission = nullptr;  // the texture itself, set by Scene::prepare
+  // The emitting surface's material (-1: none given). When it is a cut-out, Scene::prepare sets
+  // `cut_out` and `textures`, and a light sample carries the radiance times the opacity there:
+  // rays that hit the surface pass through it with the complement, so both strategies of MIS
+  // see the same emitter.
+  int32_t material = -1;
+  const Material* cut_out = nullptr;
+  std::span<const Texture> textures{};
 
   // Emitted radiance leaving a point with normal n and coordinates uv in direction w.
   Rgb emitted(Vec3 n, Vec3 w, Vec2 uv) const {
@@ -33,8 +41,8 @@ struct AreaLight {
     if (const Sphere* s = std::get_if<Sphere>(&shape)) {
       if (length_squared(ref - s->c) > s->r * s->r * 1.0001f) return sample_sphere_cone(*s, ref, u);
     }
-    // Only a textured emitter needs the point's (u, v).
-    const bool with_uv = emission != nullptr;
+    // Only a textured emitter or a cut-out needs the point's (u, v).
+    const bool with_uv = emission != nullptr || cut_out != nullptr;
     AreaSample s = std::visit(
         [&](const auto& g) {
           if constexpr (requires { g.sample_area(u, with_uv); }) return g.sample_area(u, with_uv);
@@ -48,6 +56,7 @@ struct AreaLight {
     float cos_l = std::fabs(dot(s.n, wi));
     if (cos_l == 0) return std::nullopt;
     Rgb L = emitted(s.n, -wi, s.uv);
+    if (cut_out) L *= opacity(*cut_out, textures, s.uv);
     if (L.is_black()) return std::nullopt;
     return LightSample{L, wi, s.p, s.n, s.pdf_area * r2 / cos_l, false, false};
   }
@@ -91,7 +100,13 @@ struct AreaLight {
     Vec3 n = normalize(ref + wi * t - s.c);
     Vec3 p = s.c + n * s.r;
     Vec3 ns = s.flip ? -n : n;
-    const Rgb L = emission ? Le * eval_texture(*emission, s.param(p)) : Le;
+    Rgb L = Le;
+    if (emission || cut_out) {
+      const Vec2 uv = s.param(p);
+      if (emission) L *= eval_texture(*emission, uv);
+      if (cut_out) L *= opacity(*cut_out, textures, uv);
+      if (L.is_black()) return std::nullopt;
+    }
     return LightSample{L, wi, p, ns, uniform_cone_pdf(cos_max), false, false};
   }
 

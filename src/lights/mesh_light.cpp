@@ -73,6 +73,10 @@ std::optional<LightSample> MeshLight::sample_point(size_t i, Vec3 ref, Vec2 u, f
   float cos_l = std::fabs(dot(n, wi));
   if (cos_l == 0) return std::nullopt;
   Rgb L = (two_sided || dot(n, -wi) > 0) ? radiance_at(i, sp.uv) : Rgb(0.0f);
+  if (cut_outs) {
+    const Material& m = (*cut_outs)[geometry->material_of(triangles[i])];
+    if (m.has_alpha()) L *= opacity(m, *textures, sp.uv);
+  }
   if (L.is_black()) return std::nullopt;
   return LightSample{L, wi, p, n, r2 / (cos_l * area_norm), false, false};
 }

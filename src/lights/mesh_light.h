@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lights/light_sample.h"
+#include "materials/opacity.h"
 #include "scene/mesh.h"
 #include "textures/texture.h"
 
@@ -28,6 +29,9 @@ struct MeshLight {
   std::vector<int32_t> texture;
   std::vector<Rgb> texture_mean;
   const std::vector<Texture>* textures = nullptr;  // the scene's, set by Scene::prepare
+  // The scene's materials, set by Scene::prepare when some are cut-outs: a sample on a
+  // triangle of a cut-out material carries its radiance times the opacity there (AreaLight).
+  const std::vector<Material>* cut_outs = nullptr;
 
   // Fills cdf and total_area from the mesh (call once the mesh is in world space), and with
   // `textures` set, each textured entry's texture_mean over its triangle.

@@ -38,12 +38,19 @@ void Scene::prepare() {
   accel.build(geometry, settings.accel);
   Bounds3 b = geometry.bounds();
   float radius = b.empty() ? 1.0f : 0.5f * length(b.extent());
+  const bool cut_outs = std::any_of(materials.begin(), materials.end(), [](const Material& m) { return m.has_alpha(); });
   for (Light& l : lights) {
     if (auto* m = std::get_if<MeshLight>(&l)) {
       m->textures = &textures;
+      m->cut_outs = cut_outs ? &materials : nullptr;
       m->finish(meshes[m->mesh]);
     }
-    if (auto* a = std::get_if<AreaLight>(&l)) a->emission = a->texture >= 0 ? &textures[size_t(a->texture)] : nullptr;
+    if (auto* a = std::get_if<AreaLight>(&l)) {
+      a->emission = a->texture >= 0 ? &textures[size_t(a->texture)] : nullptr;
+      const bool cut_out = a->material >= 0 && size_t(a->material) < materials.size() && materials[size_t(a->material)].has_alpha();
+      a->cut_out = cut_out ? &materials[size_t(a->material)] : nullptr;
+      a->textures = textures;
+    }
   }
   infinite_lights.clear();
   for (uint32_t i = 0; i < lights.size(); ++i) {

@@ -5,6 +5,8 @@
 #include <fmt/core.h>
 
 #include "core/error.h"
+#include <algorithm>
+#include <fstream>
 #include "test_util.h"
 
 namespace tray {
@@ -72,20 +74,107 @@ TEST(CutOut, ShadowRaysPassWithTheComplementOfTheOpacity) {
     }
 }
 
-// An emitter's material cannot be a cut-out: light sampling would send light from the holes.
-TEST(CutOut, EmittersCannotBeCutOuts) {
-  std::string json = R"({
-    "camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
-    "materials": [{"name": "veil", "type": "lambertian", "opacity": 0.5}],
-    "shapes": [{"type": "sphere", "material": "veil", "emission": {"radiance": 1}}]
-  })";
-  try {
-    parse_scene_json(json, "test.json");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("shapes[0].material"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("opacity"), std::string::npos) << e.what();
+// The irradiance at the origin (normal +y) from a uniform polygon of radiance 1 with these
+// corners, by Lambert's formula: half the sum over the edges of the angle each subtends times
+// the cosine between the normal and the normal of the edge's plane through the origin.
+double polygon_irradiance(const std::vector<Vec3>& corners) {
+  double e = 0;
+  for (size_t i = 0; i < corners.size(); ++i) {
+    const Vec3 a = normalize(corners[i]), b = normalize(corners[(i + 1) % corners.size()]);
+    const double angle = std::acos(std::clamp(double(dot(a, b)), -1.0, 1.0));
+    e += 0.5 * angle * double(normalize(cross(a, b)).y);
   }
+  return std::fabs(e);
+}
+
+// The plane of DirectLighting.DiscLitPlaneCentre seen around the point under the emitter's
+// centre: the mean of its pixels and their standard error.
+test::MeanSe centre_radiance(Scene scene) {
+  scene.prepare();
+  Film film(scene.settings.width, scene.settings.height);
+  RenderOptions opt;
+  opt.sample_end = uint64_t(scene.settings.spp);
+  render(scene, film, opt);
+  std::vector<double> v;
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x) v.push_back(pixel_mean(film, x, y, 0));
+  return test::mean_se(v);
+}
+
+std::string lit_plane_json(const std::string& material, const std::string& emitter, bool mis) {
+  return fmt::format(R"({{
+    "render": {{"resolution": [8, 8], "spp": 2048, "max_depth": 1, "seed": 5, "mis": {}}},
+    "camera": {{"fov": 0.02, "look_at": {{"eye": [0, 0.5, 3], "target": [0, 0, 0]}}}},
+    "materials": [{{"name": "m", "type": "lambertian", "albedo": 0.7}}, {}],
+    "shapes": [
+      {{"type": "quad", "corner": [-5, 0, 5], "edge_u": [10, 0, 0], "edge_v": [0, 0, -10], "material": "m"}},
+      {}
+    ]
+  }})", mis ? "true" : "false", material, emitter);
+}
+
+// An emitting cut-out sends its light where it is there: a disc light of opacity 0.4 gives the
+// plane below 0.4 of the opaque disc's rho Le sin^2(theta), through light samples alone (MIS
+// off: hits of BRDF rays on emitters are not counted) and through both strategies (MIS on,
+// where BRDF rays also pass through the disc with probability 0.6).
+TEST(CutOut, EmittersSendLightWhereTheyAreThere) {
+  const double rho = 0.7, Le = 3, R = 0.5, h = 1, a = 0.4;
+  for (bool mis : {false, true}) {
+    const std::string json = lit_plane_json(
+        R"({"name": "veil", "type": "lambertian", "albedo": 0, "opacity": 0.4})",
+        fmt::format(R"({{"type": "disc", "center": [0, {}, 0], "normal": [0, -1, 0], "radius": {}, "material": "veil",
+                        "emission": {{"radiance": {}}}}})", h, R, Le),
+        mis);
+    const auto [m, se] = centre_radiance(parse_scene_json(json, "test.json"));
+    const double expected = a * rho * Le * R * R / (R * R + h * h);
+    EXPECT_NEAR(m, expected, 5 * se) << "mis " << mis << ": standard error " << se;
+    EXPECT_LT(se, 3e-3 * expected);
+  }
+}
+
+// A textured opacity on a quad light: a checkerboard of one check across (u scaled by 2) is
+// transparent on one half of the square and opaque on the other, so the point under the
+// square's centre receives half its irradiance, which Lambert's formula gives.
+TEST(CutOut, TexturedEmittersSendLightFromTheirOpaqueParts) {
+  const double rho = 0.7, Le = 3, s = 0.4, h = 1;
+  const std::string json = lit_plane_json(
+      R"({"name": "half", "type": "lambertian", "albedo": 0,
+          "opacity": {"type": "checkerboard", "colors": [0, 1], "scale": [2, 1]}})",
+      fmt::format(R"({{"type": "quad", "corner": [{0}, {1}, {0}], "edge_u": [{2}, 0, 0], "edge_v": [0, 0, {2}], "material": "half",
+                      "emission": {{"radiance": {3}}}}})", -s, h, 2 * s, Le),
+      true);
+  const auto [m, se] = centre_radiance(parse_scene_json(json, "test.json"));
+  const float sf = float(s), hf = float(h);
+  const double E = polygon_irradiance({Vec3(-sf, hf, -sf), Vec3(sf, hf, -sf), Vec3(sf, hf, sf), Vec3(-sf, hf, sf)});
+  const double expected = rho / M_PI * Le * E / 2;
+  EXPECT_NEAR(m, expected, 5 * se) << "standard error " << se;
+  EXPECT_LT(se, 3e-3 * expected);
+}
+
+// The same for an emitting mesh (a mesh light of two triangles) of opacity 0.4.
+TEST(CutOut, EmittingMeshesSendLightWhereTheyAreThere) {
+  const double rho = 0.7, Le = 3, s = 0.4, h = 1, a = 0.4;
+  const auto dir = test::temp_dir("cut-out-mesh-light");
+  {
+    std::ofstream obj(dir / "square.obj");
+    obj << fmt::format("v {0} {1} {0}\nv {2} {1} {0}\nv {2} {1} {2}\nv {0} {1} {2}\nf 1 2 3\nf 1 3 4\n", -s, h, s);
+  }
+  for (bool mis : {false, true}) {
+    const std::string json = lit_plane_json(
+        R"({"name": "veil", "type": "lambertian", "albedo": 0, "opacity": 0.4})",
+        fmt::format(R"({{"type": "mesh", "file": "square.obj", "material": "veil", "emission": {{"radiance": {}, "two_sided": true}}}})", Le),
+        mis);
+    Scene scene = parse_scene_json(json, (dir / "scene.json").string());
+    ASSERT_EQ(scene.lights.size(), 1u);
+    ASSERT_TRUE(std::holds_alternative<MeshLight>(scene.lights[0]));
+    const auto [m, se] = centre_radiance(std::move(scene));
+    const float sf = float(s), hf = float(h);
+    const double E = polygon_irradiance({Vec3(-sf, hf, -sf), Vec3(sf, hf, -sf), Vec3(sf, hf, sf), Vec3(-sf, hf, sf)});
+    const double expected = a * rho / M_PI * Le * E;
+    EXPECT_NEAR(m, expected, 5 * se) << "mis " << mis << ": standard error " << se;
+    EXPECT_LT(se, 3e-3 * expected);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

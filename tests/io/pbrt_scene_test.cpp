@@ -580,7 +580,8 @@ MakeNamedMaterial "lacquer" "string type" "coatedconductor" "float interface.eta
 }
 
 // A shape's alpha makes a cut-out copy of its material, shared by shapes with the same alpha;
-// a float checkerboard or image stays a texture; emitters stay opaque, with a warning.
+// a float checkerboard or image stays a texture; an emitter is a cut-out too, and its light
+// knows its material (whose opacity weighs its samples).
 TEST_F(PbrtScene, ShapeAlphaMakesCutOuts) {
   PbrtLoad l = load(R"(WorldBegin
 Texture "mask" "float" "checkerboard" "float tex1" 0 "float tex2" 1
@@ -604,8 +605,10 @@ AttributeEnd
   EXPECT_EQ(check.a, Rgb(0.0f));
   EXPECT_EQ(check.b, Rgb(1.0f));
   EXPECT_FALSE(mat(3).has_alpha());
-  EXPECT_FALSE(mat(4).has_alpha());
-  EXPECT_NE(warning(l, "scene.pbrt:10: warning: Shape \"sphere\": alpha does not apply to emitters"), "");
+  EXPECT_EQ(mat(4).alpha(), 0.5f);
+  ASSERT_EQ(l.scene.lights.size(), 1u);
+  EXPECT_EQ(std::get<AreaLight>(l.scene.lights[0]).material, int32_t(l.scene.shapes[4].material));
+  EXPECT_EQ(warning(l, "alpha"), "");
 }
 
 // "normalmap" reads the image as linear (pbrt-v4's rule), once for every material naming it.

@@ -231,7 +231,7 @@ TEST_F(SceneMesh, MtlModelsAndDiffuseTexturesBecomeMaterials) {
 }
 
 // MTL cut-outs: d in (0, 1) is a constant opacity, map_d a mask (its grey value here, read as
-// data), d 0 without a mask is taken as opaque; glass and emitters are never cut out.
+// data), d 0 without a mask is taken as opaque; glass is never cut out, emitters are.
 TEST_F(SceneMesh, MtlDissolveAndMasksMakeCutOuts) {
   Image mask;
   mask.width = 4, mask.height = 1;
@@ -259,7 +259,9 @@ TEST_F(SceneMesh, MtlDissolveAndMasksMakeCutOuts) {
   EXPECT_EQ(eval_texture_alpha(t, Vec2(0.75f, 0.5f)), 1.0f);
   EXPECT_FALSE(mat(2).has_alpha());
   EXPECT_FALSE(mat(3).has_alpha());
-  EXPECT_FALSE(mat(4).has_alpha());
+  EXPECT_EQ(mat(4).alpha_texture(), mat(1).alpha_texture());
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(std::get<MeshLight>(s.lights[0]).triangles, std::vector<uint32_t>{4});
   // norm: a normal map, read as data, for any model.
   write("normals.mtl", "newmtl bumpy\nKd 0.5 0.5 0.5\nnorm -s 2 2 1 mask.png\nnewmtl clear\nillum 7\nnorm mask.png\n");
   write("normals.obj", "mtllib normals.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
