@@ -143,9 +143,11 @@ int run_converge(const ConvergeArgs& args) {
     if (args.csv) check_folder(*args.csv);
     if (args.plot) check_folder(*args.plot);
 
+    if (args.up && !is_mesh_file(args.scene))
+      throw InputError(fmt::format("--up: only for a mesh rendered on its own (.obj, .ply, .ply.gz); {} is a scene, which says where up is", args.scene));
     Image reference = read_any_image(args.reference);
     Scene scene = is_pbrt_scene(args.scene)   ? load_scene_pbrt(args.scene)
-                  : is_mesh_file(args.scene) ? mesh_preview_scene(args.scene)
+                  : is_mesh_file(args.scene) ? mesh_preview_scene(args.scene, nullptr, args.up.value_or("y"))
                                              : load_scene_json(args.scene);
     scene.settings.width = reference.width;
     scene.settings.height = reference.height;

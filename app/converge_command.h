@@ -21,6 +21,7 @@ struct ConvergeArgs {
   int repeat = 1;                             // renders per measurement; the fastest time counts
   bool cpu_time = false;                      // the process's CPU time instead of the wall clock
   bool quiet = false;
+  std::optional<std::string> up;              // a mesh on its own: its axis that points up
 };
 
 // Returns 0, 2 for bad input or 1 for any other failure.

@@ -74,13 +74,14 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
 
   tray::ConvergeArgs ca;
   auto* converge = app.add_subcommand("converge", "Error against a reference versus time, at 1, 2, 4, ... spp, per sampler and denoiser");
-  converge->add_option("scene", ca.scene, "Scene file")->required();
+  converge->add_option("scene", ca.scene, "Scene file (.json or .pbrt), or a mesh (.obj, .ply, .ply.gz) in the default scene of render")->required();
   converge->add_option("--ref", ca.reference, "Reference image (.exr, .hdr, .pfm, .png or .jpg); the renders take its size")->required();
   converge->add_option("--sampler", ca.samplers, "Samplers, comma-separated: independent, stratified, lhs, sobol")->delimiter(',');
   converge->add_option("--denoise", ca.denoisers, "Denoisers, comma-separated: none, jensen, atrous")->delimiter(',');
   converge->add_option("--max-spp", ca.max_spp, "Largest sample count (default 64)")->check(CLI::Range(1, 1 << 24));
   converge->add_option("--csv", ca.csv, "Write the measurements as CSV (sampler,denoiser,spp,seconds,relmse,rmse)");
   converge->add_option("--plot", ca.plot, "Write the relMSE-versus-time log-log plot as SVG");
+  converge->add_option("--up", ca.up, "For a mesh on its own: its axis that points up, as for render");
   converge->add_option("--threads", ca.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 4096));
   converge->add_option("--repeat", ca.repeat, "Render each measurement this many times and keep the fastest time (default 1)")->check(CLI::Range(1, 1000));
   converge->add_flag("--cpu-time", ca.cpu_time, "Measure the process's CPU time (all threads) instead of the wall clock: steadier on a shared machine");

@@ -92,6 +92,30 @@ TEST_F(ConvergeCli, BadArgumentsExitWithStatusTwo) {
   EXPECT_EQ(m.status, 2) << m.output;
 }
 
+// A mesh on its own takes --up as tray render does: a slab thin along x lies flat with x up and
+// converges to the reference rendered so; stood on its edge (the default, y up) it does not.
+// (At 64 spp the first measures 0.004, its noise; the second 0.013.)
+TEST_F(ConvergeCli, MeshesOnTheirOwnTakeTheUpAxisOfRender) {
+  std::ofstream(path("slab.obj")) << "v 0 0 0\nv 0 6 0\nv 0 6 6\nv 0 0 6\nv 0.2 0 0\nv 0.2 6 0\nv 0.2 6 6\nv 0.2 0 6\n"
+                                     "f 1 2 3 4\nf 5 8 7 6\nf 1 5 6 2\nf 2 6 7 3\nf 3 7 8 4\nf 4 8 5 1\n";
+  auto ref = test::run(test::tray_binary() + " render '" + path("slab.obj") + "' --up x --resolution 48x48 --spp 1024 -o '" +
+                       path("ref.exr") + "' -q");
+  ASSERT_EQ(ref.status, 0) << ref.output;
+  auto relmse = [&](const std::string& up) {
+    auto r = test::run(test::tray_binary() + " converge '" + path("slab.obj") + "' --ref '" + path("ref.exr") + "' " + up +
+                       " --max-spp 64 --csv '" + path("c.csv") + "' -q");
+    EXPECT_EQ(r.status, 0) << r.output;
+    auto rows = read_csv(path("c.csv"));
+    return rows.size() == 8 ? std::stod(rows[7][4]) : -1.0;  // 1, 2, ..., 64 spp
+  };
+  const double stood = relmse("--up x"), lying = relmse("");
+  EXPECT_GT(stood, 0);
+  EXPECT_LT(stood * 2, lying) << stood << " against " << lying;
+  auto scene_up = test::run(test::tray_binary() + " converge '" + scene + "' --ref '" + path("ref.exr") + "' --up z");
+  EXPECT_EQ(scene_up.status, 2) << scene_up.output;
+  EXPECT_NE(scene_up.output.find("--up: only for a mesh"), std::string::npos) << scene_up.output;
+}
+
 TEST_F(ConvergeCli, RenderDenoiseWritesTheFilteredAndTheNoisyImage) {
   for (const char* d : {"jensen", "atrous"}) {
     std::string out = path(std::string(d) + ".exr");
