@@ -34,8 +34,9 @@ struct AreaLight {
     return emission ? Le * eval_texture(*emission, uv) : Le;
   }
   bool faces(Vec3 n, Vec3 w) const { return two_sided || dot(n, w) > 0; }
-  // The radiance averaged over the surface.
-  Rgb mean_radiance() const { return Le * texture_mean; }
+  // The radiance averaged over the surface (of a cut-out, times its constant opacity; an
+  // opacity texture is not averaged), which weighs the light's choice.
+  Rgb mean_radiance() const { return Le * texture_mean * (cut_out ? cut_out->alpha() : 1.0f); }
 
   std::optional<LightSample> sample_li(Vec3 ref, Vec2 u) const {
     if (const Sphere* s = std::get_if<Sphere>(&shape)) {

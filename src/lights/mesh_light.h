@@ -46,8 +46,13 @@ struct MeshLight {
     if (texture.empty() || texture[s] < 0) return radiance[s];
     return radiance[s] * eval_texture((*textures)[size_t(texture[s])], uv);
   }
-  // Entry s's radiance averaged over the surface (with its texture's mean).
-  Rgb mean_radiance(size_t s) const { return texture.empty() ? radiance[s] : radiance[s] * texture_mean[s]; }
+  // Entry s's radiance averaged over the surface (with its texture's mean, and of a cut-out
+  // its constant opacity), which weighs its choice.
+  Rgb mean_radiance(size_t s) const {
+    Rgb L = texture.empty() ? radiance[s] : radiance[s] * texture_mean[s];
+    if (cut_outs) L *= (*cut_outs)[geometry->material_of(triangles[s])].alpha();
+    return L;
+  }
 
   // The entry of mesh triangle tri in `triangles` (-1 when it does not emit).
   int32_t slot_of(uint32_t tri) const { return slot.empty() ? int32_t(tri) : slot[tri]; }

@@ -167,6 +167,12 @@ TEST(CutOut, EmittingMeshesSendLightWhereTheyAreThere) {
     Scene scene = parse_scene_json(json, (dir / "scene.json").string());
     ASSERT_EQ(scene.lights.size(), 1u);
     ASSERT_TRUE(std::holds_alternative<MeshLight>(scene.lights[0]));
+    {
+      // Its power, which weighs its choice among lights, counts the opacity (two-sided: 2 pi).
+      Scene prepared = parse_scene_json(json, (dir / "scene.json").string());
+      prepared.prepare();
+      EXPECT_NEAR(power(prepared.lights[0]), a * Le * 4 * s * s * 2 * M_PI, 1e-5);
+    }
     const auto [m, se] = centre_radiance(std::move(scene));
     const float sf = float(s), hf = float(h);
     const double E = polygon_irradiance({Vec3(-sf, hf, -sf), Vec3(sf, hf, -sf), Vec3(sf, hf, sf), Vec3(-sf, hf, sf)});
@@ -175,6 +181,23 @@ TEST(CutOut, EmittingMeshesSendLightWhereTheyAreThere) {
     EXPECT_LT(se, 3e-3 * expected);
   }
   std::filesystem::remove_all(dir);
+}
+
+// The choice among lights weighs an emitter's constant opacity: of two equal quad lights, the
+// one of opacity 0.25 is picked a fifth of the time (power selection).
+TEST(CutOut, LightChoiceWeighsTheOpacity) {
+  Scene scene = parse_scene_json(R"({
+    "render": {"light_selection": "power"},
+    "camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
+    "materials": [{"name": "veil", "type": "lambertian", "albedo": 0, "opacity": 0.25}],
+    "shapes": [{"type": "quad", "corner": [-2, 1, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "emission": {"radiance": 1}},
+               {"type": "quad", "corner": [1, 1, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "material": "veil",
+                "emission": {"radiance": 1}}]
+  })", "test.json");
+  scene.prepare();
+  ASSERT_EQ(scene.lights.size(), 2u);
+  EXPECT_NEAR(power(scene.lights[1]) / power(scene.lights[0]), 0.25, 1e-6);
+  EXPECT_NEAR(scene.light_sampler.probability(1, -1, Vec3(0.0f), Vec3(0, 1, 0)), 0.2, 1e-6);
 }
 
 }  // namespace
