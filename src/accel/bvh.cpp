@@ -273,12 +273,21 @@ bool Bvh::simd_available() {
 #endif
 }
 
+// A new leaf's code: its index, and whether some of its lanes are not triangles. Its lanes are
+// filled by fill_leaf once the tree is laid out, all leaves in parallel: gathering the
+// triangles' vertices is most of the time of a large mesh's layout.
 uint32_t Bvh::make_leaf(const uint32_t* prims, uint32_t count) {
   if (count == 0 || count > 4) throw std::logic_error("bvh: a leaf holds 1 to 4 primitives");
   if (m_leaves.size() >= kMaxLeaves) throw std::length_error("the bvh holds at most 2^30 leaves");
-  Leaf4& leaf = m_leaves.emplace_back();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
+  m_leaves.emplace_back();
   uint32_t code = kLeaf | uint32_t(m_leaves.size() - 1);
+  for (uint32_t lane = 0; lane < count; ++lane)
+    if (!m_geometry.is_triangle(prims[lane])) code |= kHasShapes;
+  return code;
+}
+
+void Bvh::fill_leaf(Leaf4& leaf, const uint32_t* prims, uint32_t count) const {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   for (uint32_t lane = 0; lane < 4; ++lane) {
     for (auto& coord : leaf.v) coord[lane] = nan;
     leaf.prim[lane] = kNoPrim;
@@ -291,10 +300,8 @@ uint32_t Bvh::make_leaf(const uint32_t* prims, uint32_t count) {
       leaf.prim[lane] = prim;
     } else {
       leaf.prim[lane] = prim | kShapeLane;
-      code |= kHasShapes;
     }
   }
-  return code;
 }
 
 void Bvh::build(const SceneGeometry& g) {
@@ -314,7 +321,12 @@ void Bvh::build(const SceneGeometry& g) {
   BinaryBvh bin = build_binary_bvh(boxes, opt);
   m_nodes.reserve(bin.node_count / 4 + 2);
   m_leaves.reserve(bin.node_count / 2 + 1);
-  auto leaf = [&](uint32_t begin, uint32_t count) { return make_leaf(bin.order.data() + begin, count); };
+  std::vector<std::pair<uint32_t, uint32_t>> ranges;  // each leaf's range of bin.order
+  ranges.reserve(bin.node_count / 2 + 1);
+  auto leaf = [&](uint32_t begin, uint32_t count) {
+    ranges.emplace_back(begin, count);
+    return make_leaf(bin.order.data() + begin, count);
+  };
   if (bin.root->is_leaf()) {
     // A single leaf still gets a node, so traversal always starts at node 0.
     m_nodes.emplace_back();
@@ -324,6 +336,8 @@ void Bvh::build(const SceneGeometry& g) {
   } else {
     collapse(bin.root, m_nodes, leaf);
   }
+  tbb::parallel_for(size_t(0), m_leaves.size(),
+                    [&](size_t i) { fill_leaf(m_leaves[i], bin.order.data() + ranges[i].first, ranges[i].second); });
   m_nodes.shrink_to_fit();
   m_leaves.shrink_to_fit();
 }

@@ -73,6 +73,7 @@ class Bvh {
   template <bool kSimd, bool kAnyHit>
   bool test_leaf(uint32_t code, const Ray& ray, const RayShear& shear, float& t_max, Hit* hit) const;
   uint32_t make_leaf(const uint32_t* prims, uint32_t count);
+  void fill_leaf(Leaf4& leaf, const uint32_t* prims, uint32_t count) const;
 
   SceneGeometry m_geometry;
   std::vector<Node> m_nodes;
