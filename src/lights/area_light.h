@@ -27,6 +27,7 @@ struct AreaLight {
   int32_t material = -1;
   const Material* cut_out = nullptr;
   std::span<const Texture> textures{};
+  float mean_opacity = 1;  // the cut-out's opacity averaged over its texture
 
   // Emitted radiance leaving a point with normal n and coordinates uv in direction w.
   Rgb emitted(Vec3 n, Vec3 w, Vec2 uv) const {
@@ -34,9 +35,9 @@ struct AreaLight {
     return emission ? Le * eval_texture(*emission, uv) : Le;
   }
   bool faces(Vec3 n, Vec3 w) const { return two_sided || dot(n, w) > 0; }
-  // The radiance averaged over the surface (of a cut-out, times its constant opacity; an
-  // opacity texture is not averaged), which weighs the light's choice.
-  Rgb mean_radiance() const { return Le * texture_mean * (cut_out ? cut_out->alpha() : 1.0f); }
+  // The radiance averaged over the surface (of a cut-out, times its mean opacity), which
+  // weighs the light's choice.
+  Rgb mean_radiance() const { return Le * texture_mean * mean_opacity; }
 
   std::optional<LightSample> sample_li(Vec3 ref, Vec2 u) const {
     if (const Sphere* s = std::get_if<Sphere>(&shape)) {

@@ -32,6 +32,7 @@ struct MeshLight {
   // The scene's materials, set by Scene::prepare when some are cut-outs: a sample on a
   // triangle of a cut-out material carries its radiance times the opacity there (AreaLight).
   const std::vector<Material>* cut_outs = nullptr;
+  const std::vector<float>* mean_opacity = nullptr;  // Scene::mean_opacity, with cut_outs
 
   // Fills cdf and total_area from the mesh (call once the mesh is in world space), and with
   // `textures` set, each textured entry's texture_mean over its triangle.
@@ -47,10 +48,10 @@ struct MeshLight {
     return radiance[s] * eval_texture((*textures)[size_t(texture[s])], uv);
   }
   // Entry s's radiance averaged over the surface (with its texture's mean, and of a cut-out
-  // its constant opacity), which weighs its choice.
+  // its mean opacity), which weighs its choice.
   Rgb mean_radiance(size_t s) const {
     Rgb L = texture.empty() ? radiance[s] : radiance[s] * texture_mean[s];
-    if (cut_outs) L *= (*cut_outs)[geometry->material_of(triangles[s])].alpha();
+    if (mean_opacity) L *= (*mean_opacity)[geometry->material_of(triangles[s])];
     return L;
   }
 

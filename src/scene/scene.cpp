@@ -39,16 +39,22 @@ void Scene::prepare() {
   Bounds3 b = geometry.bounds();
   float radius = b.empty() ? 1.0f : 0.5f * length(b.extent());
   const bool cut_outs = std::any_of(materials.begin(), materials.end(), [](const Material& m) { return m.has_alpha(); });
+  mean_opacity.clear();
+  if (cut_outs)
+    for (const Material& m : materials)
+      mean_opacity.push_back(m.alpha() * (m.alpha_texture() >= 0 ? texture_alpha_mean(textures[size_t(m.alpha_texture())]) : 1.0f));
   for (Light& l : lights) {
     if (auto* m = std::get_if<MeshLight>(&l)) {
       m->textures = &textures;
       m->cut_outs = cut_outs ? &materials : nullptr;
+      m->mean_opacity = cut_outs ? &mean_opacity : nullptr;
       m->finish(meshes[m->mesh]);
     }
     if (auto* a = std::get_if<AreaLight>(&l)) {
       a->emission = a->texture >= 0 ? &textures[size_t(a->texture)] : nullptr;
       const bool cut_out = a->material >= 0 && size_t(a->material) < materials.size() && materials[size_t(a->material)].has_alpha();
       a->cut_out = cut_out ? &materials[size_t(a->material)] : nullptr;
+      a->mean_opacity = cut_out ? mean_opacity[size_t(a->material)] : 1.0f;
       a->textures = textures;
     }
   }

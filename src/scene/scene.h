@@ -67,6 +67,9 @@ struct Scene {
   std::vector<Texture> textures;
   std::vector<Light> lights;
   std::vector<uint32_t> infinite_lights;  // indices into lights, for rays that escape
+  // Each material's opacity averaged over its texture (empty without cut-outs), which weighs
+  // the choice of an emitting cut-out among the lights. Set by prepare().
+  std::vector<float> mean_opacity;
   LightSampler light_sampler;
   RenderSettings settings;
   std::string source;  // the file it came from

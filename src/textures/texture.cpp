@@ -76,4 +76,13 @@ Rgb texture_mean(const Texture& t) {
   return Rgb(float(sum[0] / n), float(sum[1] / n), float(sum[2] / n));
 }
 
+float texture_alpha_mean(const Texture& t) {
+  const ImageTexture* img = std::get_if<ImageTexture>(&t);
+  if (img && img->opaque) return 1;
+  if (!img || !img->alpha) return texture_mean(t).average();
+  double sum = 0;
+  for (float a : *img->alpha) sum += a;
+  return img->alpha->empty() ? 0.0f : float(sum / double(img->alpha->size()));
+}
+
 }  // namespace tray

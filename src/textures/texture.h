@@ -82,6 +82,8 @@ using Texture = std::variant<ConstantTexture, ImageTexture, CheckerboardTexture,
 
 // The texture's mean over the unit square of (u, v): the texels' mean for images.
 Rgb texture_mean(const Texture& t);
+// The mean of eval_texture_alpha over the texture (an image's alpha channel when it has one).
+float texture_alpha_mean(const Texture& t);
 
 inline Rgb eval_texture(const Texture& t, Vec2 uv) { return std::visit([&](const auto& x) { return x.eval(uv); }, t); }
 // A texture as a cut-out mask: an image's alpha channel, or else the average of its colour

@@ -183,21 +183,26 @@ TEST(CutOut, EmittingMeshesSendLightWhereTheyAreThere) {
   std::filesystem::remove_all(dir);
 }
 
-// The choice among lights weighs an emitter's constant opacity: of two equal quad lights, the
-// one of opacity 0.25 is picked a fifth of the time (power selection).
+// The choice among lights weighs an emitter's mean opacity: of two equal quad lights, the one
+// of opacity 0.25 is picked a fifth of the time (power selection); a checkerboard of opacities
+// 0 and 0.5 halves a third one's power twice.
 TEST(CutOut, LightChoiceWeighsTheOpacity) {
   Scene scene = parse_scene_json(R"({
     "render": {"light_selection": "power"},
     "camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
-    "materials": [{"name": "veil", "type": "lambertian", "albedo": 0, "opacity": 0.25}],
+    "materials": [{"name": "veil", "type": "lambertian", "albedo": 0, "opacity": 0.25},
+                  {"name": "checks", "type": "lambertian", "albedo": 0, "opacity": {"type": "checkerboard", "colors": [0, 0.5]}}],
     "shapes": [{"type": "quad", "corner": [-2, 1, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "emission": {"radiance": 1}},
                {"type": "quad", "corner": [1, 1, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "material": "veil",
+                "emission": {"radiance": 1}},
+               {"type": "quad", "corner": [4, 1, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "material": "checks",
                 "emission": {"radiance": 1}}]
   })", "test.json");
   scene.prepare();
-  ASSERT_EQ(scene.lights.size(), 2u);
+  ASSERT_EQ(scene.lights.size(), 3u);
   EXPECT_NEAR(power(scene.lights[1]) / power(scene.lights[0]), 0.25, 1e-6);
-  EXPECT_NEAR(scene.light_sampler.probability(1, -1, Vec3(0.0f), Vec3(0, 1, 0)), 0.2, 1e-6);
+  EXPECT_NEAR(power(scene.lights[2]) / power(scene.lights[0]), 0.25, 1e-6);
+  EXPECT_NEAR(scene.light_sampler.probability(1, -1, Vec3(0.0f), Vec3(0, 1, 0)), 0.25 / 1.5, 1e-6);
 }
 
 }  // namespace

@@ -47,6 +47,23 @@ TEST(Texture, ImageIsBilinearBetweenTexelCentresAndRepeats) {
   EXPECT_TRUE(t.eval(Vec2(1e20f, -3e19f)).is_finite());
 }
 
+// The mean opacity of a mask: an image's alpha channel, 1 for an image marked opaque, else the
+// average of the colour (a grey mask, a checkerboard).
+TEST(Texture, AlphaMeanIsTheMeanOfEvalAlpha) {
+  auto texels = std::make_shared<std::vector<Rgb>>(std::vector<Rgb>{Rgb(0.2f), Rgb(0.4f)});
+  ImageTexture grey{2, 1, texels, {}};
+  EXPECT_NEAR(texture_alpha_mean(Texture(grey)), 0.3f, 1e-6f);
+  ImageTexture masked = grey;
+  masked.alpha = std::make_shared<std::vector<float>>(std::vector<float>{0.1f, 0.7f});
+  EXPECT_NEAR(texture_alpha_mean(Texture(masked)), 0.4f, 1e-6f);
+  ImageTexture solid = grey;
+  solid.opaque = true;
+  EXPECT_EQ(texture_alpha_mean(Texture(solid)), 1.0f);
+  CheckerboardTexture checks;
+  checks.a = Rgb(0.0f), checks.b = Rgb(1.0f, 0.5f, 0.0f);
+  EXPECT_NEAR(texture_alpha_mean(Texture(checks)), 0.25f, 1e-6f);
+}
+
 // Outside the unit square an image repeats, keeps its edge texels (clamp) or is black, which
 // it blends with the edge over the last half texel; huge coordinates stay finite in each mode.
 TEST(Texture, ImageWrapModes) {
