@@ -40,9 +40,19 @@ void Scene::prepare() {
   float radius = b.empty() ? 1.0f : 0.5f * length(b.extent());
   const bool cut_outs = std::any_of(materials.begin(), materials.end(), [](const Material& m) { return m.has_alpha(); });
   mean_opacity.clear();
-  if (cut_outs)
-    for (const Material& m : materials)
-      mean_opacity.push_back(m.alpha() * (m.alpha_texture() >= 0 ? texture_alpha_mean(textures[size_t(m.alpha_texture())]) : 1.0f));
+  if (cut_outs) {
+    // Each mask's mean once: many cut-out materials may share one large image.
+    std::vector<float> texture_alpha(textures.size(), -1.0f);
+    for (const Material& m : materials) {
+      float a = m.alpha();
+      if (m.alpha_texture() >= 0) {
+        float& t = texture_alpha[size_t(m.alpha_texture())];
+        if (t < 0) t = texture_alpha_mean(textures[size_t(m.alpha_texture())]);
+        a *= t;
+      }
+      mean_opacity.push_back(a);
+    }
+  }
   for (Light& l : lights) {
     if (auto* m = std::get_if<MeshLight>(&l)) {
       m->textures = &textures;
