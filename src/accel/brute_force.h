@@ -10,23 +10,16 @@ class BruteForce {
   bool intersect(const Ray& ray, Hit& hit) const {
     bool found = false;
     Ray r = ray;
-    for (uint32_t i = 0; i < m_geometry.count(); ++i) {
-      float t;
-      Vec2 uv;
-      if (m_geometry.intersect(i, r, t, uv)) {
-        r.t_max = t;
-        hit = {t, i, uv};
+    for (uint32_t i = 0; i < m_geometry.count(); ++i)
+      if (m_geometry.intersect(i, r, hit)) {
+        r.t_max = hit.t;
         found = true;
       }
-    }
     return found;
   }
   bool occluded(const Ray& ray) const {
-    for (uint32_t i = 0; i < m_geometry.count(); ++i) {
-      float t;
-      Vec2 uv;
-      if (m_geometry.intersect(i, ray, t, uv)) return true;
-    }
+    for (uint32_t i = 0; i < m_geometry.count(); ++i)
+      if (m_geometry.occludes(i, ray)) return true;
     return false;
   }
   size_t memory_bytes() const { return 0; }

@@ -432,11 +432,11 @@ inline bool Bvh::test_leaf(uint32_t code, const Ray& ray, const RayShear& shear,
       uint32_t prim = leaf.prim[l];
       if (prim == kNoPrim || !(prim & kShapeLane)) continue;
       prim &= ~kShapeLane;
-      if (m_geometry.intersect(prim, Ray{ray.o, ray.d, t_max}, t, uv)) {
-        if constexpr (kAnyHit) return true;
+      if constexpr (kAnyHit) {
+        if (m_geometry.occludes(prim, Ray{ray.o, ray.d, t_max})) return true;
+      } else if (m_geometry.intersect(prim, Ray{ray.o, ray.d, t_max}, *hit)) {
         found = true;
-        t_max = t;
-        *hit = {t, prim, uv};
+        t_max = hit->t;
       }
     }
   return found;

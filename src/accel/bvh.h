@@ -7,8 +7,8 @@
 // all 8 boxes at once with AVX2; a scalar kernel does the same work without SIMD. A leaf holds
 // up to 4 primitives in the lanes of one Leaf4: triangles keep their vertices there, as
 // structures of arrays, and are tested four at a time with the watertight algorithm of Woop,
-// Benthin and Wald 2013 (the ray's shear computed once per ray); other shapes are tested
-// through the scene geometry. The SAH counts leaves in blocks of four, so leaves fill up.
+// Benthin and Wald 2013 (the ray's shear computed once per ray); other shapes and instances
+// are tested through the scene geometry. The SAH counts leaves in blocks of four, so leaves fill up.
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -1,8 +1,8 @@
 // Intel Embree 3 behind tray's accelerator interface (see embree.h).
 //
 // The scene holds at most two Embree geometries: geomID 0, every triangle primitive (shape
-// triangles and mesh triangles) in one indexed triangle mesh; geomID 1, every other shape as a
-// user primitive whose callbacks call SceneGeometry::intersect. Tables map Embree's primID back
+// triangles and mesh triangles) in one indexed triangle mesh; geomID 1, every other shape and
+// every object instance as a user primitive whose callbacks call SceneGeometry::intersect. Tables map Embree's primID back
 // to tray's primitive number.
 //
 // Interval: tray's rays cover t in (0, t_max); Embree reports hits in (tnear, tfar]. So tnear = 0
@@ -15,6 +15,8 @@
 // RTC_BUILD_QUALITY_HIGH (SAH with spatial splits). Each accelerator owns its device, so the
 // device's memory monitor counts exactly this accelerator's memory.
 #include "accel/embree.h"
+
+#include <bit>
 
 #include <stdexcept>
 
@@ -137,15 +139,16 @@ void EmbreeAccel::Impl::user_intersect(const RTCIntersectFunctionNArguments* arg
   RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, args->N);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    float t;
-    Vec2 uv;
-    if (!impl->geometry.intersect(prim, lane_ray(rays, args->N, i), t, uv)) continue;
-    RTCRayN_tfar(rays, args->N, i) = t;
-    RTCHitN_Ng_x(hits, args->N, i) = 0;  // tray computes normals from the primitive itself
+    Hit hit;
+    if (!impl->geometry.intersect(prim, lane_ray(rays, args->N, i), hit)) continue;
+    RTCRayN_tfar(rays, args->N, i) = hit.t;
+    // Tray computes normals from the primitive itself: Ng carries an instance's inner
+    // primitive instead (its bits in x).
+    RTCHitN_Ng_x(hits, args->N, i) = std::bit_cast<float>(hit.inner);
     RTCHitN_Ng_y(hits, args->N, i) = 0;
     RTCHitN_Ng_z(hits, args->N, i) = 0;
-    RTCHitN_u(hits, args->N, i) = uv.x;
-    RTCHitN_v(hits, args->N, i) = uv.y;
+    RTCHitN_u(hits, args->N, i) = hit.uv.x;
+    RTCHitN_v(hits, args->N, i) = hit.uv.y;
     RTCHitN_primID(hits, args->N, i) = args->primID;
     RTCHitN_geomID(hits, args->N, i) = args->geomID;
     RTCHitN_instID(hits, args->N, i, 0) = args->context->instID[0];
@@ -157,9 +160,7 @@ void EmbreeAccel::Impl::user_occluded(const RTCOccludedFunctionNArguments* args)
   uint32_t prim = impl->user_prim[args->primID];
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    float t;
-    Vec2 uv;
-    if (impl->geometry.intersect(prim, lane_ray(args->ray, args->N, i), t, uv))
+    if (impl->geometry.occludes(prim, lane_ray(args->ray, args->N, i)))
       RTCRayN_tfar(args->ray, args->N, i) = -kInfinity;  // Embree's mark of an occluded ray
   }
 }
@@ -271,7 +272,7 @@ bool EmbreeAccel::intersect(const Ray& ray, Hit& hit) const {
   rtcIntersect1(m->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   if (rh.hit.geomID == kUserGeometry) {
-    hit = {rh.ray.tfar, m->user_prim[rh.hit.primID], Vec2(rh.hit.u, rh.hit.v)};
+    hit = {rh.ray.tfar, m->user_prim[rh.hit.primID], Vec2(rh.hit.u, rh.hit.v), std::bit_cast<uint32_t>(rh.hit.Ng_x)};
     return true;
   }
   // Embree's u, v are the barycentrics of vertices 1 and 2, as tray's. Its t comes from the
@@ -290,9 +291,8 @@ bool EmbreeAccel::intersect(const Ray& ray, Hit& hit) const {
   Vec3 ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
   hit = {t, ref.prim, Vec2(rh.hit.u, rh.hit.v)};
   if ((t * length(ray.d) + ref.size) * length(ng) > 8 * t * std::fabs(dot(ng, ray.d))) {
-    Vec2 uv;
     // In the rare case where the two tests disagree right on an edge, Embree's result stays.
-    if (m->geometry.intersect(ref.prim, ray, t, uv)) hit = {t, ref.prim, uv};
+    m->geometry.intersect(ref.prim, ray, hit);
   }
   return true;
 }

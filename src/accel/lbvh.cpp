@@ -232,19 +232,20 @@ bool Lbvh::traverse(const Ray& ray, Hit* hit) const {
         const uint32_t prim = m_order[base + uint32_t(lanes[i])];
         float t;
         Vec2 uv;
-        bool h;
         if (m_geometry.is_triangle(prim)) {
           Vec3 a, b, c;
           m_geometry.triangle(prim, a, b, c);
-          h = intersect_triangle(ray.o, shear, t_max, a, b, c, t, uv);
-        } else {
-          h = m_geometry.intersect(prim, Ray{ray.o, ray.d, t_max}, t, uv);
-        }
-        if (h) {
-          if constexpr (kAnyHit) return true;
+          if (intersect_triangle(ray.o, shear, t_max, a, b, c, t, uv)) {
+            if constexpr (kAnyHit) return true;
+            found = true;
+            t_max = t;
+            *hit = {t, prim, uv};
+          }
+        } else if constexpr (kAnyHit) {
+          if (m_geometry.occludes(prim, Ray{ray.o, ray.d, t_max})) return true;
+        } else if (m_geometry.intersect(prim, Ray{ray.o, ray.d, t_max}, *hit)) {
           found = true;
-          t_max = t;
-          *hit = {t, prim, uv};
+          t_max = hit->t;
         }
       }
     } else if (nh > 0) {

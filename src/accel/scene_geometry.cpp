@@ -6,6 +6,7 @@
 
 #include "core/hash_permute.h"
 #include "materials/opacity.h"
+#include "scene/instance.h"
 
 namespace tray {
 
@@ -14,18 +15,22 @@ uint32_t SceneGeometry::mesh_by_search(uint32_t local) const {
 }
 
 SceneGeometry::SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh> meshes, std::span<const Material> materials,
-                             std::span<const Texture> textures)
-    : m_shapes(shapes), m_meshes(meshes), m_materials(materials), m_textures(textures) {
+                             std::span<const Texture> textures, std::span<const Instance> instances, std::span<const Object> objects)
+    : m_shapes(shapes), m_meshes(meshes), m_instances(instances), m_objects(objects), m_materials(materials), m_textures(textures) {
   uint64_t total = shapes.size();
   for (const Mesh& m : meshes) {
     m_mesh_offsets.push_back(uint32_t(total - shapes.size()));
     total += m.geom.triangle_count();
   }
+  const uint64_t instance_begin = total;
+  total += instances.size();
   if (total >= (uint64_t(1) << 32) - 1) throw std::length_error("the scene has more than 2^32 - 2 primitives");
   m_count = uint32_t(total);
+  m_instance_begin = uint32_t(instance_begin);
   for (const Shape& s : shapes) m_bounds.expand(s.bounds());
   for (const Mesh& m : meshes)
     for (Vec3 p : m.geom.positions) m_bounds.expand(p);
+  for (uint32_t i = 0; i < instances.size(); ++i) m_bounds.expand(bounds(m_instance_begin + i));
 
   auto cut_out = [&](uint32_t material) { return material < materials.size() && materials[material].has_alpha(); };
   bool any = false;
@@ -69,6 +74,10 @@ bool SceneGeometry::alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv
 
 Bounds3 SceneGeometry::bounds(uint32_t prim) const {
   if (prim < shape_count()) return m_shapes[prim].bounds();
+  if (is_instance(prim)) {
+    const Instance& in = m_instances[instance_of(prim)];
+    return in.world_bounds(m_objects[in.object].geometry.bounds());
+  }
   Vec3 a, b, c;
   triangle(prim, a, b, c);
   Bounds3 box;
@@ -85,10 +94,35 @@ bool SceneGeometry::intersect_opaque(uint32_t prim, const Ray& ray, float& t, Ve
   return intersect_triangle(ray.o, RayShear(ray.d), ray.t_max, a, b, c, t, uv);
 }
 
-bool SceneGeometry::intersect(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const {
+bool SceneGeometry::intersect_instance(uint32_t prim, const Ray& ray, Hit& hit) const {
+  const Instance& in = m_instances[instance_of(prim)];
+  Hit inner;
+  if (!m_objects[in.object].accel.intersect(in.ray_to_object(ray), inner)) return false;
+  hit = {inner.t, prim, inner.uv, inner.prim};
+  return true;
+}
+
+bool SceneGeometry::instance_occludes(uint32_t prim, const Ray& ray) const {
+  const Instance& in = m_instances[instance_of(prim)];
+  return m_objects[in.object].accel.occluded(in.ray_to_object(ray));
+}
+
+bool SceneGeometry::intersect(uint32_t prim, const Ray& ray, Hit& hit) const {
+  if (is_instance(prim)) return intersect_instance(prim, ray, hit);
+  float t;
+  Vec2 uv;
   // Scenes without cut-outs take the geometric test alone.
-  if (!m_alpha) [[likely]] return intersect_opaque(prim, ray, t, uv);
-  return intersect_opaque(prim, ray, t, uv) && (!(*m_alpha)[prim] || alpha_passes(prim, ray, t, uv));
+  if (!intersect_opaque(prim, ray, t, uv)) return false;
+  if (m_alpha && (*m_alpha)[prim] && !alpha_passes(prim, ray, t, uv)) return false;
+  hit = {t, prim, uv};
+  return true;
+}
+
+bool SceneGeometry::occludes(uint32_t prim, const Ray& ray) const {
+  if (is_instance(prim)) return instance_occludes(prim, ray);
+  float t;
+  Vec2 uv;
+  return intersect_opaque(prim, ray, t, uv) && (!m_alpha || !(*m_alpha)[prim] || alpha_passes(prim, ray, t, uv));
 }
 
 }  // namespace tray

@@ -1,9 +1,10 @@
 // What an accelerator sees of the scene: a list of primitives numbered 0..count()-1, first the
-// analytic shapes (spheres, discs, quads, single triangles), then every triangle of every mesh.
+// analytic shapes (spheres, discs, quads, single triangles), then every triangle of every mesh,
+// then the object instances (scene/instance.h), each one primitive.
 // Triangles (from shapes or meshes) can be fetched as three vertices, so that accelerators can
 // store and test them in their own layout; other shapes are tested through Shape::intersect.
 // Primitives whose material is a cut-out (Material::has_alpha) are tested through intersect
-// too, which applies the alpha test: is_triangle is false for them.
+// too, which applies the alpha test: is_triangle is false for them, as for instances.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -17,12 +18,17 @@
 
 namespace tray {
 
+struct Object;
+struct Instance;
+
 class SceneGeometry {
  public:
   SceneGeometry() = default;
   // The materials and textures are needed only when some primitive's material has alpha.
+  // The instances' objects must have their accelerators built.
   SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh> meshes, std::span<const Material> materials = {},
-                std::span<const Texture> textures = {});
+                std::span<const Texture> textures = {}, std::span<const Instance> instances = {},
+                std::span<const Object> objects = {});
 
   uint32_t count() const { return m_count; }
   uint32_t shape_count() const { return uint32_t(m_shapes.size()); }
@@ -30,8 +36,12 @@ class SceneGeometry {
   std::span<const Mesh> meshes() const { return m_meshes; }
 
   bool is_triangle(uint32_t prim) const {
-    return (prim >= shape_count() || std::holds_alternative<Triangle>(m_shapes[prim].geometry)) && !has_alpha(prim);
+    return (prim >= shape_count() || std::holds_alternative<Triangle>(m_shapes[prim].geometry)) && prim < m_instance_begin &&
+           !has_alpha(prim);
   }
+  // Whether the primitive is an instance, and which (an index into the instances).
+  bool is_instance(uint32_t prim) const { return prim >= m_instance_begin; }
+  uint32_t instance_of(uint32_t prim) const { return prim - m_instance_begin; }
   // Whether the primitive's material is a cut-out.
   bool has_alpha(uint32_t prim) const { return m_alpha && (*m_alpha)[prim]; }
   // The vertices of a triangle primitive (is_triangle(prim) must hold).
@@ -44,7 +54,7 @@ class SceneGeometry {
     auto [mesh, tri] = mesh_triangle(prim);
     m_meshes[mesh].vertices(tri, a, b, c);
   }
-  // Which mesh and triangle a primitive past the shapes is.
+  // Which mesh and triangle a primitive past the shapes (and before the instances) is.
   std::pair<uint32_t, uint32_t> mesh_triangle(uint32_t prim) const {
     uint32_t local = prim - shape_count();
     uint32_t m = 0;
@@ -59,13 +69,18 @@ class SceneGeometry {
   Bounds3 bounds(uint32_t prim) const;
   Bounds3 bounds() const { return m_bounds; }
 
-  // Intersection of one primitive, for t in (0, ray.t_max). A hit on a cut-out counts with
-  // probability alpha, decided by a hash of the ray (as pbrt-v4 does), so that the same ray
-  // always gets the same answer, whatever the accelerator or the thread.
-  bool intersect(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const;
+  // Intersection of one primitive, for t in (0, ray.t_max): on a hit, writes all of `hit`. A
+  // hit on a cut-out counts with probability alpha, decided by a hash of the ray (as pbrt-v4
+  // does), so that the same ray always gets the same answer, whatever the accelerator or the
+  // thread.
+  bool intersect(uint32_t prim, const Ray& ray, Hit& hit) const;
+  // Whether the primitive blocks the ray anywhere in (0, ray.t_max).
+  bool occludes(uint32_t prim, const Ray& ray) const;
 
  private:
   bool intersect_opaque(uint32_t prim, const Ray& ray, float& t, Vec2& uv) const;
+  bool intersect_instance(uint32_t prim, const Ray& ray, Hit& hit) const;
+  bool instance_occludes(uint32_t prim, const Ray& ray) const;
   // The mesh of local triangle index `local` by binary search: imported scenes may hold
   // thousands of meshes (every instance of an object is one). Out of line, off the hot path.
   uint32_t mesh_by_search(uint32_t local) const;
@@ -76,6 +91,9 @@ class SceneGeometry {
   std::span<const Mesh> m_meshes;
   std::vector<uint32_t> m_mesh_offsets;  // first local triangle index of each mesh
   uint32_t m_count = 0;
+  uint32_t m_instance_begin = ~0u;  // the first instance's primitive (~0u: none)
+  std::span<const Instance> m_instances;
+  std::span<const Object> m_objects;
   Bounds3 m_bounds;
   std::span<const Material> m_materials;
   std::span<const Texture> m_textures;

@@ -5,11 +5,13 @@
 namespace tray {
 
 // The raw result of a ray-primitive test: distance and the primitive's own parameters
-// (barycentrics b1, b2 for triangles; (u, v) surface parameters for the analytic shapes).
+// (barycentrics b1, b2 for triangles; (u, v) surface parameters for the analytic shapes; for
+// an instance, those of the object's primitive that was hit).
 struct Hit {
   float t;
   uint32_t prim = ~0u;
   Vec2 uv;
+  uint32_t inner = ~0u;  // when prim is an instance (scene/instance.h): the object's primitive
 };
 
 // Geometry of a surface point.

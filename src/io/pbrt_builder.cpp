@@ -309,7 +309,7 @@ void PbrtBuilder::object_begin(Directive& d) {
   m_stack.push_back(m_gs);
   m_stack_kind.push_back('o');
   if (m_objects.count(d.strings[0])) m_diag.warn(d.loc, fmt::format("object \"{}\" is defined again; the new definition replaces it", d.strings[0]));
-  m_objects[d.strings[0]].clear();
+  m_objects[d.strings[0]] = std::make_shared<ObjectDefinition>(ObjectDefinition{d.strings[0], {}, {}, Transform()});
   m_current_object = d.strings[0];
 }
 
@@ -338,12 +338,75 @@ void PbrtBuilder::object_instance(Directive& d) {
   if (!same_matrix(m_gs.ctm, m_gs.ctm_end))
     m_diag.warn(d.loc, "motion blur is not supported; the instance stays at its start transform");
   // An instance's shapes are placed by the transform at ObjectInstance times their own.
-  for (RecordedShape& r : it->second) {
+  const std::shared_ptr<ObjectDefinition>& def = it->second;
+  if (def->shapes.empty()) return;  // nothing to place
+  if (def->uses.empty()) {
+    m_used_objects.push_back(def);
+    def->first_ctm = m_gs.ctm;
+  }
+  count_primitives(1, d.loc);
+  def->uses.emplace_back(Instance(0, m_gs.ctm), d.loc);
+}
+
+void PbrtBuilder::instantiate_objects() {
+  for (const std::shared_ptr<ObjectDefinition>& def : m_used_objects) {
+    if (def->uses.size() == 1) {
+      // Placed once: its shapes go into the world as any others, where a second level of
+      // acceleration would only cost time.
+      m_primitives -= 1;
+      const Transform& ctm = def->first_ctm;
+      for (const RecordedShape& r : def->shapes) {
+        Directive copy = r.directive;
+        auto at = r.state.attributes.find("shape");
+        copy.params.defaults = at == r.state.attributes.end() ? nullptr : &at->second;
+        build_shape(copy, r.state, ctm * r.state.ctm, true);
+      }
+      continue;
+    }
+    const int64_t index = build_object(*def);
+    if (index < 0) {
+      m_diag.warn(def->uses[0].second, fmt::format("ObjectInstance \"{}\": the object has no shape that can be rendered", def->name));
+      m_primitives -= def->uses.size();
+      continue;
+    }
+    const Object& object = m_scene.objects[size_t(index)];
+    Bounds3 box;
+    for (const Shape& s : object.shapes) box.expand(s.bounds());
+    for (const Mesh& m : object.meshes)
+      for (Vec3 p : m.geom.positions) box.expand(p);
+    for (auto& [instance, loc] : def->uses) {
+      instance.object = uint32_t(index);
+      if (!within_coordinate_limit(instance.world_bounds(box)))
+        pbrt_error(loc, fmt::format("ObjectInstance \"{}\": the instance reaches beyond the coordinate limit of 1e30", def->name));
+      m_scene.instances.push_back(instance);
+    }
+  }
+  m_used_objects.clear();
+}
+
+int64_t PbrtBuilder::build_object(const ObjectDefinition& def) {
+  // The shapes are built as the scene's own would be, by their own transform, into the
+  // scene's arrays set aside for the time; their primitives count once against the scene's
+  // limit, however many instances.
+  Object object;
+  object.name = def.name;
+  std::swap(object.shapes, m_scene.shapes);
+  std::swap(object.meshes, m_scene.meshes);
+  std::map<uint32_t, CurveBatch> world_curves;
+  std::swap(world_curves, m_curves);
+  for (const RecordedShape& r : def.shapes) {
     Directive copy = r.directive;
     auto at = r.state.attributes.find("shape");
     copy.params.defaults = at == r.state.attributes.end() ? nullptr : &at->second;
-    build_shape(copy, r.state, m_gs.ctm * r.state.ctm, true);
+    build_shape(copy, r.state, r.state.ctm, true);
   }
+  flush_curves();
+  std::swap(world_curves, m_curves);
+  std::swap(object.shapes, m_scene.shapes);
+  std::swap(object.meshes, m_scene.meshes);
+  if (object.shapes.empty() && object.meshes.empty()) return -1;
+  m_scene.objects.push_back(std::move(object));
+  return int64_t(m_scene.objects.size() - 1);
 }
 
 Scene PbrtBuilder::finish(const FileLoc& end) {
@@ -351,6 +414,7 @@ Scene PbrtBuilder::finish(const FileLoc& end) {
     m_diag.warn(end, fmt::format("{} AttributeBegin without AttributeEnd at the end of the scene", m_stack.size()));
   if (m_current_object) m_diag.warn(end, fmt::format("the definition of object \"{}\" is not closed by ObjectEnd", *m_current_object));
   finish_camera();
+  instantiate_objects();
   flush_curves();
   return std::move(m_scene);
 }

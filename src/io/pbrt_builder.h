@@ -209,12 +209,28 @@ class PbrtBuilder : public PbrtTarget {
   bool m_in_world = false;
   bool m_world_seen = false;
 
-  // Object instancing: each object's shapes, recorded with their state, built per instance.
+  // Object instancing: each object's shapes, recorded with their state, and the transforms of
+  // its instances. At the end, an object placed once is built in place as world shapes; one
+  // placed more often becomes a scene Object, built once in its own space, and Instances.
   struct RecordedShape {
     Directive directive;
     PbrtGraphicsState state;
   };
-  std::map<std::string, std::vector<RecordedShape>> m_objects;
+  struct ObjectDefinition {
+    std::string name;
+    std::vector<RecordedShape> shapes;
+    // Each ObjectInstance's placement (its object set once the object is built), and the
+    // first one's transform in double precision, for an object placed once.
+    std::vector<std::pair<Instance, FileLoc>> uses;
+    Transform first_ctm;
+  };
+  // By name; a new definition of a name replaces the old one for the instances after it.
+  std::map<std::string, std::shared_ptr<ObjectDefinition>> m_objects;
+  std::vector<std::shared_ptr<ObjectDefinition>> m_used_objects;  // in the order of first use
+  void instantiate_objects();
+  // Builds the recorded shapes, in the object's own space, into a new scene Object; returns its
+  // index, or -1 when no shape of it can be rendered.
+  int64_t build_object(const ObjectDefinition& def);
   std::optional<std::string> m_current_object;
 
   // Options gathered before WorldBegin.

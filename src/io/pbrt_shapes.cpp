@@ -127,7 +127,7 @@ void PbrtBuilder::shape(Directive& d) {
   if (m_current_object) {
     if (m_gs.area_light)
       m_diag.warn(d.loc, "area lights in object instances are not supported (as in pbrt); the instanced shape does not emit");
-    m_objects[*m_current_object].push_back(RecordedShape{d, m_gs});
+    m_objects[*m_current_object]->shapes.push_back(RecordedShape{d, m_gs});
     return;
   }
   build_shape(d, m_gs, m_gs.ctm, false);

@@ -67,6 +67,8 @@ struct Loader {
   const std::string& file_path = file;
   Scene scene;
   std::map<std::string, uint32_t> material_ids;
+  std::map<std::string, uint32_t> object_ids;
+  bool in_object = false;  // reading an object's shapes, which neither emit nor hold instances
   size_t primitives = 0;
   size_t image_pixels = 0;
 
@@ -566,7 +568,20 @@ struct Loader {
       }
       return tri;
     }
-    o.at("type").fail(fmt::format("unknown shape type \"{}\" (expected sphere, disc, quad, triangle, mesh or curves)", type));
+    o.at("type").fail(fmt::format("unknown shape type \"{}\" (expected sphere, disc, quad, triangle, mesh, curves or instance)", type));
+  }
+
+  // A mirroring transform turns a triangle's winding and a quad's edges around, and so their
+  // front side (spheres and discs take their normals through the transform): they are turned
+  // back, as mesh triangles are, without changing a point's texture coordinates.
+  static void keep_front(ShapeGeometry& g) {
+    if (Triangle* tri = std::get_if<Triangle>(&g)) {
+      std::swap(tri->p[1], tri->p[2]);
+      std::swap(tri->n[1], tri->n[2]);
+      std::swap(tri->t[1], tri->t[2]);
+    } else if (Quad* q = std::get_if<Quad>(&g)) {
+      q->n = -q->n;
+    }
   }
 
   static void flip(ShapeGeometry& g) {
@@ -785,6 +800,8 @@ struct Loader {
         at.fail(fmt::format("the power of emitting triangle {} (radiance times area) is beyond the range of 32-bit floats", light.triangles[k]));
     }
     if (!light.triangles.empty()) {
+      if (in_object)
+        (em ? o.at("emission") : o.at("file")).fail("the shapes of an object cannot emit (instances carry no lights)");
       m.light = int32_t(scene.lights.size());
       scene.lights.push_back(std::move(light));
     }
@@ -866,14 +883,59 @@ struct Loader {
     return id;
   }
 
+  // {"name": "tree", "shapes": [...]}: shapes and meshes kept once, in their own space, for
+  // the shapes of type "instance" to place.
+  void object(const Json& j, const JsonPath& at) {
+    JsonObject o(j, at);
+    const std::string name = o.string("name");
+    if (object_ids.count(name)) o.at("name").fail(fmt::format("an object named \"{}\" exists already", name));
+    Object obj;
+    obj.name = name;
+    // The shapes are read as the scene's own, into the scene's arrays set aside for the time.
+    std::swap(obj.shapes, scene.shapes);
+    std::swap(obj.meshes, scene.meshes);
+    in_object = true;
+    each(o, "shapes", [&](const Json& sj, const JsonPath& p) { shape(sj, p); });
+    in_object = false;
+    std::swap(obj.shapes, scene.shapes);
+    std::swap(obj.meshes, scene.meshes);
+    if (obj.shapes.empty() && obj.meshes.empty()) o.at("shapes").fail("an object needs at least one shape");
+    o.finish();
+    object_ids[name] = uint32_t(scene.objects.size());
+    scene.objects.push_back(std::move(obj));
+  }
+
+  // {"type": "instance", "object": "tree", "transform": ...}: the object placed once more.
+  void instance(JsonObject& o, const JsonPath& at) {
+    if (in_object) o.at("type").fail("an object cannot hold instances");
+    const std::string name = o.string("object");
+    auto it = object_ids.find(name);
+    if (it == object_ids.end()) o.at("object").fail(fmt::format("no object named \"{}\"", name));
+    Transform t;
+    if (const Json* tr = o.optional("transform")) t = read_transform(*tr, o.at("transform"));
+    const Instance in(it->second, t);
+    const Object& obj = scene.objects[it->second];
+    Bounds3 box;
+    for (const Shape& sh : obj.shapes) box.expand(sh.bounds());
+    for (const Mesh& m : obj.meshes)
+      for (Vec3 p : m.geom.positions) box.expand(p);
+    if (!within_coordinate_limit(in.world_bounds(box))) at.fail("the instance reaches beyond the coordinate limit of 1e30 after its transform");
+    o.finish();
+    count_primitives(1, at);
+    scene.instances.push_back(in);
+  }
+
   void shape(const Json& j, const JsonPath& at) {
     JsonObject o(j, at);
     std::string type = o.string("type");
     if (type == "mesh") return mesh(o, at);
     if (type == "curves") return mesh(o, at, true);
+    if (type == "instance") return instance(o, at);
+    if (in_object && o.has("emission")) o.at("emission").fail("the shapes of an object cannot emit (instances carry no lights)");
     Transform t;
     if (const Json* tr = o.optional("transform")) t = read_transform(*tr, o.at("transform"));
     Shape s{geometry(o, type, t)};
+    if (t.swaps_handedness()) keep_front(s.geometry);
     if (!within_coordinate_limit(s.bounds()))
       at.fail(fmt::format("the {} reaches beyond the coordinate limit of 1e30 after its transform", type));
     if (o.boolean("flip_normals", false)) flip(s.geometry);
@@ -990,6 +1052,7 @@ struct Loader {
     camera(o.required("camera"), o.at("camera"));
     each(o, "textures", [&](const Json& j, const JsonPath& p) { named_texture(j, p); });
     each(o, "materials", [&](const Json& j, const JsonPath& p) { material(j, p); });
+    each(o, "objects", [&](const Json& j, const JsonPath& p) { object(j, p); });
     each(o, "shapes", [&](const Json& j, const JsonPath& p) { shape(j, p); });
     each(o, "lights", [&](const Json& j, const JsonPath& p) { light(j, p); });
     o.finish();
@@ -1041,7 +1104,7 @@ std::string read_text_file(const std::string& path, size_t max_bytes, size_t max
 
 Scene parse_scene_json(const std::string& text, const std::string& file) {
   Json doc = parse_json(text, file);
-  Loader loader{file, file, {}, {}, 0, 0, {}, {}};
+  Loader loader{file, file, {}, {}, {}, false, 0, 0, {}, {}};
   loader.load(doc);
   loader.scene.source = file;
   return std::move(loader.scene);

@@ -1,9 +1,11 @@
 #include "scene/scene.h"
 
 #include <fmt/core.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.h"
 
@@ -34,7 +36,15 @@ PixelBounds render_bounds(const RenderSettings& s) {
 void Scene::prepare() {
   camera = Camera(camera_desc, settings.width, settings.height);
   pixel_filter = PixelFilter(settings.filter);
-  geometry = SceneGeometry(shapes, meshes, materials, textures);
+  // The objects' accelerators first: the scene's sees each instance through its object's.
+  tbb::parallel_for(size_t(0), objects.size(), [&](size_t i) {
+    Object& o = objects[i];
+    o.geometry = SceneGeometry(o.shapes, o.meshes, materials, textures);
+    o.accel.build(o.geometry, settings.accel);
+  });
+  for (const Instance& in : instances)
+    if (in.object >= objects.size()) throw std::logic_error("an instance names an object the scene does not have");
+  geometry = SceneGeometry(shapes, meshes, materials, textures, instances, objects);
   accel.build(geometry, settings.accel);
   Bounds3 b = geometry.bounds();
   float radius = b.empty() ? 1.0f : 0.5f * length(b.extent());

@@ -14,6 +14,7 @@
 #include "lights/light_sampler.h"
 #include "materials/material.h"
 #include "samplers/sampler.h"
+#include "scene/instance.h"
 #include "scene/mesh.h"
 #include "textures/texture.h"
 
@@ -63,6 +64,8 @@ struct Scene {
   PixelFilter pixel_filter;  // made from settings.filter by prepare()
   std::vector<Shape> shapes;
   std::vector<Mesh> meshes;
+  std::vector<Object> objects;      // instanced groups of shapes and meshes, in their own space
+  std::vector<Instance> instances;  // placements of the objects
   std::vector<Material> materials;
   std::vector<Texture> textures;
   std::vector<Light> lights;
@@ -95,24 +98,55 @@ struct Scene {
   };
   // The direction of growing u at a hit (dp/du, not normalised), which orients anisotropic BRDFs.
   Vec3 tangent(const Hit& hit) const {
-    if (hit.prim < shapes.size()) return shapes[hit.prim].dpdu(hit);
-    auto [m, tri] = geometry.mesh_triangle(hit.prim);
-    return meshes[m].dpdu(tri);
+    if (!geometry.is_instance(hit.prim)) return dpdu_in(geometry, hit);
+    const Instance& in = instances[geometry.instance_of(hit.prim)];
+    return in.to_world.vector(dpdu_in(objects[in.object].geometry, inner_hit(hit)));
   }
   // dp/dv at a hit, for bump maps.
   Vec3 bitangent(const Hit& hit) const {
-    if (hit.prim < shapes.size()) return shapes[hit.prim].dpdv(hit);
-    auto [m, tri] = geometry.mesh_triangle(hit.prim);
-    return meshes[m].dpdv(tri);
+    if (!geometry.is_instance(hit.prim)) return dpdv_in(geometry, hit);
+    const Instance& in = instances[geometry.instance_of(hit.prim)];
+    return in.to_world.vector(dpdv_in(objects[in.object].geometry, inner_hit(hit)));
   }
   HitInfo resolve(const Ray& ray, const Hit& hit) const {
-    if (hit.prim < shapes.size()) {
-      const Shape& s = shapes[hit.prim];
+    if (geometry.is_instance(hit.prim)) [[unlikely]] return resolve_instance(ray, hit);
+    return resolve_in(geometry, ray, hit);
+  }
+
+ private:
+  // The same three for a primitive of the scene's own shapes and meshes or of an object's.
+  static HitInfo resolve_in(const SceneGeometry& g, const Ray& ray, const Hit& hit) {
+    if (hit.prim < g.shape_count()) {
+      const Shape& s = g.shapes()[hit.prim];
       return {s.surface(ray, hit), s.material, s.light, 0};
     }
-    auto [m, tri] = geometry.mesh_triangle(hit.prim);
-    const Mesh& mesh = meshes[m];
+    auto [m, tri] = g.mesh_triangle(hit.prim);
+    const Mesh& mesh = g.meshes()[m];
     return {mesh.surface(tri, hit.uv), mesh.material_of(tri), mesh.light, tri};
+  }
+  static Vec3 dpdu_in(const SceneGeometry& g, const Hit& hit) {
+    if (hit.prim < g.shape_count()) return g.shapes()[hit.prim].dpdu(hit);
+    auto [m, tri] = g.mesh_triangle(hit.prim);
+    return g.meshes()[m].dpdu(tri);
+  }
+  static Vec3 dpdv_in(const SceneGeometry& g, const Hit& hit) {
+    if (hit.prim < g.shape_count()) return g.shapes()[hit.prim].dpdv(hit);
+    auto [m, tri] = g.mesh_triangle(hit.prim);
+    return g.meshes()[m].dpdv(tri);
+  }
+  // An instance's hit as a hit of its object's primitive.
+  static Hit inner_hit(const Hit& hit) { return Hit{hit.t, hit.inner, hit.uv}; }
+  // The object's surface point, carried into the world; instances do not emit.
+  HitInfo resolve_instance(const Ray& ray, const Hit& hit) const {
+    const Instance& in = instances[geometry.instance_of(hit.prim)];
+    HitInfo h = resolve_in(objects[in.object].geometry, in.ray_to_object(ray), inner_hit(hit));
+    h.sp.p = in.to_world.point(h.sp.p);
+    h.sp.ng = normalize(in.normal_to_world(h.sp.ng));
+    h.sp.ns = normalize(in.normal_to_world(h.sp.ns));
+    // A strongly non-uniform scale may part the two normals' sides: ng follows ns, as in meshes.
+    if (dot(h.sp.ns, h.sp.ng) < 0) h.sp.ng = -h.sp.ng;
+    h.light = -1;
+    return h;
   }
 };
 

@@ -6,6 +6,7 @@
 #include "accel/accelerator.h"
 #include "core/rng.h"
 #include "core/warp.h"
+#include "scene/instance.h"
 #include "scene/mesh.h"
 
 namespace tray {
@@ -59,10 +60,12 @@ struct Checked {
   int hits = 0;
 };
 
-void compare(const SceneGeometry& g, AccelKind kind, bool simd, Checked& out) {
+// With `reference`, brute force runs over that geometry instead of g (for instances, the same
+// scene whose objects are searched by brute force too).
+void compare(const SceneGeometry& g, AccelKind kind, bool simd, Checked& out, const SceneGeometry* reference = nullptr) {
   Accelerator acc, brute;
   acc.build(g, kind);
-  brute.build(g, AccelKind::kBruteForce);
+  brute.build(reference ? *reference : g, AccelKind::kBruteForce);
   Bvh scalar;
   if (kind == AccelKind::kBvh && !simd) {
     scalar.build(g);
@@ -87,6 +90,7 @@ void compare(const SceneGeometry& g, AccelKind kind, bool simd, Checked& out) {
     if (ha) {
       ++out.hits;
       EXPECT_EQ(a.prim, b.prim) << accel_name(kind) << " ray " << i;
+      EXPECT_EQ(a.inner, b.inner) << accel_name(kind) << " ray " << i;
       EXPECT_NEAR(a.t, b.t, 1e-5f * b.t);
     }
     EXPECT_EQ(any(r), hb) << accel_name(kind) << " ray " << i;
@@ -143,6 +147,59 @@ TEST(Accel, CutOutsAgreeWithBruteForce) {
   Checked c;
   compare(g, AccelKind::kBvh, false, c);
   EXPECT_GT(c.hits, 0);
+}
+
+// Objects in their own space, each placed several times by transforms that rotate, scale
+// unevenly and mirror, next to shapes and a mesh of the scene's own.
+struct InstancedScene {
+  std::vector<Shape> shapes;
+  std::vector<Mesh> meshes;
+  std::vector<Object> objects;
+  std::vector<Instance> instances;
+  SceneGeometry geometry;
+
+  explicit InstancedScene(AccelKind object_kind) {
+    shapes = random_shapes(20, 21);
+    meshes.push_back(noisy_sphere(8, Vec3(3, 3, 3), 0.8f, 22));
+    objects.resize(2);
+    objects[0].shapes = random_shapes(40, 23);
+    objects[0].meshes.push_back(noisy_sphere(10, Vec3(0.5f, 0, 0), 1.0f, 24));
+    objects[1].meshes.push_back(noisy_sphere(16, Vec3(0, 0, 0), 1.5f, 25));
+    const Transform placements[] = {
+        Transform::translate(Vec3(-3, 0, 0)),
+        Transform::translate(Vec3(2, -2, 1)) * Transform::rotate(40, Vec3(1, 2, 3)) * Transform::scale(Vec3(0.5f, 1.2f, 0.3f)),
+        Transform::translate(Vec3(0, 3, -2)) * Transform::scale(Vec3(-0.7f, 0.7f, 0.7f)),  // a mirror
+        Transform::rotate(-75, Vec3(0, 1, 0)) * Transform::scale(Vec3(0.25f)),
+    };
+    for (uint32_t i = 0; i < 4; ++i) instances.emplace_back(i % 2, placements[i]);
+    instances.emplace_back(1u, Transform::translate(Vec3(-1, -3, 2)) * Transform::scale(Vec3(0.6f, 0.6f, 2.0f)));
+    for (Object& o : objects) {
+      o.geometry = SceneGeometry(o.shapes, o.meshes);
+      o.accel.build(o.geometry, object_kind);
+    }
+    geometry = SceneGeometry(shapes, meshes, {}, {}, instances, objects);
+  }
+};
+
+// Each accelerator over instances, whose objects have the same kind of accelerator, against
+// brute force over instances whose objects are searched by brute force.
+TEST(Accel, InstancesAgreeWithBruteForce) {
+  InstancedScene reference(AccelKind::kBruteForce);
+  const uint32_t first_instance = uint32_t(reference.shapes.size() + reference.meshes[0].geom.triangle_count());
+  ASSERT_TRUE(reference.geometry.is_instance(first_instance));
+  EXPECT_FALSE(reference.geometry.is_instance(first_instance - 1));
+  EXPECT_FALSE(reference.geometry.is_triangle(first_instance));
+  EXPECT_EQ(reference.geometry.count(), first_instance + 5);
+  for (AccelKind kind : kinds()) {
+    InstancedScene scene(kind);
+    Checked c;
+    compare(scene.geometry, kind, true, c, &reference.geometry);
+    EXPECT_GT(c.hits, 400);
+  }
+  InstancedScene scene(AccelKind::kBvh);
+  Checked c;
+  compare(scene.geometry, AccelKind::kBvh, false, c, &reference.geometry);
+  EXPECT_GT(c.hits, 400);
 }
 
 // A quad of constant alpha a stops a fraction a of the rays through it (a binomial count, within

@@ -109,7 +109,7 @@ const char* kBase = R"({
 
 TEST(DocsExamples, EveryJsonExampleIsAccepted) {
   auto dir = test::temp_dir("docs-examples");
-  int scenes = 0, materials = 0, cameras = 0, shapes = 0, settings = 0;
+  int scenes = 0, materials = 0, cameras = 0, shapes = 0, settings = 0, objects = 0;
   auto is_shape = [](const json& v) {
     const std::string type = v.value("type", "");
     return type == "sphere" || type == "disc" || type == "quad" || type == "triangle" || type == "mesh" || type == "curves";
@@ -131,6 +131,15 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
         if (v.contains("camera") && v.contains("shapes")) {
           scene = v;
           ++scenes;
+        } else if (v.contains("objects")) {
+          // Objects and their instances: the objects' shapes take the base material.
+          scene = json::parse(kBase);
+          scene["objects"] = v["objects"];
+          for (auto& o : scene["objects"])
+            for (auto& sh : o["shapes"])
+              if (sh.contains("material")) sh["material"] = "base";
+          for (const auto& sh : v["shapes"]) scene["shapes"].push_back(sh);
+          ++objects;
         } else if (is_shape(v)) {
           scene = json::parse(kBase);
           scene["shapes"].push_back(v);
@@ -170,6 +179,7 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
   EXPECT_GE(cameras, 2);
   EXPECT_GE(shapes, 1);
   EXPECT_GE(settings, 3);
+  EXPECT_GE(objects, 1);
   fs::remove_all(dir);
 }
 

@@ -132,8 +132,8 @@ TEST_F(PbrtScene, AttributeDefaultsAreSharedByTheSavedStatesAndChangedOnACopy) {
   ASSERT_EQ(l.scene.shapes.size(), 4u);
   EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[0].geometry).r, 3.0f);
   EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[1].geometry).r, 2.0f);
-  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[2].geometry).r, 2.0f) << "the defaults when the object was defined";
-  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[3].geometry).r, 4.0f);
+  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[3].geometry).r, 2.0f) << "the defaults when the object was defined";
+  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[2].geometry).r, 4.0f);
 }
 
 TEST_F(PbrtScene, ReverseOrientationAndMirrors) {
@@ -163,11 +163,18 @@ TEST_F(PbrtScene, ReverseOrientationAndMirrors) {
   EXPECT_FLOAT_EQ(disc.r, 3.0f);
 }
 
-TEST_F(PbrtScene, ObjectInstancesCopyTheirShapes) {
+TEST_F(PbrtScene, ObjectInstancesShareTheirObject) {
   PbrtLoad l = load(R"(WorldBegin
 ObjectBegin "ball"
   Translate 0 1 0
   Shape "sphere" "float radius" 0.5
+  Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 1 1 0 0 1 0] "integer indices" [0 1 2 0 2 3]
+ObjectEnd
+ObjectBegin "unused"
+  Shape "sphere"
+ObjectEnd
+ObjectBegin "once"
+  Shape "sphere" "float radius" 0.25
 ObjectEnd
 Shape "disk"
 AttributeBegin
@@ -176,12 +183,40 @@ AttributeBegin
 AttributeEnd
 Scale 2 2 2
 ObjectInstance "ball"
+ObjectInstance "once"
+Rotate 90 0 0 1
+Scale 1 1 3
+ObjectInstance "ball"
 )");
-  ASSERT_EQ(l.scene.shapes.size(), 3u);
+  // The object is built once, in its own space (with the transform inside its definition), and
+  // placed three times; an object never instanced is not built; one instanced once is built in
+  // place, as world shapes (here a sphere of radius 0.25 scaled by 2).
+  ASSERT_EQ(l.scene.shapes.size(), 2u);
   EXPECT_TRUE(std::holds_alternative<Disc>(l.scene.shapes[0].geometry)) << "the definition itself adds nothing";
-  expect_near(std::get<Sphere>(l.scene.shapes[1].geometry).c, Vec3(10, 1, 0));
-  expect_near(std::get<Sphere>(l.scene.shapes[2].geometry).c, Vec3(0, 2, 0));
-  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[2].geometry).r, 1.0f);
+  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.shapes[1].geometry).r, 0.5f);
+  ASSERT_EQ(l.scene.objects.size(), 1u);
+  const Object& ball = l.scene.objects[0];
+  EXPECT_EQ(ball.name, "ball");
+  ASSERT_EQ(ball.shapes.size(), 1u);
+  ASSERT_EQ(ball.meshes.size(), 1u);
+  expect_near(std::get<Sphere>(ball.shapes[0].geometry).c, Vec3(0, 1, 0));
+  EXPECT_FLOAT_EQ(std::get<Sphere>(ball.shapes[0].geometry).r, 0.5f);
+  expect_near(ball.meshes[0].geom.positions[1], Vec3(1, 1, 0));
+  ASSERT_EQ(l.scene.instances.size(), 3u);
+  for (const Instance& in : l.scene.instances) EXPECT_EQ(in.object, 0u);
+  expect_near(l.scene.instances[0].to_world.point(Vec3(0, 1, 0)), Vec3(10, 1, 0));
+  expect_near(l.scene.instances[1].to_world.point(Vec3(0, 1, 0)), Vec3(0, 2, 0));
+  expect_near(l.scene.instances[1].to_world.vector(Vec3(0.5f, 0, 0)), Vec3(1, 0, 0));
+  // The third: scaled by 2 (x, y), 6 (z), then turned a quarter about z.
+  expect_near(l.scene.instances[2].to_world.point(Vec3(1, 1, 1)), Vec3(-2, 2, 6));
+  expect_near(l.scene.instances[2].to_object.point(Vec3(-2, 2, 6)), Vec3(1, 1, 1));
+  // A ray down onto the second instance's sphere meets it at the top, radius 1 around (0, 2, 0).
+  l.scene.prepare();
+  Hit h;
+  Ray r{Vec3(0, 10, 0), Vec3(0, -1, 0), kInfinity};
+  ASSERT_TRUE(l.scene.intersect(r, h));
+  EXPECT_NEAR(r.at(h.t).y, 3.0f, 1e-4f);
+  expect_near(l.scene.resolve(r, h).sp.ng, Vec3(0, 1, 0));
   EXPECT_NE(error("WorldBegin\nObjectInstance \"none\""), "");
   EXPECT_NE(error("WorldBegin\nObjectBegin \"a\"\nObjectBegin \"b\""), "");
   // Area lights do not carry into instances (as in pbrt).

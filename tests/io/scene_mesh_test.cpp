@@ -395,3 +395,32 @@ TEST_F(SceneMesh, MeshFurnaceAndAcceleratorsAgree) {
 
 }  // namespace
 }  // namespace tray
+
+namespace tray {
+namespace {
+
+TEST_F(SceneMesh, MirroringTransformsKeepTheFrontSideOfEveryFlatShape) {
+  // Facing +z, mirrored in x: a triangle, a quad and a mesh triangle still face +z (a one-sided
+  // emitter still emits toward +z), and a point keeps its texture coordinates.
+  write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n");
+  for (const std::string shape : {R"("type": "triangle", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "uvs": [[0, 0], [1, 0], [0, 1]])",
+                                  R"("type": "quad", "corner": [0, 0, 0], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0])",
+                                  R"("type": "mesh", "file": "tri.obj")"}) {
+    for (const char* mirror : {"1", "-1"}) {
+      Scene s = load(fmt::format(R"({{"camera": {{"look_at": {{"eye": [0,0,5], "target": [0,0,0]}}}},
+        "materials": [{{"name": "m", "type": "lambertian", "albedo": 0.5}}],
+        "shapes": [{{{}, "material": "m", "transform": {{"scale": [{}, 1, 1]}}}}]}})", shape, mirror));
+      const float x = mirror[0] == '-' ? -0.2f : 0.2f;
+      Ray r{Vec3(x, 0.3f, 5), Vec3(0, 0, -1), kInfinity};
+      Hit h;
+      ASSERT_TRUE(s.intersect(r, h)) << shape << " " << mirror;
+      Scene::HitInfo info = s.resolve(r, h);
+      EXPECT_GT(info.sp.ng.z, 0.999f) << shape << " " << mirror;
+      EXPECT_NEAR(info.sp.uv.x, 0.2f, 1e-5f) << shape << " " << mirror;
+      EXPECT_NEAR(info.sp.uv.y, 0.3f, 1e-5f) << shape << " " << mirror;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tray
