@@ -354,13 +354,7 @@ void PbrtBuilder::instantiate_objects() {
       // Placed once: its shapes go into the world as any others, where a second level of
       // acceleration would only cost time.
       m_primitives -= 1;
-      const Transform& ctm = def->first_ctm;
-      for (const RecordedShape& r : def->shapes) {
-        Directive copy = r.directive;
-        auto at = r.state.attributes.find("shape");
-        copy.params.defaults = at == r.state.attributes.end() ? nullptr : &at->second;
-        build_shape(copy, r.state, ctm * r.state.ctm, true);
-      }
+      build_recorded(*def, &def->first_ctm);
       continue;
     }
     const int64_t index = build_object(*def);
@@ -369,11 +363,7 @@ void PbrtBuilder::instantiate_objects() {
       m_primitives -= def->uses.size();
       continue;
     }
-    const Object& object = m_scene.objects[size_t(index)];
-    Bounds3 box;
-    for (const Shape& s : object.shapes) box.expand(s.bounds());
-    for (const Mesh& m : object.meshes)
-      for (Vec3 p : m.geom.positions) box.expand(p);
+    const Bounds3 box = m_scene.objects[size_t(index)].bounds();
     for (auto& [instance, loc] : def->uses) {
       instance.object = uint32_t(index);
       if (!within_coordinate_limit(instance.world_bounds(box)))
@@ -382,6 +372,15 @@ void PbrtBuilder::instantiate_objects() {
     }
   }
   m_used_objects.clear();
+}
+
+void PbrtBuilder::build_recorded(const ObjectDefinition& def, const Transform* placement) {
+  for (const RecordedShape& r : def.shapes) {
+    Directive copy = r.directive;
+    auto at = r.state.attributes.find("shape");
+    copy.params.defaults = at == r.state.attributes.end() ? nullptr : &at->second;
+    build_shape(copy, r.state, placement ? *placement * r.state.ctm : r.state.ctm, true);
+  }
 }
 
 int64_t PbrtBuilder::build_object(const ObjectDefinition& def) {
@@ -394,12 +393,7 @@ int64_t PbrtBuilder::build_object(const ObjectDefinition& def) {
   std::swap(object.meshes, m_scene.meshes);
   std::map<uint32_t, CurveBatch> world_curves;
   std::swap(world_curves, m_curves);
-  for (const RecordedShape& r : def.shapes) {
-    Directive copy = r.directive;
-    auto at = r.state.attributes.find("shape");
-    copy.params.defaults = at == r.state.attributes.end() ? nullptr : &at->second;
-    build_shape(copy, r.state, r.state.ctm, true);
-  }
+  build_recorded(def, nullptr);
   flush_curves();
   std::swap(world_curves, m_curves);
   std::swap(object.shapes, m_scene.shapes);

@@ -231,6 +231,8 @@ class PbrtBuilder : public PbrtTarget {
   // Builds the recorded shapes, in the object's own space, into a new scene Object; returns its
   // index, or -1 when no shape of it can be rendered.
   int64_t build_object(const ObjectDefinition& def);
+  // Builds an object's recorded shapes by their own transforms, after `placement` when given.
+  void build_recorded(const ObjectDefinition& def, const Transform* placement);
   std::optional<std::string> m_current_object;
 
   // Options gathered before WorldBegin.

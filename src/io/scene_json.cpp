@@ -914,12 +914,7 @@ struct Loader {
     Transform t;
     if (const Json* tr = o.optional("transform")) t = read_transform(*tr, o.at("transform"));
     const Instance in(it->second, t);
-    const Object& obj = scene.objects[it->second];
-    Bounds3 box;
-    for (const Shape& sh : obj.shapes) box.expand(sh.bounds());
-    for (const Mesh& m : obj.meshes)
-      for (Vec3 p : m.geom.positions) box.expand(p);
-    if (!within_coordinate_limit(in.world_bounds(box))) at.fail("the instance reaches beyond the coordinate limit of 1e30 after its transform");
+    if (!within_coordinate_limit(in.world_bounds(scene.objects[it->second].bounds()))) at.fail("the instance reaches beyond the coordinate limit of 1e30 after its transform");
     o.finish();
     count_primitives(1, at);
     scene.instances.push_back(in);

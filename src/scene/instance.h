@@ -49,6 +49,14 @@ struct Object {
   SceneGeometry geometry;     // over shapes and meshes, built by Scene::prepare
   Accelerator accel;
 
+  // The box around the shapes and meshes, in the object's space.
+  Bounds3 bounds() const {
+    Bounds3 b;
+    for (const Shape& s : shapes) b.expand(s.bounds());
+    for (const Mesh& m : meshes)
+      for (Vec3 p : m.geom.positions) b.expand(p);
+    return b;
+  }
   uint64_t primitive_count() const {
     uint64_t n = shapes.size();
     for (const Mesh& m : meshes) n += m.geom.triangle_count();

@@ -225,6 +225,35 @@ ObjectInstance "ball"
   EXPECT_NE(warning(e, "scene.pbrt:4: warning: area lights in object instances"), "");
 }
 
+TEST_F(PbrtScene, AnObjectDefinedAgainServesTheInstancesAfterIt) {
+  PbrtLoad l = load(R"(WorldBegin
+ObjectBegin "o"
+  Shape "sphere" "float radius" 1
+ObjectEnd
+ObjectInstance "o"
+Translate 3 0 0
+ObjectInstance "o"
+ObjectBegin "o"
+  Shape "sphere" "float radius" 2
+ObjectEnd
+ObjectInstance "o"
+Translate 3 0 0
+ObjectInstance "o"
+ObjectBegin "empty"
+ObjectEnd
+ObjectInstance "empty"
+)");
+  ASSERT_EQ(l.scene.objects.size(), 2u);
+  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.objects[0].shapes.at(0).geometry).r, 1.0f);
+  EXPECT_FLOAT_EQ(std::get<Sphere>(l.scene.objects[1].shapes.at(0).geometry).r, 2.0f);
+  ASSERT_EQ(l.scene.instances.size(), 4u);
+  const uint32_t objects[] = {0, 0, 1, 1};
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(l.scene.instances[i].object, objects[i]) << i;
+  expect_near(l.scene.instances[3].to_world.point(Vec3(0.0f)), Vec3(6, 0, 0));
+  EXPECT_NE(warning(l, "object \"o\" is defined again"), "");
+  EXPECT_TRUE(l.scene.shapes.empty()) << "an empty object places nothing";
+}
+
 TEST_F(PbrtScene, DirectivesInTheWrongBlockAreErrors) {
   EXPECT_EQ(error("Shape \"sphere\""), path("scene.pbrt") + ":1:1: error: Shape is only allowed after WorldBegin");
   EXPECT_EQ(error("WorldBegin\n Camera \"perspective\""), path("scene.pbrt") + ":2:2: error: Camera is not allowed after WorldBegin");
