@@ -212,6 +212,14 @@ struct Builder {
     for (const Bins& l : local) out.add(l, bins);
   }
 
+  // Whether refs[begin, end), more than one, hold a primitive that wants a leaf of its own.
+  bool holds_one_alone(uint32_t begin, uint32_t end) const {
+    if (opt.alone.empty() || end - begin < 2) return false;
+    for (uint32_t i = begin; i < end; ++i)
+      if (opt.alone[refs[i].id]) return true;
+    return false;
+  }
+
   // The subtree over refs[begin, end), whose boxes and centres span box and cbox; `local` is
   // the storage of the thread building it, or null when not yet known.
   BuildNode* build(uint32_t begin, uint32_t end, int depth, const Bounds3& box, const Bounds3& cbox,
@@ -270,7 +278,8 @@ struct Builder {
     }
     float area = std::max(box.surface_area(), 1e-30f);
     float split_cost = opt.traversal_cost + best_cost / area;
-    if (n <= uint32_t(opt.max_leaf_size) && (best_axis < 0 || blocks(n) <= split_cost)) return leaf();
+    if (n <= uint32_t(opt.max_leaf_size) && (best_axis < 0 || blocks(n) <= split_cost) && !holds_one_alone(begin, end))
+      return leaf();
 
     // The two halves' bounds are gathered as the partition tests each reference (exactly once,
     // by the standard), which saves each child a pass over its references.

@@ -33,6 +33,10 @@ struct BuildOptions {
   int block_size = 1;
   float traversal_cost = 1.0f;      // relative to the cost of one primitive (block) test
   int bins = 16;
+  // Primitives (by index, nonzero) that get a leaf of their own: object instances, whose test
+  // is a traversal of their own, so that a ray tests only those whose boxes it enters. Empty:
+  // none.
+  std::span<const uint8_t> alone;
 };
 
 BinaryBvh build_binary_bvh(std::span<const Bounds3> boxes, const BuildOptions& options);

@@ -42,6 +42,7 @@ class SceneGeometry {
   // Whether the primitive is an instance, and which (an index into the instances).
   bool is_instance(uint32_t prim) const { return prim >= m_instance_begin; }
   uint32_t instance_of(uint32_t prim) const { return prim - m_instance_begin; }
+  uint32_t instance_count() const { return uint32_t(m_instances.size()); }
   // Whether the primitive's material is a cut-out.
   bool has_alpha(uint32_t prim) const { return m_alpha && (*m_alpha)[prim]; }
   // The vertices of a triangle primitive (is_triangle(prim) must hold).

@@ -4,6 +4,7 @@
 #include <bit>
 
 #include "accel/accelerator.h"
+#include "accel/bvh_build.h"
 #include "core/rng.h"
 #include "core/warp.h"
 #include "scene/instance.h"
@@ -243,6 +244,54 @@ TEST(Accel, CutOutsStopTheirFractionOfRays) {
     if (solid) {
       EXPECT_FLOAT_EQ(h.t, 1.0f);
     }
+  }
+}
+
+// Primitives marked alone (instances) get leaves of their own, also where their boxes
+// coincide; the others still share leaves, and the tree covers every primitive once.
+TEST(BvhBuild, PrimitivesMarkedAloneGetLeavesOfTheirOwn) {
+  Pcg32 rng(3, 3);
+  std::vector<Bounds3> boxes;
+  std::vector<uint8_t> alone;
+  for (int i = 0; i < 3000; ++i) {
+    Vec3 c(rng.next_float(), rng.next_float(), rng.next_float());
+    if (i % 10 == 0) c = Vec3(0.5f);  // coincident
+    Bounds3 b;
+    b.expand(c - Vec3(0.01f));
+    b.expand(c + Vec3(0.01f));
+    boxes.push_back(b);
+    alone.push_back(i % 3 == 0);
+  }
+  for (bool mark : {false, true}) {
+    BuildOptions opt;
+    opt.max_leaf_size = 4;
+    opt.block_size = 4;
+    opt.traversal_cost = 0.25f;
+    if (mark) opt.alone = alone;
+    BinaryBvh bvh = build_binary_bvh(boxes, opt);
+    std::vector<int> seen(boxes.size(), 0);
+    int shared_alone = 0, shared_leaves = 0;
+    std::vector<const BuildNode*> stack{bvh.root};
+    while (!stack.empty()) {
+      const BuildNode* n = stack.back();
+      stack.pop_back();
+      if (!n->is_leaf()) {
+        stack.push_back(n->child[0]);
+        stack.push_back(n->child[1]);
+        continue;
+      }
+      shared_leaves += n->count > 1;
+      for (uint32_t k = n->begin; k < n->begin + n->count; ++k) {
+        ++seen[bvh.order[k]];
+        shared_alone += n->count > 1 && alone[bvh.order[k]];
+      }
+    }
+    for (int s : seen) ASSERT_EQ(s, 1);
+    EXPECT_GT(shared_leaves, 100) << mark;
+    if (mark)
+      EXPECT_EQ(shared_alone, 0);
+    else
+      EXPECT_GT(shared_alone, 100) << "unmarked, they share leaves";
   }
 }
 
