@@ -344,8 +344,11 @@ void PbrtBuilder::object_instance(Directive& d) {
     m_used_objects.push_back(def);
     def->first_ctm = m_gs.ctm;
   }
+  const Instance instance(0, m_gs.ctm);
+  if (!instance.finite())
+    pbrt_error(d.loc, fmt::format("ObjectInstance \"{}\": the transform or its inverse is beyond the range of 32-bit floats", it->first));
   count_primitives(1, d.loc);
-  def->uses.emplace_back(Instance(0, m_gs.ctm), d.loc);
+  def->uses.emplace_back(instance, d.loc);
 }
 
 void PbrtBuilder::instantiate_objects() {

@@ -8,6 +8,7 @@
 // the same in both spaces and the instance's hits compare with the scene's other hits as they
 // are. Objects hold no instances (one level, as pbrt-v4's) and do not emit.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -72,6 +73,14 @@ struct Instance {
   Instance(uint32_t obj, const Transform& world_from_object)
       : object(obj), to_world(Affine3::from(world_from_object.matrix())), to_object(Affine3::from(world_from_object.inverse().matrix())) {}
 
+  // Whether both matrices are finite in single precision (a scale of 1e-30 is not: its
+  // inverse overflows).
+  bool finite() const {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 4; ++j)
+        if (!std::isfinite(to_world.m[i][j]) || !std::isfinite(to_object.m[i][j])) return false;
+    return true;
+  }
   Ray ray_to_object(const Ray& r) const { return Ray{to_object.point(r.o), to_object.vector(r.d), r.t_max}; }
   // A normal's world direction (by the inverse transpose), not normalised.
   Vec3 normal_to_world(Vec3 n) const { return to_object.transposed(n); }

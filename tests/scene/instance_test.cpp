@@ -201,6 +201,9 @@ TEST_F(Instancing, ObjectsAndInstancesAreCheckedAsTheyAreRead) {
   EXPECT_NE(error(scene(ball, R"({"type": "instance", "object": "ball", "transform": {"translate": [1e31, 0, 0]}})"))
                 .find("shapes[0]: the instance reaches beyond the coordinate limit"),
             std::string::npos);
+  EXPECT_NE(error(scene(ball, R"({"type": "instance", "object": "ball", "transform": [{"scale": 1e-20}, {"scale": 1e-20}]})"))
+                .find("shapes[0].transform: the transform or its inverse is beyond the range of 32-bit floats"),
+            std::string::npos);
   EXPECT_EQ(error(scene(ball, R"({"type": "instance", "object": "ball"})")), "");
 }
 
