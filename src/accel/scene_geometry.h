@@ -83,7 +83,7 @@ class SceneGeometry {
   bool intersect_instance(uint32_t prim, const Ray& ray, Hit& hit) const;
   bool instance_occludes(uint32_t prim, const Ray& ray) const;
   // The mesh of local triangle index `local` by binary search: imported scenes may hold
-  // thousands of meshes (every instance of an object is one). Out of line, off the hot path.
+  // thousands of meshes. Out of line, off the hot path.
   uint32_t mesh_by_search(uint32_t local) const;
   // Whether a hit at (t, uv) on a cut-out primitive counts.
   bool alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv) const;
@@ -92,7 +92,7 @@ class SceneGeometry {
   std::span<const Mesh> m_meshes;
   std::vector<uint32_t> m_mesh_offsets;  // first local triangle index of each mesh
   uint32_t m_count = 0;
-  uint32_t m_instance_begin = ~0u;  // the first instance's primitive (~0u: none)
+  uint32_t m_instance_begin = ~0u;  // the first instance's primitive (count() when there are none)
   std::span<const Instance> m_instances;
   std::span<const Object> m_objects;
   Bounds3 m_bounds;

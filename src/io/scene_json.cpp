@@ -915,7 +915,8 @@ struct Loader {
     if (const Json* tr = o.optional("transform")) t = read_transform(*tr, o.at("transform"));
     const Instance in(it->second, t);
     if (!in.finite()) o.at("transform").fail("the transform or its inverse is beyond the range of 32-bit floats");
-    if (!within_coordinate_limit(in.world_bounds(scene.objects[it->second].bounds()))) at.fail("the instance reaches beyond the coordinate limit of 1e30 after its transform");
+    if (!within_coordinate_limit(in.world_bounds(scene.objects[it->second].bounds())))
+      at.fail("the instance reaches beyond the coordinate limit of 1e30 after its transform");
     o.finish();
     count_primitives(1, at);
     scene.instances.push_back(in);

@@ -21,7 +21,7 @@
 namespace tray {
 
 // An affine map in single precision, the top three rows of a 4x4 matrix: what a ray needs per
-// instance test, where the double-precision Transform would cost twice.
+// instance test, in the precision of the ray itself (Transform keeps doubles, for loading).
 struct Affine3 {
   float m[3][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
 
