@@ -1,5 +1,6 @@
-// The film's bits depend only on the scene, the seed and the sample indices: not on the
-// number of threads, the order of tiles, or how the samples were split between renders.
+// The film's bits depend only on the scene (here with object instances too), the seed and the
+// sample indices: not on the number of threads, the order of tiles, or how the samples were
+// split between renders.
 #include <gtest/gtest.h>
 
 #include "core/rng.h"
@@ -13,9 +14,13 @@ const char* kScene = R"({
   "camera": {"fov": 45, "look_at": {"eye": [0, 1, 4], "target": [0, 0.5, 0]}},
   "materials": [{"name": "a", "type": "lambertian", "albedo": [0.8, 0.4, 0.2]},
                 {"name": "b", "type": "lambertian", "albedo": 0.6}],
+  "objects": [{"name": "pair", "shapes": [{"type": "sphere", "radius": 0.25, "material": "a"},
+                                          {"type": "triangle", "vertices": [[0, 0, 0], [0.5, 0, 0], [0, 0.6, 0]], "material": "b"}]}],
   "shapes": [
     {"type": "quad", "corner": [-3, 0, 3], "edge_u": [6, 0, 0], "edge_v": [0, 0, -6], "material": "b"},
     {"type": "sphere", "center": [0, 0.6, 0], "radius": 0.6, "material": "a"},
+    {"type": "instance", "object": "pair", "transform": {"translate": [-1.2, 0.25, 0.5]}},
+    {"type": "instance", "object": "pair", "transform": [{"scale": [1, 2, 1]}, {"translate": [1.2, 0.5, 0.5]}]},
     {"type": "disc", "center": [0, 2.5, 0], "normal": [0, -1, 0], "radius": 0.7, "emission": {"radiance": 4}}
   ],
   "lights": [{"type": "infinite", "radiance": 0.2}, {"type": "point", "position": [1, 2, 1], "intensity": 2}]
