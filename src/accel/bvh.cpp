@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "accel/bvh_build.h"
+#include "core/huge_pages.h"
 #include "geometry/watertight.h"
 
 #if defined(TRAY_SIMD_AVX2) && defined(__AVX2__)
@@ -30,6 +31,18 @@ void set_empty(Bvh::Node& n, int i) {
 void set_box(Bvh::Node& n, int i, const Bounds3& b) {
   n.lo_x[i] = b.lo.x, n.lo_y[i] = b.lo.y, n.lo_z[i] = b.lo.z;
   n.hi_x[i] = b.hi.x, n.hi_y[i] = b.hi.y, n.hi_z[i] = b.hi.z;
+}
+
+// shrink_to_fit into storage that asks for huge pages as the first did: traversal reads the
+// nodes and leaves all over, and with 4 KiB pages a large mesh's rays miss the TLB.
+template <typename T>
+void shrink_to_size(std::vector<T>& v) {
+  if (v.capacity() == v.size()) return;
+  std::vector<T> fitted;
+  fitted.reserve(v.size());
+  advise_huge_pages(fitted.data(), v.size() * sizeof(T));
+  fitted.assign(v.begin(), v.end());
+  v.swap(fitted);
 }
 
 // Turns the binary tree into 8-wide nodes: a node's children are found by opening, while
@@ -312,7 +325,10 @@ void Bvh::build(const SceneGeometry& g) {
   const uint32_t n = g.count();
   if (n == 0) return;
   if (n >= kShapeLane) throw std::length_error("the bvh holds at most 2^31 primitives");
-  std::vector<Bounds3> boxes(n);
+  std::vector<Bounds3> boxes;
+  boxes.reserve(n);
+  advise_huge_pages(boxes.data(), n * sizeof(Bounds3));
+  boxes.resize(n);
   tbb::parallel_for(uint32_t(0), n, [&](uint32_t i) { boxes[i] = g.bounds(i); });
   BuildOptions opt;
   opt.max_leaf_size = kMaxLeafSize;
@@ -330,6 +346,8 @@ void Bvh::build(const SceneGeometry& g) {
   BinaryBvh bin = build_binary_bvh(boxes, opt);
   m_nodes.reserve(bin.node_count / 4 + 2);
   m_leaves.reserve(bin.node_count / 2 + 1);
+  advise_huge_pages(m_nodes.data(), m_nodes.capacity() * sizeof(Node));
+  advise_huge_pages(m_leaves.data(), m_leaves.capacity() * sizeof(Leaf4));
   std::vector<std::pair<uint32_t, uint32_t>> ranges;  // each leaf's range of bin.order
   ranges.reserve(bin.node_count / 2 + 1);
   auto leaf = [&](uint32_t begin, uint32_t count) {
@@ -347,8 +365,8 @@ void Bvh::build(const SceneGeometry& g) {
   }
   tbb::parallel_for(size_t(0), m_leaves.size(),
                     [&](size_t i) { fill_leaf(m_leaves[i], bin.order.data() + ranges[i].first, ranges[i].second); });
-  m_nodes.shrink_to_fit();
-  m_leaves.shrink_to_fit();
+  shrink_to_size(m_nodes);
+  shrink_to_size(m_leaves);
 }
 
 template <bool kSimd, bool kAnyHit>

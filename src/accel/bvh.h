@@ -24,6 +24,9 @@ class Bvh {
   static constexpr int kMaxLeafSize = 4;
 
   struct alignas(32) Node {
+    // Left uninitialised: the builder sets every slot, and zeroing each new node first cost a
+    // measurable share of building a large mesh.
+    Node() {}
     float lo_x[kWidth], hi_x[kWidth], lo_y[kWidth], hi_y[kWidth], lo_z[kWidth], hi_z[kWidth];
     uint32_t child[kWidth];  // see kLeaf / kEmpty
   };
@@ -37,6 +40,7 @@ class Bvh {
   // other shapes (their prim with kShapeLane set) and empty lanes (kNoPrim) hold NaN vertices,
   // which no ray hits.
   struct alignas(16) Leaf4 {
+    Leaf4() {}  // uninitialised, as Node: fill_leaf sets every lane
     float v[9][4];  // p0.x, p0.y, p0.z, p1.x, ..., p2.z of each lane
     uint32_t prim[4];
   };

@@ -11,6 +11,8 @@
 #include <mutex>
 #include <numeric>
 
+#include "core/huge_pages.h"
+
 #if defined(TRAY_SIMD_AVX2) && defined(__AVX2__)
 #include <immintrin.h>
 #define TRAY_BUILD_SSE 1
@@ -324,7 +326,10 @@ struct Builder {
 
 BinaryBvh build_binary_bvh(std::span<const Bounds3> boxes, const BuildOptions& opt) {
   BinaryBvh out;
-  std::vector<PrimRef> refs(boxes.size());
+  std::vector<PrimRef> refs;
+  refs.reserve(boxes.size());
+  advise_huge_pages(refs.data(), boxes.size() * sizeof(PrimRef));
+  refs.resize(boxes.size());
   tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) {
     Vec3 c = boxes[i].center();
     for (int a = 0; a < 3; ++a)

@@ -321,6 +321,34 @@ TEST(Bvh, ParallelBuildOfALargeMeshAgreesWithBruteForce) {
   EXPECT_GT(hits, 100);
 }
 
+// Large enough that the builder's arrays and the tree's nodes and leaves ask for huge pages
+// (core/huge_pages.h), which the nodes and leaves keep when the builder trims them.
+TEST(Bvh, AMeshOnHugePagesAgreesWithBruteForce) {
+  std::vector<Mesh> meshes{noisy_sphere(200, Vec3(0.0f), 2.0f, 12)};
+  SceneGeometry g({}, meshes);
+  ASSERT_GT(g.count(), 150000u);
+  Accelerator bvh, brute;
+  bvh.build(g, AccelKind::kBvh);
+  brute.build(g, AccelKind::kBruteForce);
+  Pcg32 rng(6, 6);
+  int hits = 0;
+  for (int i = 0; i < 300; ++i) {
+    Vec3 o(6 * rng.next_float() - 3, 6 * rng.next_float() - 3, 6 * rng.next_float() - 3);
+    Vec3 d = square_to_uniform_sphere(Vec2(rng.next_float(), rng.next_float()));
+    Ray r{o, d, kInfinity};
+    Hit a, b;
+    bool ha = bvh.intersect(r, a), hb = brute.intersect(r, b);
+    ASSERT_EQ(ha, hb) << i;
+    ASSERT_EQ(bvh.occluded(r), hb) << i;
+    if (ha) {
+      ++hits;
+      EXPECT_EQ(a.prim, b.prim);
+      EXPECT_EQ(a.t, b.t);
+    }
+  }
+  EXPECT_GT(hits, 50);  // 79 of the 300 rays hit
+}
+
 TEST(Bvh, ManyCoincidentPrimitivesStayShallow) {
   // Identical boxes force median splits; traversal must still find the closest.
   std::vector<Shape> shapes;
