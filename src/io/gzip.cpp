@@ -7,6 +7,7 @@
 #include <cctype>
 
 #include "core/error.h"
+#include "core/huge_pages.h"
 #include "io/scene_json.h"
 
 namespace tray {
@@ -33,6 +34,19 @@ std::string gunzip(std::string_view bytes, size_t max_bytes, const std::string& 
   constexpr size_t kChunk = size_t(1) << 20;
   size_t consumed = 0;
   std::string out;
+  // A gzip member ends with its size mod 2^32 (RFC 1952, ISIZE). The last one's sizes the
+  // output at once, where growing it by doubling copied most of it again, and the buffer asks
+  // for huge pages before it is written. Only a hint: it is bounded by max_bytes and by what
+  // deflate can make of the input (at most 1032 bytes out per byte in), and the output still
+  // grows past it when it is wrong (several members, a damaged or hostile trailer).
+  if (bytes.size() >= 18) {
+    const auto* t = reinterpret_cast<const unsigned char*>(bytes.data() + bytes.size() - 4);
+    const size_t isize = size_t(t[0]) | size_t(t[1]) << 8 | size_t(t[2]) << 16 | size_t(t[3]) << 24;
+    const size_t most = bytes.size() > max_bytes / 1032 ? max_bytes : bytes.size() * 1032;
+    const size_t hint = std::min(isize, most);
+    out.reserve(hint);
+    advise_huge_pages(out.data(), hint);
+  }
   int members = 0;          // complete members read
   bool in_member = false;   // inside a member: started and not yet ended
   size_t member_begin = 0;  // where the current member's output begins
@@ -51,12 +65,20 @@ std::string gunzip(std::string_view bytes, size_t max_bytes, const std::string& 
       in_member = true;
       member_begin = out.size();
     }
-    // Output in steps that double from 4 KiB to a chunk, so that the buffer grows with the data
-    // only. When it is full, one byte of room more shows whether the data would go on.
+    // Output in steps that double from 4 KiB to a chunk, within the buffer's capacity, so that
+    // the buffer grows with the data only. When it is full, one byte of room more shows whether
+    // the data would go on. A buffer at its capacity (the trailer's size reached, say) first
+    // takes what comes into a small spill, so that only more data, not the end of the stream,
+    // makes it grow.
     const size_t before = out.size();
     unsigned char probe;
-    if (before < max_bytes) {
-      size_t room = std::min({std::clamp(before, size_t(4096), kChunk), max_bytes - before});
+    char spill[4096];
+    const bool spilling = before < max_bytes && before > 0 && before == out.capacity();
+    if (spilling) {
+      z.next_out = reinterpret_cast<unsigned char*>(spill);
+      z.avail_out = uInt(std::min(sizeof spill, max_bytes - before));
+    } else if (before < max_bytes) {
+      size_t room = std::min({std::clamp(before, size_t(4096), kChunk), max_bytes - before, out.capacity() - before});
       out.resize(before + room);
       z.next_out = reinterpret_cast<unsigned char*>(out.data() + before);
       z.avail_out = uInt(room);
@@ -66,7 +88,9 @@ std::string gunzip(std::string_view bytes, size_t max_bytes, const std::string& 
     }
     const uInt room = z.avail_out;
     int r = inflate(&z, Z_NO_FLUSH);
-    if (before < max_bytes) {
+    if (spilling) {
+      out.append(spill, room - z.avail_out);
+    } else if (before < max_bytes) {
       out.resize(before + (room - z.avail_out));
     } else if (z.avail_out == 0) {
       fail(fmt::format("the file decompresses to more than {} bytes", max_bytes));

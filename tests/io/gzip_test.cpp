@@ -79,6 +79,20 @@ TEST_F(GzipFiles, MembersDecompressInOrder) {
   expect_refused(gzip({text, "x"}), "decompresses to more than", text.size());
 }
 
+TEST_F(GzipFiles, TheTrailersSizeSizesTheOutputOnlyWithinBounds) {
+  // One member: the output is allocated once, at the size its trailer gives.
+  const std::string text = sample_text();
+  const std::string whole = read_gzip_file(write("a.gz", gzip({text})), size_t(1) << 30);
+  EXPECT_EQ(whole, text);
+  EXPECT_EQ(whole.capacity(), text.size());
+  // A short member before a long one: the last trailer is too small a hint, and the output
+  // grows past it.
+  EXPECT_EQ(read_gzip_file(write("b.gz", gzip({text, "x"})), size_t(1) << 30), text + "x");
+  // A truncated file whose last four bytes claim 4 GiB is refused without trusting them.
+  std::string lying = gzip({"abc"}).substr(0, 12) + "\xff\xff\xff\xff\xff\xff\xff\xff";
+  expect_refused(lying, "gzip data");
+}
+
 TEST_F(GzipFiles, DamagedTruncatedAndForeignFilesAreRefused) {
   const std::string good = gzip({sample_text()});
   expect_refused("", "empty");
