@@ -327,6 +327,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
         throw InputError(fmt::format("{}: error: a partial render (--spp-range) is written as .exr", o));
     }
 
+    const auto load_start = Clock::now();  // reading the scene and building its accelerator
     std::string text;  // identifies the scene for checkpoints: its file and every file it includes
     Scene scene;
     if (args.up && !is_mesh_file(args.scene))
@@ -437,6 +438,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
       for (const auto& o : outputs) check_writable(o);
     if (args.checkpoint) check_writable(my_checkpoint);
     scene.prepare();
+    const double load_seconds = seconds_since(load_start);
     // The ranks must agree on the crop too (it is not in the scene hash).
     const uint64_t crop_key = hash_combine(hash_combine(hash_combine(uint64_t(bounds.x0), uint64_t(bounds.x1)), uint64_t(bounds.y0)), uint64_t(bounds.y1));
     switch (agree_to_start(dist, true, info.scene_hash ^ mix64(info.seed) ^ crop_key)) {
@@ -574,8 +576,8 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     double mrays = total.seconds > 0 ? double(total.rays) / total.seconds * 1e-6 : 0;
     const std::string size = film.is_crop() ? fmt::format("{}x{} of {}x{} at ({}, {})", film.width(), film.height(), s.width, s.height, film.x0(), film.y0())
                                             : fmt::format("{}x{}", s.width, s.height);
-    fmt::print(stderr, "tray: {}, {} spp, {}, {:.1f} M rays, {:.2f} Mrays/s{}\n", size, spp_done,
-               format_duration(total.seconds), double(total.rays) * 1e-6, mrays, rejected);
+    fmt::print(stderr, "tray: {}, {} spp, {}, {:.1f} M rays, {:.2f} Mrays/s{}; scene loaded in {}\n", size, spp_done,
+               format_duration(total.seconds), double(total.rays) * 1e-6, mrays, rejected, format_duration(load_seconds));
     for (const auto& o : outputs) fmt::print(stderr, "tray: wrote {}\n", o);
     return 0;
   } catch (const InputError& e) {

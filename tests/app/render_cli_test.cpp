@@ -43,7 +43,7 @@ TEST_F(Cli, RendersAGoodSceneToExrAndPng) {
   EXPECT_TRUE(fs::exists(dir / "a.exr"));
   EXPECT_TRUE(fs::exists(dir / "a.png"));
   EXPECT_NE(r.output.find("10x7, 3 spp"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("Mrays/s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Mrays/s; scene loaded in "), std::string::npos) << r.output;
   Image img = read_exr((dir / "a.exr").string());
   EXPECT_EQ(img.width, 10);
   EXPECT_EQ(img.height, 7);
