@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -57,6 +58,18 @@ Token PbrtLexer::next() {
     return m_peeked;
   }
   return scan();
+}
+
+size_t PbrtLexer::words_before_close(size_t cap) const {
+  size_t end = m_text.find(']', m_pos);
+  if (end == std::string_view::npos) end = m_text.size();
+  if (m_pos >= end) return 0;
+  // A word starts at a non-blank byte after a blank one (control characters count as blanks):
+  // one pass without branches, which the compiler vectorises.
+  const unsigned char* t = reinterpret_cast<const unsigned char*>(m_text.data());
+  size_t words = t[m_pos] > ' ';
+  for (size_t i = m_pos + 1; i < end; ++i) words += size_t((t[i - 1] <= ' ') & (t[i] > ' '));
+  return std::min(words, cap);
 }
 
 void PbrtLexer::skip_space_and_comments() {

@@ -43,6 +43,12 @@ class PbrtLexer {
   Token next();
   const Token& peek();
 
+  // How many values the list just opened by '[' seems to hold: the runs of non-blank
+  // characters before the next ']', at most `cap`. A hint for reserving storage, exact for a
+  // list of numbers written apart; a comment or a string in the list can make it wrong
+  // either way.
+  size_t words_before_close(size_t cap) const;
+
   // The value of a string token with its escapes (\n \t \\ \" and so on) resolved.
   static std::string unescape(const Token& t);
 

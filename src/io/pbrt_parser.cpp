@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/huge_pages.h"
 #include "io/scene_json.h"
 
 namespace fs = std::filesystem;
@@ -110,6 +111,13 @@ Param parse_param(PbrtLexer& lex, const Token& decl) {
   };
   Token first = lex.next();
   if (first.is(TokenKind::kOpen)) {
+    if (p.type != ParamType::kBool && p.type != ParamType::kString && p.type != ParamType::kTexture) {
+      // A mesh's points and indices can be millions of numbers: reserved at once (on huge
+      // pages where large), where growing the list by doubling copied it again and again.
+      const size_t n = lex.words_before_close(size_t(1) << 26);
+      p.numbers.reserve(n);
+      advise_huge_pages(p.numbers.data(), n * sizeof(double));
+    }
     while (true) {
       Token v = lex.next();
       if (v.is(TokenKind::kClose)) break;

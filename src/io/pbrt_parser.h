@@ -48,6 +48,7 @@ class PbrtParser {
 
   // The bytes of every file read, in the order they were read (to identify the scene).
   const std::string& all_text() const { return m_all_text; }
+  std::string take_all_text() { return std::move(m_all_text); }
   // The folder of the main file: pbrt resolves other files relative to it.
   const std::string& main_folder() const { return m_main_folder; }
   // A stable copy of a file name, for locations.

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/huge_pages.h"
 #include "io/gzip.h"
 #include "core/math.h"
 #include "geometry/curve.h"
@@ -1073,6 +1074,7 @@ std::string read_text_file(const std::string& path, size_t max_bytes, size_t max
   // Reserved, not yet touched: the pages fill as the chunks arrive, so a long line is refused
   // after at most max_line bytes of it, not after the whole file.
   text.reserve(size_t(size));
+  advise_huge_pages(text.data(), size_t(size));
   constexpr size_t kChunk = size_t(1) << 20;
   long line = 1;
   size_t line_length = 0;

@@ -19,7 +19,7 @@ PbrtLoad parse_scene_pbrt(const std::string& text, const std::string& path, bool
   out.scene.source = path;
   diag.finish();
   out.warnings = diag.warnings();
-  out.text = parser.all_text();
+  out.text = parser.take_all_text();  // a large scene's text is worth not copying
   return out;
 }
 

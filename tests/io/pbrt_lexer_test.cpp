@@ -60,6 +60,25 @@ TEST(PbrtLexer, BracketsNeedNoSpaces) {
   EXPECT_TRUE(t[5].is(TokenKind::kString));
 }
 
+TEST(PbrtLexer, ListsCountTheirWordsAhead) {
+  // After '[': the values up to the next ']', however they are spaced and lined up; none in
+  // an empty list; to the end of the text when the list is not closed; never beyond the cap.
+  auto words = [](std::string_view text, size_t cap = 1000) {
+    PbrtLexer lex(text, &kFile);
+    EXPECT_TRUE(lex.next().is(TokenKind::kWord));
+    EXPECT_TRUE(lex.next().is(TokenKind::kOpen));
+    return lex.words_before_close(cap);
+  };
+  EXPECT_EQ(words("P [1 2 3]"), 3u);
+  EXPECT_EQ(words("P [\n    0.5  -2e3\t7\r\n  8 ]\nShape [ 9 ]"), 4u);
+  EXPECT_EQ(words("P []"), 0u);
+  EXPECT_EQ(words("P [ ]"), 0u);
+  EXPECT_EQ(words("P [1 2 3 4 5"), 5u);
+  EXPECT_EQ(words("P [1 2 3 4 5]", 2), 2u);
+  // Only a hint: a comment's words count too.
+  EXPECT_EQ(words("P [1 # two words\n 2]"), 5u);
+}
+
 TEST(PbrtLexer, EscapesInStrings) {
   auto t = tokens(R"("a\"b\\c\nd\te")");
   ASSERT_EQ(t.size(), 1u);
