@@ -1,6 +1,7 @@
-// Transparent huge pages for the large arrays of an accelerator. A buffer of many megabytes
-// otherwise takes one page fault per 4 KiB the first time it is written, and rays that roam
-// over it miss the TLB; backed by 2 MiB pages it takes 512 times fewer of both.
+// Transparent huge pages for large arrays: an accelerator's nodes and leaves and its builder's
+// references, a scene file's text, a mesh's numbers as they are read. A buffer of many
+// megabytes otherwise takes one page fault per 4 KiB the first time it is written, and rays
+// that roam over it miss the TLB; backed by 2 MiB pages it takes 512 times fewer of both.
 #pragma once
 #include <cstddef>
 
