@@ -295,44 +295,15 @@ TEST(BvhBuild, PrimitivesMarkedAloneGetLeavesOfTheirOwn) {
   }
 }
 
-// Large enough that the builder bins and recurses in parallel.
-TEST(Bvh, ParallelBuildOfALargeMeshAgreesWithBruteForce) {
-  std::vector<Mesh> meshes{noisy_sphere(90, Vec3(0.0f), 2.0f, 8), noisy_sphere(40, Vec3(1, 1, 1), 1.0f, 9)};
-  SceneGeometry g({}, meshes);
-  ASSERT_GT(g.count(), 3u * 8192u);
+// The bvh's closest hits (primitive and t) and occlusion against brute force for `rays`
+// random rays from the box [-3, 3]^3; counts the rays that hit.
+void expect_bvh_agrees_with_brute_force(const SceneGeometry& g, int rays, uint64_t seed, int& hits) {
   Accelerator bvh, brute;
   bvh.build(g, AccelKind::kBvh);
   brute.build(g, AccelKind::kBruteForce);
-  Pcg32 rng(5, 5);
-  int hits = 0;
-  for (int i = 0; i < 600; ++i) {
-    Vec3 o(6 * rng.next_float() - 3, 6 * rng.next_float() - 3, 6 * rng.next_float() - 3);
-    Vec3 d = square_to_uniform_sphere(Vec2(rng.next_float(), rng.next_float()));
-    Ray r{o, d, kInfinity};
-    Hit a, b;
-    bool ha = bvh.intersect(r, a), hb = brute.intersect(r, b);
-    ASSERT_EQ(ha, hb) << i;
-    if (ha) {
-      ++hits;
-      EXPECT_EQ(a.prim, b.prim);
-      EXPECT_EQ(a.t, b.t);
-    }
-  }
-  EXPECT_GT(hits, 100);
-}
-
-// Large enough that the builder's arrays and the tree's nodes and leaves ask for huge pages
-// (core/huge_pages.h), which the nodes and leaves keep when the builder trims them.
-TEST(Bvh, AMeshOnHugePagesAgreesWithBruteForce) {
-  std::vector<Mesh> meshes{noisy_sphere(200, Vec3(0.0f), 2.0f, 12)};
-  SceneGeometry g({}, meshes);
-  ASSERT_GT(g.count(), 150000u);
-  Accelerator bvh, brute;
-  bvh.build(g, AccelKind::kBvh);
-  brute.build(g, AccelKind::kBruteForce);
-  Pcg32 rng(6, 6);
-  int hits = 0;
-  for (int i = 0; i < 300; ++i) {
+  Pcg32 rng(seed, 5);
+  hits = 0;
+  for (int i = 0; i < rays; ++i) {
     Vec3 o(6 * rng.next_float() - 3, 6 * rng.next_float() - 3, 6 * rng.next_float() - 3);
     Vec3 d = square_to_uniform_sphere(Vec2(rng.next_float(), rng.next_float()));
     Ray r{o, d, kInfinity};
@@ -346,7 +317,27 @@ TEST(Bvh, AMeshOnHugePagesAgreesWithBruteForce) {
       EXPECT_EQ(a.t, b.t);
     }
   }
-  EXPECT_GT(hits, 50);  // 79 of the 300 rays hit
+}
+
+// Large enough that the builder bins and recurses in parallel.
+TEST(Bvh, ParallelBuildOfALargeMeshAgreesWithBruteForce) {
+  std::vector<Mesh> meshes{noisy_sphere(90, Vec3(0.0f), 2.0f, 8), noisy_sphere(40, Vec3(1, 1, 1), 1.0f, 9)};
+  SceneGeometry g({}, meshes);
+  ASSERT_GT(g.count(), 3u * 8192u);
+  int hits = 0;
+  expect_bvh_agrees_with_brute_force(g, 600, 5, hits);
+  EXPECT_GT(hits, 100);
+}
+
+// Large enough that the builder's arrays and the tree's nodes and leaves ask for huge pages
+// (core/huge_pages.h), which the nodes and leaves keep when the builder trims them.
+TEST(Bvh, AMeshOnHugePagesAgreesWithBruteForce) {
+  std::vector<Mesh> meshes{noisy_sphere(200, Vec3(0.0f), 2.0f, 12)};
+  SceneGeometry g({}, meshes);
+  ASSERT_GT(g.count(), 150000u);
+  int hits = 0;
+  expect_bvh_agrees_with_brute_force(g, 300, 6, hits);
+  EXPECT_GT(hits, 50);
 }
 
 TEST(Bvh, ManyCoincidentPrimitivesStayShallow) {
