@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "io/scene_json.h"
 #include "render/film.h"
 #include "render/renderer.h"
@@ -71,6 +72,17 @@ inline CommandResult run(const std::string& cmd) {
 }
 
 inline std::string tray_binary() { return TRAY_BINARY; }
+
+// The message of the InputError that f() throws, or "" when it throws none.
+template <typename F>
+std::string input_error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 // The mean of f(x, y) and of its square over pixel (px, py), from a grid x grid of points: the
 // expected value of a box-filtered pixel whose radiance f has no noise but the jitter of its

@@ -20,13 +20,10 @@ namespace {
 
 std::string error_of(const Film& film, const std::string& path) {
   write_film(path, film, FilmInfo{"s.json", 1, 2, 0, 4, "{}"});
-  try {
+  return test::input_error_of([&] {
     FilmInfo info;
     read_film(path, info);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  });
 }
 
 TEST(FilmIo, SumsNoRenderMakesAreRefused) {

@@ -295,12 +295,7 @@ TEST(ImageIo, DamagedJpegFilesAreErrors) {
   const std::string path = (dir / "bad.jpg").string();
   auto error_of = [&](const std::vector<unsigned char>& bytes) -> std::string {
     write_bytes(path, bytes);
-    try {
-      read_image(path);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
+    return test::input_error_of([&] { read_image(path); });
   };
   std::vector<unsigned char> good = encode_quadrants(false, 0);
   EXPECT_EQ(error_of(good), "");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "test_util.h"
 
 namespace tray {
 namespace {
@@ -12,12 +13,7 @@ namespace {
 const std::string kFile = "t.json";
 
 std::string error_of(const std::string& text, size_t max_values) {
-  try {
-    parse_json(text, kFile, 64, max_values);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::input_error_of([&] { parse_json(text, kFile, 64, max_values); });
 }
 
 TEST(JsonReader, ValuesBeyondTheBoundAreAnError) {

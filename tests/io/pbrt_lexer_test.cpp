@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "io/pbrt_lexer.h"
+#include "test_util.h"
 
 namespace tray {
 namespace {
@@ -22,12 +23,7 @@ std::vector<Token> tokens(std::string_view text) {
 }
 
 std::string error_of(std::string_view text) {
-  try {
-    tokens(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::input_error_of([&] { tokens(text); });
 }
 
 TEST(PbrtLexer, TokensWithTheirPlaces) {

@@ -25,12 +25,7 @@ struct PbrtFixture : ::testing::Test {
   PbrtLoad load(const std::string& text) const { return parse_scene_pbrt(text, path("scene.pbrt"), false); }
   // The InputError message of a scene that must fail (empty if it loads).
   std::string error(const std::string& text) const {
-    try {
-      load(text);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
+    return test::input_error_of([&] { load(text); });
   }
   // The first warning that contains `part` (empty if none).
   static std::string warning(const PbrtLoad& l, const std::string& part) {

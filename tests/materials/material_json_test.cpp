@@ -22,12 +22,7 @@ Brdf read(const std::string& text) {
 
 // The message of the error reading text throws, or "" when it reads.
 std::string error(const std::string& text) {
-  try {
-    read(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::input_error_of([&] { read(text); });
 }
 
 TEST(MaterialJson, Phong) {

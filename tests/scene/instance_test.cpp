@@ -43,12 +43,7 @@ struct Instancing : ::testing::Test {
     return s;
   }
   std::string error(const std::string& json) {
-    try {
-      load(json);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
+    return test::input_error_of([&] { load(json); });
   }
 };
 
