@@ -10,6 +10,7 @@
 #include "geometry/quad.h"
 #include "geometry/sphere.h"
 #include "geometry/triangle.h"
+#include "media/medium.h"
 
 namespace tray {
 
@@ -26,11 +27,13 @@ static_assert(ShapeLike<Sphere> && ShapeLike<Disc> && ShapeLike<Quad> && ShapeLi
 
 using ShapeGeometry = std::variant<Sphere, Disc, Quad, Triangle>;
 
-// A shape placed in the scene: geometry, material index and, when it emits, its light index.
+// A shape placed in the scene: geometry, material index, when it emits its light index, and
+// the media on its two sides.
 struct Shape {
   ShapeGeometry geometry;
   uint32_t material = 0;
   int32_t light = -1;
+  MediumInterface media{};
 
   Bounds3 bounds() const { return std::visit([](const auto& g) { return g.bounds(); }, geometry); }
   float area() const { return std::visit([](const auto& g) { return g.area(); }, geometry); }

@@ -1,5 +1,6 @@
 #include "integrators/path.h"
 
+#include "integrators/path_common.h"
 #include "textures/bump_map.h"
 #include "textures/normal_map.h"
 
@@ -11,13 +12,6 @@
 namespace tray {
 
 namespace {
-
-// Veach's power heuristic (beta = 2) for strategy f against strategy g, with densities already
-// multiplied by their sample counts.
-inline float power_heuristic(float f, float g) {
-  float f2 = f * f, g2 = g * g;
-  return f2 + g2 > 0 ? f2 / (f2 + g2) : 0.0f;
-}
 
 struct Vertex {
   const Scene& scene;
@@ -73,20 +67,6 @@ struct VertexNumbers {
   }
 };
 
-// The shading normal of a material with a normal map and/or a bump map (the normal map
-// first). Out of line: most materials have neither, and the path's loop stays small.
-[[gnu::noinline]] Vec3 mapped_normal(const Scene& scene, const Material& mat, const Hit& hit, const SurfacePoint& sp) {
-  Vec3 ns = sp.ns;
-  if (mat.normal_map() >= 0) ns = normal_mapped(ns, scene.tangent(hit), eval_texture(scene.textures[size_t(mat.normal_map())], sp.uv));
-  if (mat.bump_map() >= 0) {
-    const Texture& bump = scene.textures[size_t(mat.bump_map())];
-    auto height = [&](Vec2 uv) { return mat.bump_scale() * eval_texture(bump, uv).average(); };
-    ns = bump_mapped(ns, scene.tangent(hit), scene.bitangent(hit), height(sp.uv), height(sp.uv + Vec2(kBumpStep, 0)),
-                     height(sp.uv + Vec2(0, kBumpStep)));
-  }
-  return ns;
-}
-
 // Storage for the light numbers and samples, allocated once per thread.
 thread_local std::vector<float> t_light_numbers;
 thread_local std::vector<PendingLight> t_pending;
@@ -141,6 +121,18 @@ void draw_vertex_numbers(S& sampler, const std::vector<uint8_t>& widths, size_t 
 }
 
 }  // namespace
+
+Vec3 mapped_normal(const Scene& scene, const Material& mat, const Hit& hit, const SurfacePoint& sp) {
+  Vec3 ns = sp.ns;
+  if (mat.normal_map() >= 0) ns = normal_mapped(ns, scene.tangent(hit), eval_texture(scene.textures[size_t(mat.normal_map())], sp.uv));
+  if (mat.bump_map() >= 0) {
+    const Texture& bump = scene.textures[size_t(mat.bump_map())];
+    auto height = [&](Vec2 uv) { return mat.bump_scale() * eval_texture(bump, uv).average(); };
+    ns = bump_mapped(ns, scene.tangent(hit), scene.bitangent(hit), height(sp.uv), height(sp.uv + Vec2(kBumpStep, 0)),
+                     height(sp.uv + Vec2(0, kBumpStep)));
+  }
+  return ns;
+}
 
 template <typename S>
 Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs* aovs) {

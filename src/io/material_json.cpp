@@ -9,7 +9,7 @@ namespace tray {
 namespace {
 
 // Every type read_brdf knows, for the message about an unknown one ("mix" is read by the scene).
-constexpr const char* kTypes = "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic, diffuse_transmission or mix";
+constexpr const char* kTypes = "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic, diffuse_transmission, mix or interface";
 
 // Fails at the second of two keys that must not both be given.
 void exclusive(JsonObject& o, const char* a, const char* b) {

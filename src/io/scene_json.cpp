@@ -69,6 +69,7 @@ struct Loader {
   Scene scene;
   std::map<std::string, uint32_t> material_ids;
   std::map<std::string, uint32_t> object_ids;
+  std::map<std::string, int32_t> medium_ids;
   bool in_object = false;  // reading an object's shapes, which neither emit nor hold instances
   size_t primitives = 0;
   size_t image_pixels = 0;
@@ -129,6 +130,7 @@ struct Loader {
       c.lens_radius = float(o.number("aperture_radius", 0, 0, 1e30));
       c.focus_distance = float(o.number("focus_distance", target_distance, 1e-6, 1e30));
     }
+    if (o.has("medium")) scene.camera_medium = medium_id(o, "medium");
     o.finish();
   }
 
@@ -487,6 +489,14 @@ struct Loader {
         total += w;
       }
       if (total.max() > 1.0f + 1e-6f) cp.fail("the weights add up to more than 1 (textured ones with their largest values; the material would create energy)");
+    } else if (type == "interface") {
+      // The boundary of media, which light passes through: nothing of a surface applies.
+      if (normal_map >= 0 || bump_map >= 0 || opacity_texture >= 0 || !bindings.empty())
+        at.fail("the interface material takes no textures, normal map, bump map or opacity");
+      o.finish();
+      material_ids[name] = uint32_t(scene.materials.size());
+      scene.materials.push_back(Material::interface());
+      return;
     } else {
       m = Material(read_brdf(o, type));
     }
@@ -699,8 +709,10 @@ struct Loader {
     uint32_t mesh_index = uint32_t(scene.meshes.size());
     MeshLight light;
     light.mesh = mesh_index;
+    m.media = media_of(o);
     if (mat) {
       m.material = material_id(*mat, o.at("material"));
+      if (em && scene.materials[m.material].is_interface()) o.at("emission").fail("a mesh with the interface material cannot emit");
     } else if (em) {
       m.material = black_material();
     } else if (!file_materials.empty() && !m.geom.face_material.empty()) {
@@ -861,6 +873,40 @@ struct Loader {
     return mtl_textures[key] = uint32_t(scene.textures.size() - 1);
   }
 
+  // {"name": "fog", "sigma_a": [..], "sigma_s": [..], "scale": 1, "g": 0}: a homogeneous medium.
+  void medium(const Json& j, const JsonPath& at) {
+    JsonObject o(j, at);
+    std::string name = o.string("name");
+    if (medium_ids.count(name)) o.at("name").fail(fmt::format("a medium named \"{}\" exists already", name));
+    Medium m;
+    const float scale = float(o.number("scale", 1, 0, 1e30));
+    m.sigma_a = o.rgb("sigma_a", Rgb(0.0f), 0, 1e30f) * scale;
+    m.sigma_s = o.rgb("sigma_s", Rgb(0.0f), 0, 1e30f) * scale;
+    for (const Rgb* c : {&m.sigma_a, &m.sigma_s})
+      if (!c->is_finite() || c->max() > 1e30f) o.at("scale").fail("the coefficients times the scale exceed 1e30");
+    m.phase.g = float(o.number("g", 0, -1, 1));
+    if (std::fabs(m.phase.g) >= 1) o.at("g").fail("the asymmetry g must lie strictly between -1 and 1");
+    o.finish();
+    medium_ids[name] = int32_t(scene.media.size());
+    scene.media.push_back(m);
+  }
+
+  int32_t medium_id(JsonObject& o, const char* key) {
+    const std::string name = o.string(key);
+    auto it = medium_ids.find(name);
+    if (it == medium_ids.end()) o.at(key).fail(fmt::format("no medium named \"{}\"", name));
+    return it->second;
+  }
+
+  // A shape's "interior" and "exterior" media (vacuum when not given): the inside is the side
+  // opposite the shape's normal.
+  MediumInterface media_of(JsonObject& o) {
+    MediumInterface mi;
+    if (o.has("interior")) mi.inside = medium_id(o, "interior");
+    if (o.has("exterior")) mi.outside = medium_id(o, "exterior");
+    return mi;
+  }
+
   uint32_t material_id(const Json& j, const JsonPath& at) {
     std::string name = read_string(j, at);
     auto it = material_ids.find(name);
@@ -946,6 +992,8 @@ struct Loader {
     } else {
       at.fail("missing required field \"material\"");
     }
+    s.media = media_of(o);
+    if (em && scene.materials[s.material].is_interface()) o.at("emission").fail("a shape with the interface material cannot emit");
     if (em) {
       const Emission e = emission(*em, o.at("emission"));
       if (!(e.Le * e.max).is_black()) {
@@ -1047,6 +1095,7 @@ struct Loader {
   void load(const Json& doc) {
     JsonObject o(doc, root());
     if (const Json* r = o.optional("render")) render(*r, o.at("render"));
+    each(o, "media", [&](const Json& j, const JsonPath& p) { medium(j, p); });
     camera(o.required("camera"), o.at("camera"));
     each(o, "textures", [&](const Json& j, const JsonPath& p) { named_texture(j, p); });
     each(o, "materials", [&](const Json& j, const JsonPath& p) { material(j, p); });
@@ -1103,7 +1152,7 @@ std::string read_text_file(const std::string& path, size_t max_bytes, size_t max
 
 Scene parse_scene_json(const std::string& text, const std::string& file) {
   Json doc = parse_json(text, file);
-  Loader loader{file, file, {}, {}, {}, false, 0, 0, {}, {}};
+  Loader loader{file, file, {}, {}, {}, {}, false, 0, 0, {}, {}};
   loader.load(doc);
   loader.scene.source = file;
   return std::move(loader.scene);

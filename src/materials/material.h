@@ -56,6 +56,14 @@ class Material {
   Rgb albedo_estimate() const;
   // True when the material reflects nothing (a pure emitter, say).
   bool is_black() const { return m_count == 0; }
+  // The boundary of a medium, which rays pass through unchanged (pbrt's "interface"). It has
+  // no components: an integrator without media sees a black surface.
+  static Material interface() {
+    Material m;
+    m.m_interface = true;
+    return m;
+  }
+  bool is_interface() const { return m_interface; }
 
   // Cut-out (pbrt-v4's alpha, MTL's d): the fraction of the surface that is there, `alpha`
   // times the texture's alpha (Texture's eval_alpha) when it has one. Where it is below 1, rays
@@ -104,6 +112,7 @@ class Material {
   bool m_all_delta = false;
   bool m_all_diffuse = false;
   bool m_anisotropic = false;
+  bool m_interface = false;
   int m_binding_count = 0;
   int32_t m_normal_map = -1;
   int32_t m_bump_map = -1;

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "integrators/path.h"
+#include "integrators/volpath.h"
 
 namespace tray {
 
@@ -25,6 +26,7 @@ RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, Ren
   const int fx = film.x0(), fy = film.y0();  // the film's place in the image
   const PixelFilter& filter = scene.pixel_filter;
   const bool filter_box = filter.is_pixel_box();
+  const bool volumetric = scene.volumetric;
   const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
   std::atomic<uint64_t> rays{0}, rejected{0}, samples{0};
 
@@ -59,7 +61,8 @@ RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, Ren
                 }
                 Ray ray = scene.camera.generate_ray(film_pos.x, film_pos.y, u_lens);
                 PathAovs aov;
-                Rgb L = path_li(scene, ray, sampler, stats, opt.aovs ? &aov : nullptr);
+                PathAovs* aovs = opt.aovs ? &aov : nullptr;
+                Rgb L = volumetric ? volpath_li(scene, ray, sampler, stats, aovs) : path_li(scene, ray, sampler, stats, aovs);
                 ++n;
                 if (!L.is_finite()) {
                   ++bad;  // dropped and counted: the sample counts as taken, with no radiance

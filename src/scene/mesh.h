@@ -7,6 +7,7 @@
 #include "geometry/surface.h"
 #include "geometry/triangle.h"
 #include "geometry/triangle_mesh.h"
+#include "media/medium.h"
 
 namespace tray {
 
@@ -15,6 +16,7 @@ struct Mesh {
   uint32_t material = 0;                 // for every triangle, unless face_material is set
   std::vector<uint32_t> face_material;   // empty, or a scene material per triangle
   int32_t light = -1;                    // the MeshLight of its emissive triangles, if any
+  MediumInterface media{};               // the media on its two sides
 
   void vertices(uint32_t tri, Vec3& a, Vec3& b, Vec3& c) const {
     const uint32_t* i = &geom.indices[3 * size_t(tri)];

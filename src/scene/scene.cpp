@@ -45,6 +45,32 @@ void Scene::prepare() {
   for (const Instance& in : instances)
     if (in.object >= objects.size()) throw std::logic_error("an instance names an object the scene does not have");
   geometry = SceneGeometry(shapes, meshes, materials, textures, instances, objects);
+  // Which surfaces bound media or let rays through: only those decide how paths are traced.
+  auto check = [&](int32_t m) {
+    if (m < -1 || m >= int32_t(media.size())) throw std::logic_error("a medium index is out of range");
+  };
+  check(camera_medium);
+  interfaces = false;
+  bool transitions = false;
+  auto survey = [&](const std::vector<Shape>& ss, const std::vector<Mesh>& ms) {
+    auto is_interface = [&](uint32_t m) { return m < materials.size() && materials[m].is_interface(); };
+    auto bounds = [&](const MediumInterface& mi) {
+      check(mi.inside);
+      check(mi.outside);
+      transitions = transitions || mi.transition();
+    };
+    for (const Shape& s : ss) {
+      bounds(s.media);
+      interfaces = interfaces || is_interface(s.material);
+    }
+    for (const Mesh& m : ms) {
+      bounds(m.media);
+      interfaces = interfaces || is_interface(m.material) || std::any_of(m.face_material.begin(), m.face_material.end(), is_interface);
+    }
+  };
+  survey(shapes, meshes);
+  for (const Object& o : objects) survey(o.shapes, o.meshes);
+  volumetric = camera_medium >= 0 || interfaces || transitions;
   accel.build(geometry, settings.accel);
   Bounds3 b = geometry.bounds();
   float radius = b.empty() ? 1.0f : 0.5f * length(b.extent());

@@ -13,6 +13,7 @@
 #include "lights/light.h"
 #include "lights/light_sampler.h"
 #include "materials/material.h"
+#include "media/medium.h"
 #include "samplers/sampler.h"
 #include "scene/instance.h"
 #include "scene/mesh.h"
@@ -70,6 +71,12 @@ struct Scene {
   std::vector<Texture> textures;
   std::vector<Light> lights;
   std::vector<uint32_t> infinite_lights;  // indices into lights, for rays that escape
+  std::vector<Medium> media;              // homogeneous media, which shapes' MediumInterfaces name
+  int32_t camera_medium = -1;             // the medium the camera is in (-1: vacuum)
+  // Whether paths must track media: the camera is in one, a shape bounds one, or a surface has
+  // the interface material. The renderer then traces them with volpath_li. Set by prepare().
+  bool volumetric = false;
+  bool interfaces = false;  // some material is the interface material
   // Each material's opacity averaged over its texture (empty without cut-outs), which weighs
   // the choice of an emitting cut-out among the lights. Set by prepare().
   std::vector<float> mean_opacity;
@@ -112,6 +119,11 @@ struct Scene {
     if (geometry.is_instance(hit.prim)) [[unlikely]] return resolve_instance(ray, hit);
     return resolve_in(geometry, ray, hit);
   }
+  // The media on the two sides of the surface hit (an instance's are its object's shape's).
+  MediumInterface medium_interface(const Hit& hit) const {
+    if (!geometry.is_instance(hit.prim)) return media_in(geometry, hit);
+    return media_in(objects[instances[geometry.instance_of(hit.prim)].object].geometry, inner_hit(hit));
+  }
 
  private:
   // The same three for a primitive of the scene's own shapes and meshes or of an object's.
@@ -133,6 +145,10 @@ struct Scene {
     if (hit.prim < g.shape_count()) return g.shapes()[hit.prim].dpdv(hit);
     auto [m, tri] = g.mesh_triangle(hit.prim);
     return g.meshes()[m].dpdv(tri);
+  }
+  static MediumInterface media_in(const SceneGeometry& g, const Hit& hit) {
+    if (hit.prim < g.shape_count()) return g.shapes()[hit.prim].media;
+    return g.meshes()[g.mesh_triangle(hit.prim).first].media;
   }
   // An instance's hit as a hit of its object's primitive.
   static Hit inner_hit(const Hit& hit) { return Hit{hit.t, hit.inner, hit.uv}; }

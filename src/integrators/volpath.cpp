@@ -1,0 +1,278 @@
+#include "integrators/volpath.h"
+
+#include <cmath>
+#include <new>
+#include <optional>
+#include <type_traits>
+
+#include "integrators/path_common.h"
+
+namespace tray {
+
+namespace {
+
+// Interface crossings allowed between two scattering events (or along one shadow ray): a ray
+// caught between coincident interfaces ends instead of looping.
+constexpr int kMaxCrossings = 256;
+
+// How a vertex scatters: a material in its shading frame, or a medium's phase function.
+struct Scatterer {
+  const Material* mat = nullptr;  // null at a medium vertex
+  const Frame* frame = nullptr;
+  Vec3 wo_local;                          // at a surface
+  const HenyeyGreenstein* phase = nullptr;  // in a medium
+  Vec3 wo;                                // in a medium, the unit direction back along the path
+
+  // f(wo, wi) |cos theta_i| at a surface, the phase function in a medium, and the density of
+  // sampling wi (world space) the vertex's own way.
+  Rgb f(Vec3 wi, float& pdf) const {
+    if (phase) {
+      pdf = phase->eval(wo, wi);
+      return Rgb(pdf);
+    }
+    Vec3 wl = frame->to_local(wi);
+    pdf = mat->pdf(wo_local, wl);
+    return mat->eval(wo_local, wl) * std::fabs(wl.z);
+  }
+};
+
+// Where a vertex is: the point, its geometric normal (zero in a medium) and its medium.
+struct Place {
+  Vec3 p, ng;
+  int32_t medium;
+  MediumInterface media;  // of the surface (none in a medium)
+  bool surface() const { return ng.x != 0 || ng.y != 0 || ng.z != 0; }
+  // A ray leaving the place in direction d, or toward the point q.
+  Ray leave(Vec3 d) const { return surface() ? spawn_ray(p, ng, d) : Ray{p, d, kInfinity}; }
+  Ray leave_to(Vec3 q) const { return surface() ? spawn_ray_to(p, ng, q) : Ray{p, q - p, 1.0f - 1e-4f}; }
+  int32_t medium_toward(Vec3 d) const { return surface() ? media.medium_toward(d, ng, medium) : medium; }
+};
+
+// The fraction of light that a shadow ray from a vertex carries to its light: zero when a
+// surface other than an interface blocks it, otherwise the product of the transmittances of
+// the media it crosses. `target` is the ray's end (unused for rays toward infinite lights).
+Rgb shadow_transmittance(const Scene& scene, Ray r, int32_t medium, bool infinite, Vec3 target, PathStats& stats) {
+  Rgb tr(1.0f);
+  if (!scene.interfaces) {
+    // No surface lets the ray through: one occlusion query, then the one medium's attenuation.
+    ++stats.rays;
+    if (scene.occluded(r)) return Rgb(0.0f);
+    return medium >= 0 ? scene.media[size_t(medium)].transmittance(r.t_max * length(r.d)) : tr;
+  }
+  for (int crossing = 0; crossing <= kMaxCrossings; ++crossing) {
+    ++stats.rays;
+    Hit hit;
+    const float len = length(r.d);
+    if (!scene.intersect(r, hit)) {
+      if (medium >= 0) tr *= scene.media[size_t(medium)].transmittance(r.t_max * len);
+      return tr;
+    }
+    const Scene::HitInfo info = scene.resolve(r, hit);
+    if (!scene.materials[info.material].is_interface()) return Rgb(0.0f);
+    if (medium >= 0) tr *= scene.media[size_t(medium)].transmittance(hit.t * len);
+    if (tr.is_black()) return tr;
+    medium = scene.medium_interface(hit).medium_toward(r.d, info.sp.ng, medium);
+    r = infinite ? spawn_ray(info.sp.p, info.sp.ng, r.d) : spawn_ray_to(info.sp.p, info.sp.ng, target);
+  }
+  return Rgb(0.0f);
+}
+
+// Next-event estimation at a vertex: the light samples' contributions (before the path's
+// throughput), each weighted by MIS against the vertex's own sampling for non-delta lights.
+// Draws, for each shadow ray, the light choice (unless every light is sampled) and the point.
+template <typename S>
+Rgb sample_lights(const Scene& scene, const Place& at, const Scatterer& sc, S& sampler, PathStats& stats) {
+  Rgb sum(0.0f);
+  if (scene.lights.empty()) return sum;
+  const int n = scene.settings.light_samples;
+  auto one = [&](const Light& l, int32_t slot, float prob, Vec2 u) {
+    auto ls = sample_li(l, slot, at.p, u);
+    if (!ls || ls->pdf == 0) return;
+    float pdf_scatter;
+    Rgb f = sc.f(ls->wi, pdf_scatter);
+    if (f.is_black()) return;
+    const Vec3 target = ls->n == Vec3(0.0f) ? ls->p : offset_origin(ls->p, ls->n, -ls->wi);
+    const Ray shadow = ls->infinite ? at.leave(ls->wi) : at.leave_to(target);
+    const Rgb tr = shadow_transmittance(scene, shadow, at.medium_toward(ls->wi), ls->infinite, target, stats);
+    if (tr.is_black()) return;
+    const float pdf = ls->pdf * prob;
+    float w = 1;
+    if (!ls->delta && scene.settings.mis) w = power_heuristic(float(n) * pdf, pdf_scatter);
+    sum += f * ls->L * tr * (w / (pdf * float(n)));
+  };
+  if (scene.light_sampler.mode() == LightSelection::kAll) {
+    for (const Light& light : scene.lights)
+      for (int k = 0; k < n; ++k) one(light, -1, 1.0f, sampler.get_2d());
+    return sum;
+  }
+  for (int k = 0; k < n; ++k) {
+    LightPick pick;
+    const bool picked = scene.light_sampler.pick(at.p, at.ng, sampler.get_1d(), pick);
+    const Vec2 u = sampler.get_2d();  // drawn whether or not a light was picked
+    if (picked) one(scene.lights[pick.light], pick.slot, pick.prob, u);
+  }
+  return sum;
+}
+
+}  // namespace
+
+template <typename S>
+Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs* aovs) {
+  const RenderSettings& cfg = scene.settings;
+  const int max_depth = cfg.integrator == RenderSettings::Integrator::kDirect ? std::min(cfg.max_depth, 1) : cfg.max_depth;
+  const float n_light = float(cfg.light_samples);
+  Rgb L(0.0f), beta(1.0f);
+  bool specular = true;  // camera rays and rays after delta lobes see emitters with full weight
+  float pdf_dir = 0;     // density of the direction sample that made the current ray
+  Vec3 prev_p, prev_n;   // where that ray started, and the geometric normal there (0 in a medium)
+  int diffuse = 0;
+  int32_t medium = scene.camera_medium;
+  if (aovs) *aovs = PathAovs{};
+  // The hero channel, which samples every distance along the path, and each channel's density
+  // of the path's distances over the hero's: a contribution is divided by their mean, the
+  // balance heuristic over the three ways of sampling the path.
+  const int hero = std::min(int(sampler.get_1d() * 3), 2);
+  Rgb r(1.0f);
+  auto add = [&](Rgb c, int bounces, int diffuse_bounces) {
+    c *= 1.0f / r.average();
+    if (cfg.clamp > 0 && bounces >= 2 && c.max() > cfg.clamp) c *= cfg.clamp / c.max();
+    L += c;
+    if (aovs) {
+      (bounces == 0 ? aovs->emitted : bounces == 1 ? aovs->direct : aovs->indirect) += c;
+      if (diffuse_bounces >= 2) aovs->diffuse2 += c;
+    }
+  };
+  // Russian roulette on the way to vertex depth + 1: false when the path ends.
+  auto survive = [&](int depth) {
+    if (depth + 1 < cfg.rr_depth) return true;
+    if (sampler.get_1d() < cfg.rr_probability) return false;
+    beta *= 1.0f / (1.0f - cfg.rr_probability);
+    return true;
+  };
+  int crossings = 0;
+  for (int depth = 0;;) {
+    Hit hit;
+    ++stats.rays;
+    const bool found = scene.intersect(ray, hit);
+
+    if (medium >= 0) {
+      // A distance by the hero channel's density; r tracks every channel's density of the
+      // same path relative to the hero's.
+      const Medium& m = scene.media[size_t(medium)];
+      const float len = length(ray.d);
+      const float t_surface = found ? hit.t * len : kInfinity;
+      const Rgb st = m.sigma_t();
+      const float sh = st[hero];
+      const float s = sh > 0 ? -std::log1p(-sampler.get_1d()) / sh : kInfinity;
+      if (s < t_surface) {
+        const Rgb tr = m.transmittance(s);
+        const Rgb density = st * tr;  // of scattering at s, per channel
+        const float ph = density[hero];
+        beta *= m.sigma_s * tr * (1.0f / ph);
+        r *= density * (1.0f / ph);
+        if (depth >= max_depth || beta.is_black()) break;
+        const Vec3 wo = -ray.d * (1.0f / len);
+        const Place at{ray.o + ray.d * (s / len), Vec3(0.0f), medium, {}};
+        Scatterer sc;
+        sc.phase = &m.phase;
+        sc.wo = wo;
+        add(beta * sample_lights(scene, at, sc, sampler, stats), depth + 1, diffuse);
+        const Vec3 wi = m.phase.sample(wo, sampler.get_2d());
+        pdf_dir = m.phase.eval(wo, wi);  // the phase function over its density: beta stays
+        specular = false;
+        prev_p = at.p;
+        prev_n = Vec3(0.0f);
+        if (!survive(depth)) break;
+        ray = Ray{at.p, wi, kInfinity};
+        ++depth;
+        crossings = 0;
+        continue;
+      }
+      const Rgb tr = m.transmittance(t_surface);
+      if (!(tr[hero] > 0)) break;  // an unbounded medium that attenuates every channel
+      beta *= tr * (1.0f / tr[hero]);
+      r *= tr * (1.0f / tr[hero]);
+    }
+
+    if (!found) {
+      for (uint32_t i : scene.infinite_lights) {
+        const Light& l = scene.lights[i];
+        Rgb Le = escaped_emitted(l, ray.d);
+        if (Le.is_black()) continue;
+        if (specular) {
+          add(beta * Le, depth, diffuse);
+        } else if (cfg.mis) {
+          float pl = n_light * scene.light_sampler.escaped_pdf(scene.lights, i, prev_p, prev_n, ray.d);
+          add(beta * Le * power_heuristic(pdf_dir, pl), depth, diffuse);
+        }
+      }
+      break;
+    }
+    auto [sp, material, light, tri] = scene.resolve(ray, hit);
+    const MediumInterface media = scene.medium_interface(hit);
+    const Material& stored = scene.materials[material];
+    if (stored.is_interface()) {
+      // Through the boundary, into the medium beyond it; nothing else changes.
+      medium = media.medium_toward(ray.d, sp.ng, medium);
+      if (++crossings > kMaxCrossings) break;
+      ray = spawn_ray(sp.p, sp.ng, ray.d);
+      continue;
+    }
+    crossings = 0;
+    const Vec3 wo = -ray.d;
+    if (aovs && depth == 0) {
+      aovs->normal = dot(sp.ns, wo) < 0 ? -sp.ns : sp.ns;
+      aovs->depth = hit.t * length(ray.d);
+    }
+    if (light >= 0) {
+      const Light& l = scene.lights[size_t(light)];
+      Rgb Le = surface_emitted(l, tri, sp.ng, wo, sp.uv);
+      if (!Le.is_black()) {
+        if (specular) {
+          add(beta * Le, depth, diffuse);
+        } else if (cfg.mis) {
+          float pl = n_light * scene.light_sampler.surface_pdf(scene.lights, uint32_t(light), tri, prev_p, prev_n, sp.p, sp.ng);
+          add(beta * Le * power_heuristic(pdf_dir, pl), depth, diffuse);
+        }
+      }
+    }
+    if (depth >= max_depth) break;
+
+    static_assert(std::is_trivially_destructible_v<Material>);
+    alignas(Material) unsigned char textured[sizeof(Material)];
+    const Material& mat = stored.textured() ? *new (textured) Material(stored.at(sp.uv, scene.textures)) : stored;
+    if (aovs && depth == 0) aovs->albedo = mat.albedo_estimate();
+    if (mat.is_black()) break;
+    if (mat.normal_map() >= 0 || mat.bump_map() >= 0) [[unlikely]] {
+      sp.ns = mapped_normal(scene, mat, hit, sp);
+      if (aovs && depth == 0) aovs->normal = dot(sp.ns, wo) < 0 ? -sp.ns : sp.ns;
+    }
+    Frame frame = mat.is_anisotropic() ? Frame::from_normal_tangent(sp.ns, scene.tangent(hit)) : Frame::from_normal(sp.ns);
+    const Place at{sp.p, sp.ng, medium, media};
+    Scatterer sc;
+    sc.mat = &mat;
+    sc.frame = &frame;
+    sc.wo_local = frame.to_local(wo);
+    if (!mat.is_delta()) add(beta * sample_lights(scene, at, sc, sampler, stats), depth + 1, diffuse + (mat.is_diffuse() ? 1 : 0));
+    const float u_select = sampler.get_1d();
+    auto bs = mat.sample(sc.wo_local, u_select, sampler.get_2d());
+    if (!bs) break;
+    const Vec3 wi = frame.to_world(bs->wi);
+    beta *= bs->f * (std::fabs(bs->wi.z) / bs->pdf);
+    specular = bs->is_delta();
+    if (bs->flags & kLobeDiffuse) ++diffuse;
+    pdf_dir = bs->pdf;
+    prev_p = sp.p;
+    prev_n = sp.ng;
+    if (beta.is_black() || !survive(depth)) break;
+    medium = at.medium_toward(wi);
+    ray = spawn_ray(sp.p, sp.ng, wi);
+    ++depth;
+  }
+  return L;
+}
+
+template Rgb volpath_li<IndependentSampler>(const Scene&, Ray, IndependentSampler&, PathStats&, PathAovs*);
+template Rgb volpath_li<StratifiedSampler>(const Scene&, Ray, StratifiedSampler&, PathStats&, PathAovs*);
+
+}  // namespace tray

@@ -1,0 +1,174 @@
+// The volumetric path tracer against closed forms: Beer-Lambert through an absorbing ball, and
+// furnaces of purely scattering media, which must be invisible in a uniform environment. Each
+// judged with a tolerance from the estimator's own standard error.
+#include <gtest/gtest.h>
+#include <fmt/core.h>
+
+#include "io/scene_json.h"
+#include "test_util.h"
+
+namespace tray {
+namespace {
+
+using test::mean_se;
+using test::pixel_mean;
+using test::render_json;
+
+// The length of the chord that ray r cuts through the sphere (c, R), or 0.
+double chord(const Ray& r, Vec3 c, double radius) {
+  const double ox = r.o.x - c.x, oy = r.o.y - c.y, oz = r.o.z - c.z;
+  const double dd = double(r.d.x) * r.d.x + double(r.d.y) * r.d.y + double(r.d.z) * r.d.z;
+  const double b = ox * r.d.x + oy * r.d.y + oz * r.d.z;
+  const double disc = b * b - dd * (ox * ox + oy * oy + oz * oz - radius * radius);
+  return disc > 0 ? 2 * std::sqrt(disc / dd) : 0;
+}
+
+// A camera looks through a ball of absorbing medium (bounded by an interface) at a uniform
+// environment of radiance 1: each pixel is the mean of exp(-sigma_a l) over its rays' chords.
+TEST(Volpath, AbsorbingBallFollowsBeerLambert) {
+  const double sigma[3] = {0.2, 0.5, 1.0};
+  std::string json = R"({
+    "render": {"resolution": [24, 24], "spp": 64, "seed": 4},
+    "media": [{"name": "ink", "sigma_a": [0.2, 0.5, 1.0]}],
+    "camera": {"fov": 14, "look_at": {"eye": [0, 0, 6], "target": [0, 0, 0]}},
+    "materials": [{"name": "boundary", "type": "interface"}],
+    "shapes": [{"type": "sphere", "radius": 1, "material": "boundary", "interior": "ink"}],
+    "lights": [{"type": "infinite", "radiance": 1}]
+  })";
+  Scene scene;
+  Film film = render_json(json, 0, &scene);
+  ASSERT_TRUE(scene.volumetric);
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> diff;
+    double expected_sum = 0;
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x) {
+        auto m = test::pixel_moments(
+            [&](float fx, float fy) {
+              return std::exp(-sigma[c] * chord(scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f)), Vec3(0.0f), 1.0));
+            },
+            x, y);
+        diff.push_back(pixel_mean(film, x, y, c) - m.mean);
+        expected_sum += m.mean;
+      }
+    auto [m, se] = mean_se(diff);
+    EXPECT_NEAR(m, 0.0, 5 * se) << "channel " << c << ", standard error " << se;
+    EXPECT_LT(se, 0.01 * expected_sum / double(diff.size()));  // the power to see a 1% error
+  }
+}
+
+// A ball of medium that scatters and absorbs nothing, in a uniform environment of radiance 1,
+// is invisible: every pixel is 1. This runs through scattering events, the phase function's
+// sampling, shadow rays leaving the medium through its boundary, their MIS against phase
+// sampling, the chromatic distance sampling and Russian roulette. `camera_inside` puts the
+// camera at the ball's centre, in the medium.
+void expect_invisible_scattering_ball(bool camera_inside, const char* light_selection, uint64_t seed) {
+  const std::string eye = camera_inside ? "[0, 0, 0]" : "[0, 0, 4]";
+  std::string json = fmt::format(R"({{
+    "render": {{"resolution": [32, 32], "spp": 128, "max_depth": 1000, "seed": {}, "light_selection": "{}"}},
+    "media": [{{"name": "cloud", "sigma_s": [0.5, 1.0, 2.0], "g": 0.6}}],
+    "camera": {{"fov": 40, {} "look_at": {{"eye": {}, "target": [0.1, 0.2, -1]}}}},
+    "materials": [{{"name": "boundary", "type": "interface"}}],
+    "shapes": [{{"type": "sphere", "radius": 1, "material": "boundary", "interior": "cloud"}}],
+    "lights": [{{"type": "infinite", "radiance": 1}}]
+  }})",
+                                 seed, light_selection, camera_inside ? R"("medium": "cloud",)" : "", eye);
+  Film film = render_json(json);
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> v;
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x) v.push_back(pixel_mean(film, x, y, c));
+    auto [m, se] = mean_se(v);
+    EXPECT_NEAR(m, 1.0, 5 * se) << "channel " << c << ", standard error " << se;
+    EXPECT_LT(se, 0.004);  // the power to see a 2% error
+  }
+}
+
+TEST(Volpath, ScatteringBallInAFurnaceIsInvisible) { expect_invisible_scattering_ball(false, "bvh", 5); }
+TEST(Volpath, ScatteringBallSeenFromInsideIsInvisible) { expect_invisible_scattering_ball(true, "all", 6); }
+
+// An interface around a scene changes no expectation: the same scene without it (traced by
+// path_li) and with it (by volpath_li) agree pixel by pixel within their noise.
+TEST(Volpath, AnInterfaceWithoutMediaChangesNothing) {
+  auto scene_json = [](bool boundary) {
+    return fmt::format(R"({{
+      "render": {{"resolution": [24, 24], "spp": 32, "max_depth": 8, "seed": 7}},
+      "camera": {{"fov": 50, "look_at": {{"eye": [0, 1, 4], "target": [0, 0.5, 0]}}}},
+      "materials": [{{"name": "white", "type": "lambertian", "albedo": 0.7}},
+                    {{"name": "glossy", "type": "conductor", "metal": "Au", "roughness": 0.3}},
+                    {{"name": "boundary", "type": "interface"}}],
+      "shapes": [{{"type": "quad", "corner": [-3, 0, 3], "edge_u": [6, 0, 0], "edge_v": [0, 0, -6], "material": "white"}},
+                 {{"type": "sphere", "center": [-0.6, 0.5, 0], "radius": 0.5, "material": "glossy"}},
+                 {{"type": "sphere", "center": [0.6, 0.5, 0], "radius": 0.5, "material": "white"}},
+                 {{"type": "quad", "corner": [-0.5, 2.5, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "material": "white",
+                   "emission": {{"radiance": 8}}}}{}],
+      "lights": [{{"type": "infinite", "radiance": 0.3}}]
+    }})",
+                       boundary ? R"(, {"type": "sphere", "center": [0, 0.8, 0], "radius": 1.6, "material": "boundary"})" : "");
+  };
+  Scene plain, bounded;
+  Film a = render_json(scene_json(false), 0, &plain);
+  Film b = render_json(scene_json(true), 0, &bounded);
+  ASSERT_FALSE(plain.volumetric);
+  ASSERT_TRUE(bounded.volumetric);
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> diff;
+    double sum = 0;
+    for (int y = 0; y < a.height(); ++y)
+      for (int x = 0; x < a.width(); ++x) {
+        diff.push_back(pixel_mean(a, x, y, c) - pixel_mean(b, x, y, c));
+        sum += pixel_mean(a, x, y, c);
+      }
+    auto [m, se] = mean_se(diff);
+    EXPECT_NEAR(m, 0.0, 5 * se) << "channel " << c;
+    EXPECT_LT(se, 0.02 * sum / double(diff.size()));
+  }
+}
+
+// A scene with media renders the same bits on one thread and on two.
+TEST(Volpath, SameBitsForAnyThreadCount) {
+  std::string json = R"({
+    "render": {"resolution": [20, 16], "spp": 8, "max_depth": 20, "seed": 8},
+    "media": [{"name": "fog", "sigma_a": [0.02, 0.03, 0.05], "sigma_s": 0.1, "g": -0.2},
+              {"name": "ink", "sigma_a": [0.5, 1.5, 3], "sigma_s": [0.2, 0.1, 0]}],
+    "camera": {"fov": 40, "medium": "fog", "look_at": {"eye": [0, 1, 6], "target": [0, 0.5, 0]}},
+    "materials": [{"name": "white", "type": "lambertian", "albedo": 0.7},
+                  {"name": "glass", "type": "dielectric", "eta": 1.5}],
+    "shapes": [{"type": "quad", "corner": [-5, 0, 5], "edge_u": [10, 0, 0], "edge_v": [0, 0, -10], "material": "white", "exterior": "fog"},
+               {"type": "sphere", "center": [1.2, 1, 0], "radius": 0.9, "material": "glass", "interior": "ink", "exterior": "fog"}],
+    "lights": [{"type": "point", "position": [0, 4, 2], "intensity": 30}]
+  })";
+  Film one = render_json(json, 1), two = render_json(json, 2);
+  double total = 0;
+  for (int y = 0; y < one.height(); ++y)
+    for (int x = 0; x < one.width(); ++x)
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_EQ(pixel_mean(one, x, y, c), pixel_mean(two, x, y, c)) << x << "," << y;
+        total += pixel_mean(one, x, y, c);
+      }
+  EXPECT_GT(total, 0);
+}
+
+TEST(Volpath, SceneErrorsNameTheField) {
+  auto error = [](const std::string& media, const std::string& extra) {
+    std::string json = fmt::format(R"({{
+      "media": [{}],
+      "camera": {{"look_at": {{"eye": [0, 0, 5], "target": [0, 0, 0]}}}},
+      "materials": [{{"name": "b", "type": "interface"}}],
+      "shapes": [{{"type": "sphere", "material": "b"{}}}]
+    }})",
+                                   media, extra);
+    return test::input_error_of([&] { parse_scene_json(json, "m.json"); });
+  };
+  EXPECT_EQ(error(R"({"name": "fog", "sigma_s": 1})", ""), "");
+  EXPECT_NE(error(R"({"name": "fog", "sigma_s": 1})", R"(, "interior": "smoke")").find("shapes[0].interior: no medium named \"smoke\""),
+            std::string::npos);
+  EXPECT_NE(error(R"({"name": "fog", "g": 1})", "").find("media[0].g"), std::string::npos);
+  EXPECT_NE(error(R"({"name": "fog", "sigma_a": -1})", "").find("media[0].sigma_a"), std::string::npos);
+  EXPECT_NE(error(R"({"name": "fog", "density": 1})", "").find("media[0]"), std::string::npos);
+  EXPECT_NE(error(R"({"name": "fog"}, {"name": "fog"})", "").find("media[1].name"), std::string::npos);
+  EXPECT_NE(error(R"({"name": "fog"})", R"(, "emission": {"radiance": 1})").find("shapes[0].emission"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tray
