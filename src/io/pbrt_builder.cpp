@@ -91,8 +91,8 @@ const PbrtBuilder::Entry PbrtBuilder::kDirectives[] = {
     {"Attribute", &PbrtBuilder::attribute, false, true},
     {"ColorSpace", &PbrtBuilder::color_space, false, true},
     {"Option", &PbrtBuilder::option, false, true},
-    {"MakeNamedMedium", &PbrtBuilder::medium, false, true},
-    {"MediumInterface", &PbrtBuilder::medium, false, true},
+    {"MakeNamedMedium", &PbrtBuilder::make_named_medium, false, true},
+    {"MediumInterface", &PbrtBuilder::medium_interface, false, true},
     {"Camera", &PbrtBuilder::camera, false},
     {"Film", &PbrtBuilder::film, false},
     {"Sampler", &PbrtBuilder::sampler, false},
@@ -298,10 +298,6 @@ void PbrtBuilder::option(Directive& d) {
   m_diag.warn(p.loc, fmt::format("Option \"{}\" is not supported and was ignored", p.declaration()));
 }
 
-void PbrtBuilder::medium(Directive& d) {
-  m_diag.warn(d.loc, fmt::format("{}: participating media are not supported; ignored", d.name));
-}
-
 // ---- Object instancing
 
 void PbrtBuilder::object_begin(Directive& d) {
@@ -411,6 +407,8 @@ Scene PbrtBuilder::finish(const FileLoc& end) {
     m_diag.warn(end, fmt::format("{} AttributeBegin without AttributeEnd at the end of the scene", m_stack.size()));
   if (m_current_object) m_diag.warn(end, fmt::format("the definition of object \"{}\" is not closed by ObjectEnd", *m_current_object));
   finish_camera();
+  check_media_defined();
+  m_scene.camera_medium = m_camera.medium;
   instantiate_objects();
   flush_curves();
   return std::move(m_scene);

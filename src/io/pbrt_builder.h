@@ -70,6 +70,7 @@ struct PbrtGraphicsState {
   std::optional<PbrtAreaLight> area_light;
   std::string color_space = "srgb";
   PbrtAttributes attributes;
+  int32_t inside_medium = -1, outside_medium = -1;  // MediumInterface's, as scene media (-1: vacuum)
 };
 
 class PbrtBuilder : public PbrtTarget {
@@ -107,7 +108,6 @@ class PbrtBuilder : public PbrtTarget {
   void world_end(Directive& d);
   void color_space(Directive& d);
   void option(Directive& d);
-  void medium(Directive& d);
   void object_begin(Directive& d);
   void object_end(Directive& d);
   void object_instance(Directive& d);
@@ -158,6 +158,7 @@ class PbrtBuilder : public PbrtTarget {
   struct ShapeTarget {
     uint32_t material;
     const PbrtAreaLight* light;  // null: the shape does not emit
+    MediumInterface media{};
   };
   void shape(Directive& d);
   void build_shape(Directive& d, const PbrtGraphicsState& gs, const Transform& ctm, bool in_instance);
@@ -243,12 +244,24 @@ class PbrtBuilder : public PbrtTarget {
     SphericalMapping mapping = SphericalMapping::kEqualArea;
     std::optional<std::array<float, 4>> screen_window;
     float shutter_open = 0, shutter_close = 1;
+    int32_t medium = -1;  // the outside medium where the camera was declared
     FileLoc loc;
   } m_camera;
   float m_iso = 100;
   float m_emission_scale = 1;  // pbrt's imaging ratio: exposure time * ISO / 100
   uint32_t m_default_material = UINT32_MAX;
   uint32_t m_black_material = UINT32_MAX;  // for emitters whose material is "interface"
+  uint32_t m_interface_material = UINT32_MAX;  // for shapes of the "interface" material that bound media
+
+  // Media (pbrt_media.cpp). A name gets its scene medium when first mentioned, by
+  // MediumInterface or MakeNamedMedium, so that a medium may be defined after its use as in
+  // pbrt-v4; names still undefined at the end are errors at their first use.
+  void make_named_medium(Directive& d);
+  void medium_interface(Directive& d);
+  int32_t medium_slot(const std::string& name, const FileLoc& loc);
+  void check_media_defined() const;
+  std::map<std::string, int32_t> m_media;
+  std::map<std::string, FileLoc> m_undefined_media;
   size_t m_primitives = 0;
   // The pixels of every image read, against this bound.
   static constexpr size_t kMaxImagePixels = size_t(1) << 30;

@@ -33,6 +33,7 @@ void PbrtBuilder::camera(Directive& d) {
   c.loc = d.loc;
   c.type = type;
   c.camera_to_world = m_gs.ctm.inverse();
+  c.medium = m_gs.outside_medium;
   m_coordinate_systems["camera"] = c.camera_to_world;
   if (m_gs.ctm.matrix().m != m_gs.ctm_end.matrix().m)
     m_diag.warn(d.loc, "the camera moves during the exposure; motion blur is not supported, the start position is used");

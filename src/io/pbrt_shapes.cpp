@@ -137,7 +137,7 @@ void PbrtBuilder::add_geometry(const ShapeGeometry& g, float area, const ShapeTa
   Bounds3 box = std::visit([](const auto& x) { return x.bounds(); }, g);
   if (!within_coordinate_limit(box)) pbrt_error(loc, "the shape reaches beyond the coordinate limit of 1e30");
   count_primitives(1, loc);
-  Shape s{g, t.material, -1};
+  Shape s{g, t.material, -1, t.media};
   if (t.light) {
     // The sampling density is one over the area, and the power (radiance times area) weighs
     // the choice among lights: both must be finite.
@@ -219,6 +219,7 @@ void PbrtBuilder::add_mesh(TriangleMesh m, std::vector<float> power_area, const 
     }
   }
   mesh.geom = std::move(m);
+  mesh.media = t.media;
   m_scene.meshes.push_back(std::move(mesh));
 }
 
@@ -250,11 +251,18 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
 
   const PbrtAreaLight* light = in_instance || !gs.area_light ? nullptr : &*gs.area_light;
   PbrtMaterialRef ref = gs.material;
-  ShapeTarget target{0, light};
-  if (ref.interface) {
+  ShapeTarget target{0, light, MediumInterface{gs.inside_medium, gs.outside_medium}};
+  if (ref.interface && !light && target.media.transition()) {
+    // The boundary of media, which rays pass through.
+    if (m_interface_material == UINT32_MAX) {
+      m_interface_material = uint32_t(m_scene.materials.size());
+      m_scene.materials.push_back(Material::interface());
+    }
+    target.material = m_interface_material;
+  } else if (ref.interface) {
     if (!light) {
-      m_diag.warn(d.loc, fmt::format("{}: shapes with the \"interface\" material only bound media, which tray does not "
-                                     "support; the shape was left out", what));
+      m_diag.warn(d.loc, fmt::format("{}: a shape with the \"interface\" material and the same medium on both sides "
+                                     "changes nothing; the shape was left out", what));
       for (const Param& q : p.params) q.used = true;
       return;
     }

@@ -720,12 +720,14 @@ Shape "sphere"
   EXPECT_EQ(warning(l, "displacement"), "");
 }
 
+// Interface shapes that bound no media change nothing (tests/io/pbrt_media_test.cpp has those
+// that do).
 TEST_F(PbrtScene, InterfaceShapesAreLeftOut) {
   PbrtLoad l = load("WorldBegin\nMaterial \"interface\"\nShape \"sphere\"\nAreaLightSource \"diffuse\"\nShape \"sphere\"\n");
   ASSERT_EQ(l.scene.shapes.size(), 1u) << "only the emitter stays";
   EXPECT_TRUE(l.scene.materials[l.scene.shapes[0].material].is_black());
   EXPECT_EQ(l.scene.lights.size(), 1u);
-  EXPECT_NE(warning(l, "scene.pbrt:3: warning: Shape \"sphere\": shapes with the \"interface\" material"), "");
+  EXPECT_NE(warning(l, "scene.pbrt:3: warning: Shape \"sphere\": a shape with the \"interface\" material"), "");
 }
 
 TEST_F(PbrtScene, Textures) {
@@ -1039,9 +1041,9 @@ TEST_F(PbrtScene, OptionsAndMedia) {
                     "ColorSpace \"aces2065-1\"\nWorldBegin\nMediumInterface \"fog\" \"\"\n");
   EXPECT_EQ(l.scene.settings.seed, 42u);
   EXPECT_NE(warning(l, "scene.pbrt:2: warning: Option \"bool wavefront\" is not supported"), "");
-  EXPECT_NE(warning(l, "scene.pbrt:3: warning: MakeNamedMedium: participating media"), "");
   EXPECT_NE(warning(l, "scene.pbrt:4: warning: ColorSpace \"aces2065-1\""), "");
-  EXPECT_NE(warning(l, "scene.pbrt:6: warning: MediumInterface: participating media"), "");
+  EXPECT_EQ(warning(l, "edium"), "");
+  EXPECT_EQ(l.scene.media.size(), 1u);
 }
 
 TEST_F(PbrtScene, ImportKeepsItsStateToItself) {
