@@ -138,7 +138,6 @@ template <typename S>
 Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs* aovs) {
   const RenderSettings& cfg = scene.settings;
   const int max_depth = cfg.integrator == RenderSettings::Integrator::kDirect ? std::min(cfg.max_depth, 1) : cfg.max_depth;
-  const float n_light = float(cfg.light_samples);
   Rgb L(0.0f), beta(1.0f);
   bool specular = true;  // camera rays and rays after delta lobes see emitters with full weight
   float pdf_bsdf = 0;    // density of the BRDF sample that made the current ray
@@ -156,6 +155,9 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
       if (diffuse_bounces >= 2) aovs->diffuse2 += c;
     }
   };
+  // Emission found at vertex `depth` (one past the last scattering event).
+  int depth = 0;
+  auto emit = [&](Rgb Le, float w, bool weighted) { add(weighted ? beta * Le * w : beta * Le, depth, diffuse); };
   const int64_t shadow_rays = scene.lights.empty() ? 0
                               : int64_t(cfg.light_samples) *
                                     (scene.light_sampler.mode() == LightSelection::kAll ? int64_t(scene.lights.size()) : 1);
@@ -170,19 +172,9 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
   bool found = scene.intersect(ray, hit);
   // Each pass handles the hit of `ray` (depth: scattering events before it), then traces the
   // vertex's shadow rays and its next ray.
-  for (int depth = 0;; ++depth) {
+  for (;; ++depth) {
     if (!found) {
-      for (uint32_t i : scene.infinite_lights) {
-        const Light& l = scene.lights[i];
-        Rgb Le = escaped_emitted(l, ray.d);
-        if (Le.is_black()) continue;
-        if (specular) {
-          add(beta * Le, depth, diffuse);
-        } else if (cfg.mis) {
-          float pl = n_light * scene.light_sampler.escaped_pdf(scene.lights, i, prev_p, prev_n, ray.d);
-          add(beta * Le * power_heuristic(pdf_bsdf, pl), depth, diffuse);
-        }
-      }
+      escaped_emission(scene, ray.d, specular, pdf_bsdf, prev_p, prev_n, emit);
       break;
     }
     auto [sp, material, light, tri] = scene.resolve(ray, hit);
@@ -191,18 +183,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
       aovs->normal = dot(sp.ns, wo) < 0 ? -sp.ns : sp.ns;
       aovs->depth = hit.t * length(ray.d);
     }
-    if (light >= 0) {
-      const Light& l = scene.lights[size_t(light)];
-      Rgb Le = surface_emitted(l, tri, sp.ng, wo, sp.uv);
-      if (!Le.is_black()) {
-        if (specular) {
-          add(beta * Le, depth, diffuse);
-        } else if (cfg.mis) {
-          float pl = n_light * scene.light_sampler.surface_pdf(scene.lights, uint32_t(light), tri, prev_p, prev_n, sp.p, sp.ng);
-          add(beta * Le * power_heuristic(pdf_bsdf, pl), depth, diffuse);
-        }
-      }
-    }
+    surface_emission(scene, light, tri, sp, wo, specular, pdf_bsdf, prev_p, prev_n, emit);
     if (depth >= max_depth) break;
 
     const Material& stored = scene.materials[material];

@@ -11,6 +11,41 @@ inline float power_heuristic(float f, float g) {
   return f2 + g2 > 0 ? f2 / (f2 + g2) : 0.0f;
 }
 
+// Emission that a ray finds, given to emit(Le, w, weighted): in full after the camera or a
+// delta lobe (weighted false), otherwise with its MIS weight w against light sampling, the
+// ray's direction having been sampled with density pdf_dir at prev_p (normal prev_n, zero in a
+// medium). Without MIS such emission counts only after the camera or a delta lobe.
+//
+// The infinite lights seen by a ray that leaves the scene in direction dir:
+template <typename Emit>
+inline void escaped_emission(const Scene& scene, Vec3 dir, bool specular, float pdf_dir, Vec3 prev_p, Vec3 prev_n, Emit&& emit) {
+  for (uint32_t i : scene.infinite_lights) {
+    Rgb Le = escaped_emitted(scene.lights[i], dir);
+    if (Le.is_black()) continue;
+    if (specular) {
+      emit(Le, 1.0f, false);
+    } else if (scene.settings.mis) {
+      float pl = float(scene.settings.light_samples) * scene.light_sampler.escaped_pdf(scene.lights, i, prev_p, prev_n, dir);
+      emit(Le, power_heuristic(pdf_dir, pl), true);
+    }
+  }
+}
+// The emission of light `light` (triangle tri of a mesh light) at surface point sp toward wo:
+template <typename Emit>
+inline void surface_emission(const Scene& scene, int32_t light, uint32_t tri, const SurfacePoint& sp, Vec3 wo, bool specular,
+                             float pdf_dir, Vec3 prev_p, Vec3 prev_n, Emit&& emit) {
+  if (light < 0) return;
+  Rgb Le = surface_emitted(scene.lights[size_t(light)], tri, sp.ng, wo, sp.uv);
+  if (Le.is_black()) return;
+  if (specular) {
+    emit(Le, 1.0f, false);
+  } else if (scene.settings.mis) {
+    float pl = float(scene.settings.light_samples) *
+               scene.light_sampler.surface_pdf(scene.lights, uint32_t(light), tri, prev_p, prev_n, sp.p, sp.ng);
+    emit(Le, power_heuristic(pdf_dir, pl), true);
+  }
+}
+
 // The shading normal of a material with a normal map and/or a bump map (the normal map
 // first). Out of line: most materials have neither, and the paths' loops stay small.
 [[gnu::noinline]] Vec3 mapped_normal(const Scene& scene, const Material& mat, const Hit& hit, const SurfacePoint& sp);

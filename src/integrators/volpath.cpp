@@ -120,7 +120,6 @@ template <typename S>
 Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs* aovs) {
   const RenderSettings& cfg = scene.settings;
   const int max_depth = cfg.integrator == RenderSettings::Integrator::kDirect ? std::min(cfg.max_depth, 1) : cfg.max_depth;
-  const float n_light = float(cfg.light_samples);
   Rgb L(0.0f), beta(1.0f);
   bool specular = true;  // camera rays and rays after delta lobes see emitters with full weight
   float pdf_dir = 0;     // density of the direction sample that made the current ray
@@ -142,6 +141,9 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
       if (diffuse_bounces >= 2) aovs->diffuse2 += c;
     }
   };
+  // Emission found at vertex `depth` (one past the last scattering event).
+  int depth = 0;
+  auto emit = [&](Rgb Le, float w, bool weighted) { add(weighted ? beta * Le * w : beta * Le, depth, diffuse); };
   // Russian roulette on the way to vertex depth + 1: false when the path ends.
   auto survive = [&](int depth) {
     if (depth + 1 < cfg.rr_depth) return true;
@@ -150,7 +152,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
     return true;
   };
   int crossings = 0;
-  for (int depth = 0;;) {
+  for (;;) {
     Hit hit;
     ++stats.rays;
     const bool found = scene.intersect(ray, hit);
@@ -195,17 +197,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
     }
 
     if (!found) {
-      for (uint32_t i : scene.infinite_lights) {
-        const Light& l = scene.lights[i];
-        Rgb Le = escaped_emitted(l, ray.d);
-        if (Le.is_black()) continue;
-        if (specular) {
-          add(beta * Le, depth, diffuse);
-        } else if (cfg.mis) {
-          float pl = n_light * scene.light_sampler.escaped_pdf(scene.lights, i, prev_p, prev_n, ray.d);
-          add(beta * Le * power_heuristic(pdf_dir, pl), depth, diffuse);
-        }
-      }
+      escaped_emission(scene, ray.d, specular, pdf_dir, prev_p, prev_n, emit);
       break;
     }
     auto [sp, material, light, tri] = scene.resolve(ray, hit);
@@ -224,18 +216,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
       aovs->normal = dot(sp.ns, wo) < 0 ? -sp.ns : sp.ns;
       aovs->depth = hit.t * length(ray.d);
     }
-    if (light >= 0) {
-      const Light& l = scene.lights[size_t(light)];
-      Rgb Le = surface_emitted(l, tri, sp.ng, wo, sp.uv);
-      if (!Le.is_black()) {
-        if (specular) {
-          add(beta * Le, depth, diffuse);
-        } else if (cfg.mis) {
-          float pl = n_light * scene.light_sampler.surface_pdf(scene.lights, uint32_t(light), tri, prev_p, prev_n, sp.p, sp.ng);
-          add(beta * Le * power_heuristic(pdf_dir, pl), depth, diffuse);
-        }
-      }
-    }
+    surface_emission(scene, light, tri, sp, wo, specular, pdf_dir, prev_p, prev_n, emit);
     if (depth >= max_depth) break;
 
     static_assert(std::is_trivially_destructible_v<Material>);

@@ -23,18 +23,21 @@ double chord(const Ray& r, Vec3 c, double radius) {
   return disc > 0 ? 2 * std::sqrt(disc / dd) : 0;
 }
 
-// A camera looks through a ball of absorbing medium (bounded by an interface) at a uniform
-// environment of radiance 1: each pixel is the mean of exp(-sigma_a l) over its rays' chords.
-TEST(Volpath, AbsorbingBallFollowsBeerLambert) {
+// A camera looks through a ball of absorbing medium at a uniform environment of radiance 1:
+// each pixel is the mean of exp(-sigma_a l) over its rays' chords l. The ball's boundary is
+// `material`: an interface, or glass of index 1, which refracts nothing and reflects nothing
+// (so that the medium is entered and left through the BSDF's transmission).
+void expect_beer_lambert(const std::string& material, uint64_t seed) {
   const double sigma[3] = {0.2, 0.5, 1.0};
-  std::string json = R"({
-    "render": {"resolution": [24, 24], "spp": 64, "seed": 4},
-    "media": [{"name": "ink", "sigma_a": [0.2, 0.5, 1.0]}],
-    "camera": {"fov": 14, "look_at": {"eye": [0, 0, 6], "target": [0, 0, 0]}},
-    "materials": [{"name": "boundary", "type": "interface"}],
-    "shapes": [{"type": "sphere", "radius": 1, "material": "boundary", "interior": "ink"}],
-    "lights": [{"type": "infinite", "radiance": 1}]
-  })";
+  std::string json = fmt::format(R"({{
+    "render": {{"resolution": [24, 24], "spp": 64, "seed": {}}},
+    "media": [{{"name": "ink", "sigma_a": [0.2, 0.5, 1.0]}}],
+    "camera": {{"fov": 14, "look_at": {{"eye": [0, 0, 6], "target": [0, 0, 0]}}}},
+    "materials": [{{"name": "boundary", {}}}],
+    "shapes": [{{"type": "sphere", "radius": 1, "material": "boundary", "interior": "ink"}}],
+    "lights": [{{"type": "infinite", "radiance": 1}}]
+  }})",
+                                 seed, material);
   Scene scene;
   Film film = render_json(json, 0, &scene);
   ASSERT_TRUE(scene.volumetric);
@@ -52,9 +55,14 @@ TEST(Volpath, AbsorbingBallFollowsBeerLambert) {
         expected_sum += m.mean;
       }
     auto [m, se] = mean_se(diff);
-    EXPECT_NEAR(m, 0.0, 5 * se) << "channel " << c << ", standard error " << se;
+    EXPECT_NEAR(m, 0.0, 5 * se) << material << ", channel " << c << ", standard error " << se;
     EXPECT_LT(se, 0.01 * expected_sum / double(diff.size()));  // the power to see a 1% error
   }
+}
+
+TEST(Volpath, AbsorbingBallFollowsBeerLambert) { expect_beer_lambert(R"("type": "interface")", 4); }
+TEST(Volpath, AbsorbingBallInIndexMatchedGlassFollowsBeerLambert) {
+  expect_beer_lambert(R"("type": "dielectric", "eta": 1)", 9);
 }
 
 // A ball of medium that scatters and absorbs nothing, in a uniform environment of radiance 1,
