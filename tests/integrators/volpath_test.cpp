@@ -27,17 +27,24 @@ double chord(const Ray& r, Vec3 c, double radius) {
 // each pixel is the mean of exp(-sigma_a l) over its rays' chords l. The ball's boundary is
 // `material`: an interface, or glass of index 1, which refracts nothing and reflects nothing
 // (so that the medium is entered and left through the BSDF's transmission).
-void expect_beer_lambert(const std::string& material, uint64_t seed) {
+// With `instanced`, the ball is an object placed twice (once out of view), so that the media
+// of an instance's shapes are found through the instance.
+void expect_beer_lambert(const std::string& material, uint64_t seed, bool instanced = false) {
   const double sigma[3] = {0.2, 0.5, 1.0};
+  const std::string ball = R"({"type": "sphere", "radius": 1, "material": "boundary", "interior": "ink"})";
+  const std::string shapes =
+      instanced ? R"({"type": "instance", "object": "ball"}, {"type": "instance", "object": "ball", "transform": {"translate": [50, 0, 0]}})"
+                : ball;
   std::string json = fmt::format(R"({{
     "render": {{"resolution": [24, 24], "spp": 64, "seed": {}}},
     "media": [{{"name": "ink", "sigma_a": [0.2, 0.5, 1.0]}}],
     "camera": {{"fov": 14, "look_at": {{"eye": [0, 0, 6], "target": [0, 0, 0]}}}},
     "materials": [{{"name": "boundary", {}}}],
-    "shapes": [{{"type": "sphere", "radius": 1, "material": "boundary", "interior": "ink"}}],
+    "objects": [{{"name": "ball", "shapes": [{}]}}],
+    "shapes": [{}],
     "lights": [{{"type": "infinite", "radiance": 1}}]
   }})",
-                                 seed, material);
+                                 seed, material, ball, shapes);
   Scene scene;
   Film film = render_json(json, 0, &scene);
   ASSERT_TRUE(scene.volumetric);
@@ -64,6 +71,7 @@ TEST(Volpath, AbsorbingBallFollowsBeerLambert) { expect_beer_lambert(R"("type": 
 TEST(Volpath, AbsorbingBallInIndexMatchedGlassFollowsBeerLambert) {
   expect_beer_lambert(R"("type": "dielectric", "eta": 1)", 9);
 }
+TEST(Volpath, AbsorbingInstancedBallFollowsBeerLambert) { expect_beer_lambert(R"("type": "interface")", 10, true); }
 
 // A ball of medium that scatters and absorbs nothing, in a uniform environment of radiance 1,
 // is invisible: every pixel is 1. This runs through scattering events, the phase function's
