@@ -77,18 +77,24 @@ TEST(Volpath, AbsorbingInstancedBallFollowsBeerLambert) { expect_beer_lambert(R"
 // is invisible: every pixel is 1. This runs through scattering events, the phase function's
 // sampling, shadow rays leaving the medium through its boundary, their MIS against phase
 // sampling, the chromatic distance sampling and Russian roulette. `camera_inside` puts the
-// camera at the ball's centre, in the medium.
-void expect_invisible_scattering_ball(bool camera_inside, const char* light_selection, uint64_t seed) {
+// camera at the ball's centre, in the medium. The environment is an infinite light, or, with
+// `area_light`, a closed sphere around everything that emits 1 inward and reflects nothing
+// (so that emission found after a scattering event is weighted by the area light's density).
+void expect_invisible_scattering_ball(bool camera_inside, bool area_light, const char* light_selection, uint64_t seed) {
   const std::string eye = camera_inside ? "[0, 0, 0]" : "[0, 0, 4]";
+  const std::string environment =
+      area_light ? R"("shapes": [{"type": "sphere", "radius": 1, "material": "boundary", "interior": "cloud"},
+                                 {"type": "sphere", "radius": 6, "emission": {"radiance": 1, "two_sided": true}}])"
+                 : R"("shapes": [{"type": "sphere", "radius": 1, "material": "boundary", "interior": "cloud"}],
+                      "lights": [{"type": "infinite", "radiance": 1}])";
   std::string json = fmt::format(R"({{
     "render": {{"resolution": [32, 32], "spp": 128, "max_depth": 1000, "seed": {}, "light_selection": "{}"}},
     "media": [{{"name": "cloud", "sigma_s": [0.5, 1.0, 2.0], "g": 0.6}}],
     "camera": {{"fov": 40, {} "look_at": {{"eye": {}, "target": [0.1, 0.2, -1]}}}},
     "materials": [{{"name": "boundary", "type": "interface"}}],
-    "shapes": [{{"type": "sphere", "radius": 1, "material": "boundary", "interior": "cloud"}}],
-    "lights": [{{"type": "infinite", "radiance": 1}}]
+    {}
   }})",
-                                 seed, light_selection, camera_inside ? R"("medium": "cloud",)" : "", eye);
+                                 seed, light_selection, camera_inside ? R"("medium": "cloud",)" : "", eye, environment);
   Film film = render_json(json);
   for (int c = 0; c < 3; ++c) {
     std::vector<double> v;
@@ -100,8 +106,9 @@ void expect_invisible_scattering_ball(bool camera_inside, const char* light_sele
   }
 }
 
-TEST(Volpath, ScatteringBallInAFurnaceIsInvisible) { expect_invisible_scattering_ball(false, "bvh", 5); }
-TEST(Volpath, ScatteringBallSeenFromInsideIsInvisible) { expect_invisible_scattering_ball(true, "all", 6); }
+TEST(Volpath, ScatteringBallInAFurnaceIsInvisible) { expect_invisible_scattering_ball(false, false, "bvh", 5); }
+TEST(Volpath, ScatteringBallSeenFromInsideIsInvisible) { expect_invisible_scattering_ball(true, false, "all", 6); }
+TEST(Volpath, ScatteringBallInsideAnEmittingSphereIsInvisible) { expect_invisible_scattering_ball(false, true, "bvh", 11); }
 
 // An interface around a scene changes no expectation: the same scene without it (traced by
 // path_li) and with it (by volpath_li) agree pixel by pixel within their noise.
