@@ -4,6 +4,7 @@
 #include <new>
 #include <optional>
 #include <type_traits>
+#include <variant>
 
 #include "integrators/path_common.h"
 
@@ -77,15 +78,66 @@ Rgb shadow_transmittance(const Scene& scene, Ray r, int32_t medium, bool infinit
   return Rgb(0.0f);
 }
 
+// Point and spot lights: delta lights at a place.
+bool is_positional(const Light& l) { return std::holds_alternative<PointLight>(l) || std::holds_alternative<SpotLight>(l); }
+Vec3 position_of(const Light& l) {
+  if (const auto* p = std::get_if<PointLight>(&l)) return p->p;
+  return std::get<SpotLight>(l).p;
+}
+
+// The light of the point and spot lights scattered toward the path along the segment
+// o + t d, t in [0, t_end) (unit d), of medium m: light_samples times, a light picked
+// uniformly and a distance with density proportional to 1 / (squared distance to the light),
+// equiangular sampling (Kulla and Fajardo 2012, "Importance Sampling Techniques for Path
+// Tracing in Participating Media", eq. 6-8): t = delta + D tan(theta) for theta uniform between
+// the angles of the segment's ends seen from the light, D the light's distance from the line
+// and delta the foot of the perpendicular. Near a light, distance sampling followed by light
+// sampling is dominated by the 1 / r^2 of the rare points close to it; this density cancels it.
+template <typename S>
+Rgb equiangular_lights(const Scene& scene, Vec3 o, Vec3 d, float t_end, const Medium& m, int32_t medium, S& sampler,
+                       PathStats& stats) {
+  const std::vector<uint32_t>& lights = scene.positional_lights;
+  Rgb sum(0.0f);
+  const int n = scene.settings.light_samples;
+  const float prob = 1.0f / float(lights.size());
+  for (int k = 0; k < n; ++k) {
+    const float u_pick = sampler.get_1d(), u_t = sampler.get_1d();
+    const Light& l = scene.lights[lights[std::min(size_t(u_pick * float(lights.size())), lights.size() - 1)]];
+    const Vec3 c = position_of(l);
+    const float delta = dot(c - o, d);
+    const float dist = length(c - (o + d * delta));
+    if (!(dist > 0)) continue;  // a ray through the light itself: a set of measure zero
+    const float theta_a = std::atan2(-delta, dist);
+    const float theta_b = t_end < kInfinity ? std::atan2(t_end - delta, dist) : 0.5f * kPi;
+    if (!(theta_b > theta_a)) continue;
+    const float theta = theta_a + u_t * (theta_b - theta_a);
+    const float x = dist * std::tan(theta);
+    const float t = delta + x;
+    if (!(t >= 0 && t < t_end)) continue;
+    const float pdf = dist / ((theta_b - theta_a) * (dist * dist + x * x));
+    const Vec3 p = o + d * t;
+    auto ls = sample_li(l, -1, p, Vec2(0.5f, 0.5f));
+    if (!ls) continue;
+    const float phase = m.phase.eval(-d, ls->wi);
+    const Rgb tr = shadow_transmittance(scene, Ray{p, ls->p - p, 1.0f - 1e-4f}, medium, false, ls->p, stats);
+    if (tr.is_black()) continue;
+    sum += m.transmittance(t) * m.sigma_s * ls->L * tr * (phase / (pdf * prob * float(n)));
+  }
+  return sum;
+}
+
 // Next-event estimation at a vertex: the light samples' contributions (before the path's
 // throughput), each weighted by MIS against the vertex's own sampling for non-delta lights.
 // Draws, for each shadow ray, the light choice (unless every light is sampled) and the point.
+// In a medium, the point and spot lights are left to equiangular sampling along the segments
+// (equiangular_lights), which estimates all of their in-scattered light.
 template <typename S>
 Rgb sample_lights(const Scene& scene, const Place& at, const Scatterer& sc, S& sampler, PathStats& stats) {
   Rgb sum(0.0f);
   if (scene.lights.empty()) return sum;
   const int n = scene.settings.light_samples;
   auto one = [&](const Light& l, int32_t slot, float prob, Vec2 u) {
+    if (!at.surface() && is_positional(l)) return;
     auto ls = sample_li(l, slot, at.p, u);
     if (!ls || ls->pdf == 0) return;
     float pdf_scatter;
@@ -164,6 +216,8 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
       const float len = length(ray.d);
       const float t_surface = found ? hit.t * len : kInfinity;
       const Rgb st = m.sigma_t();
+      if (!scene.positional_lights.empty() && depth < max_depth && !m.sigma_s.is_black())
+        add(beta * equiangular_lights(scene, ray.o, ray.d * (1.0f / len), t_surface, m, medium, sampler, stats), depth + 1, diffuse);
       const float sh = st[hero];
       const float s = sh > 0 ? -std::log1p(-sampler.get_1d()) / sh : kInfinity;
       if (s < t_surface) {

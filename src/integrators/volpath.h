@@ -8,15 +8,16 @@
 // over the channels of their densities of the path's distances relative to the hero's: the
 // one-sample balance heuristic over the three channels (hero-wavelength sampling, Wilkie et al.
 // 2014, as pbrt-v4's volumetric path tracer does), so that chromatic media stay unbiased and
-// their weights bounded. A distance short of the next surface is a scattering event:
-// a vertex with the medium's phase function in place of a BRDF, which samples lights and a new
-// direction as a surface vertex does and counts as a bounce for max_depth and Russian
-// roulette. Otherwise the path reaches the surface, weighted by the segment's transmittance
-// over its probability. Surfaces with the interface material only change the medium: paths and
-// shadow rays pass through them. A shadow ray carries the transmittance of every medium it
-// crosses (exact for homogeneous media), and stops at any other surface. Emission that a
-// sampled direction finds is weighted against light sampling by the power heuristic of the two
-// directional densities, as in path_li. Media do not emit.
+// their weights bounded. A distance short of the next surface is a scattering event: a vertex
+// with the medium's phase function in place of a BRDF, which samples lights and a new direction
+// as a surface vertex does and counts as a bounce for max_depth and Russian roulette; its light
+// samples leave out the point and spot lights, whose light scattered along each segment is
+// sampled by equiangular sampling instead. Otherwise the path reaches the surface, weighted by
+// the segment's transmittance over its probability. Surfaces with the interface material only
+// change the medium: paths and shadow rays pass through them. A shadow ray carries the
+// transmittance of every medium it crosses (exact for homogeneous media), and stops at any
+// other surface. Emission that a sampled direction finds is weighted against light sampling by
+// the power heuristic of the two directional densities, as in path_li. Media do not emit.
 #pragma once
 #include "integrators/path.h"
 

@@ -105,7 +105,9 @@ void Scene::prepare() {
     }
   }
   infinite_lights.clear();
+  positional_lights.clear();
   for (uint32_t i = 0; i < lights.size(); ++i) {
+    if (std::holds_alternative<PointLight>(lights[i]) || std::holds_alternative<SpotLight>(lights[i])) positional_lights.push_back(i);
     if (auto* inf = std::get_if<ConstantInfiniteLight>(&lights[i])) inf->scene_radius = radius;
     if (auto* env = std::get_if<EnvironmentLight>(&lights[i])) env->scene_radius = radius;
     if (auto* dir = std::get_if<DirectionalLight>(&lights[i])) dir->scene_radius = radius;
