@@ -89,7 +89,7 @@ Vec3 position_of(const Light& l) {
 // o + t d, t in [0, t_end) (unit d), of medium m: light_samples times, a light picked
 // uniformly and a distance with density proportional to 1 / (squared distance to the light),
 // equiangular sampling (Kulla and Fajardo 2012, "Importance Sampling Techniques for Path
-// Tracing in Participating Media", eq. 6-8): t = delta + D tan(theta) for theta uniform between
+// Tracing in Participating Media"): t = delta + D tan(theta) for theta uniform between
 // the angles of the segment's ends seen from the light, D the light's distance from the line
 // and delta the foot of the perpendicular. Near a light, distance sampling followed by light
 // sampling is dominated by the 1 / r^2 of the rare points close to it; this density cancels it.
