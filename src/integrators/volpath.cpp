@@ -216,6 +216,8 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
       const float len = length(ray.d);
       const float t_surface = found ? hit.t * len : kInfinity;
       const Rgb st = m.sigma_t();
+      // The medium's own emission along the whole segment, exactly.
+      if (!m.emission.is_black()) add(beta * m.emitted(t_surface), depth, diffuse);
       if (!scene.positional_lights.empty() && depth < max_depth && !m.sigma_s.is_black())
         add(beta * equiangular_lights(scene, ray.o, ray.d * (1.0f / len), t_surface, m, medium, sampler, stats), depth + 1, diffuse);
       const float sh = st[hero];

@@ -17,7 +17,8 @@
 // change the medium: paths and shadow rays pass through them. A shadow ray carries the
 // transmittance of every medium it crosses (exact for homogeneous media), and stops at any
 // other surface. Emission that a sampled direction finds is weighted against light sampling by
-// the power heuristic of the two directional densities, as in path_li. Media do not emit.
+// the power heuristic of the two directional densities, as in path_li. A medium's emission
+// along a segment is added in closed form.
 #pragma once
 #include "integrators/path.h"
 

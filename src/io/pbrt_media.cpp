@@ -2,6 +2,7 @@
 // "Media"). Homogeneous media become tray's; the grid, cloud and NanoVDB media are vacuum.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "io/pbrt_builder.h"
@@ -50,9 +51,12 @@ void PbrtBuilder::make_named_medium(Directive& d) {
         pbrt_error(d.loc, fmt::format("{}: sigma_a and sigma_s times scale must lie in [0, 1e30]", what));
     m.phase.g = float(p.get_float("g", 0));
     if (!(std::fabs(m.phase.g) < 1)) pbrt_error(d.loc, fmt::format("{}: g must lie strictly between -1 and 1", what));
-    if (auto le = spectrum(p, "Le", SpectrumUse::kIlluminant, what); le && !le->is_black())
-      m_diag.warn(d.loc, fmt::format("{}: media do not emit in tray; Le is ignored", what));
-    p.find("Lescale");
+    const float le_scale = float(p.get_float("Lescale", 1));
+    if (!(le_scale >= 0) || !std::isfinite(le_scale)) pbrt_error(d.loc, fmt::format("{}: Lescale must be a non-negative number", what));
+    m.emission = spectrum_or(p, "Le", Rgb(0.0f), SpectrumUse::kIlluminant, what) * le_scale;
+    if (!m.emission.is_finite() || std::min({m.emission.r, m.emission.g, m.emission.b}) < 0 ||
+        !((m.sigma_a * m.emission).max() <= 1e30f))
+      pbrt_error(d.loc, fmt::format("{}: Le times Lescale must be non-negative, and times sigma_a at most 1e30", what));
   } else if (type == "uniformgrid" || type == "rgbgrid" || type == "cloud" || type == "nanovdb") {
     m_diag.warn(d.loc, fmt::format("{}: media of type \"{}\" are not supported; the medium is vacuum", what, type));
     for (const Param& q : p.params) q.used = true;

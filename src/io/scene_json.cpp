@@ -873,7 +873,8 @@ struct Loader {
     return mtl_textures[key] = uint32_t(scene.textures.size() - 1);
   }
 
-  // {"name": "fog", "sigma_a": [..], "sigma_s": [..], "scale": 1, "g": 0}: a homogeneous medium.
+  // {"name": "fog", "sigma_a": [..], "sigma_s": [..], "scale": 1, "g": 0, "emission": [..]}: a
+  // homogeneous medium.
   void medium(const Json& j, const JsonPath& at) {
     JsonObject o(j, at);
     std::string name = o.string("name");
@@ -886,6 +887,9 @@ struct Loader {
       if (!c->is_finite() || c->max() > 1e30f) o.at("scale").fail("the coefficients times the scale exceed 1e30");
     m.phase.g = float(o.number("g", 0, -1, 1));
     if (std::fabs(m.phase.g) >= 1) o.at("g").fail("the asymmetry g must lie strictly between -1 and 1");
+    m.emission = o.rgb("emission", Rgb(0.0f), 0, 1e30f);
+    if (!(m.sigma_a * m.emission).is_finite() || (m.sigma_a * m.emission).max() > 1e30f)
+      o.at("emission").fail("sigma_a times the emission exceeds 1e30");
     o.finish();
     medium_ids[name] = int32_t(scene.media.size());
     scene.media.push_back(m);

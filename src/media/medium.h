@@ -1,5 +1,5 @@
 // Homogeneous participating media: absorption sigma_a and scattering sigma_s per unit length
-// (scene units), in RGB, and the Henyey-Greenstein phase function of asymmetry g.
+// (scene units), in RGB, the Henyey-Greenstein phase function of asymmetry g, and emission.
 //
 // A shape bounds media through its MediumInterface: the medium on the side its geometric
 // normal points to (outside) and on the other side (inside). Only a shape whose two sides
@@ -62,6 +62,19 @@ struct HenyeyGreenstein {
 struct Medium {
   Rgb sigma_a, sigma_s;  // per scene unit
   HenyeyGreenstein phase;
+  Rgb emission{0.0f};  // radiance Le of the medium's emission; it emits sigma_a Le per unit length
+
+  // The light the medium emits toward a ray's origin along the first d units of the ray:
+  // the integral of e^(-sigma_t t) sigma_a Le over [0, d), in closed form,
+  // sigma_a Le (1 - e^(-sigma_t d)) / sigma_t (a channel that emits has sigma_t >= sigma_a > 0).
+  Rgb emitted(float d) const {
+    const Rgb st = sigma_t(), tr = transmittance(d);
+    auto channel = [&](int c) {
+      const float e = sigma_a[c] * emission[c];
+      return e == 0 ? 0.0f : e * (1 - tr[c]) / st[c];
+    };
+    return {channel(0), channel(1), channel(2)};
+  }
 
   Rgb sigma_t() const { return sigma_a + sigma_s; }
   // exp(-sigma_t d) in each channel: the transmittance over distance d.

@@ -204,6 +204,54 @@ TEST(Volpath, PointLightInFogMatchesTheSingleScatteringIntegral) {
   }
 }
 
+// An emitting, absorbing ball in the dark: each pixel is the mean of Le (1 - exp(-sigma_a l))
+// over its rays' chords l, which the closed form along each segment gives without noise but
+// the pixel's jitter.
+TEST(Volpath, EmittingBallGlowsByItsChords) {
+  const double sigma[3] = {0.2, 0.5, 1.0}, le[3] = {3, 2, 1};
+  std::string json = R"({
+    "render": {"resolution": [16, 16], "spp": 16, "seed": 13},
+    "media": [{"name": "glow", "sigma_a": [0.2, 0.5, 1.0], "emission": [3, 2, 1]}],
+    "camera": {"fov": 14, "look_at": {"eye": [0, 0, 6], "target": [0, 0, 0]}},
+    "materials": [{"name": "boundary", "type": "interface"}],
+    "shapes": [{"type": "sphere", "radius": 1, "material": "boundary", "interior": "glow"}]
+  })";
+  Scene scene;
+  Film film = render_json(json, 0, &scene);
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x) {
+        auto m = test::pixel_moments(
+            [&](float fx, float fy) {
+              return le[c] * (1 - std::exp(-sigma[c] * chord(scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f)), Vec3(0.0f), 1.0)));
+            },
+            x, y);
+        // The jitter's own spread over 16 samples, and float rounding.
+        const double sd = std::sqrt(std::max(0.0, m.mean2 - m.mean * m.mean) / 16);
+        EXPECT_NEAR(pixel_mean(film, x, y, c), m.mean, 6 * sd + 1e-4 * le[c]) << x << "," << y << " channel " << c;
+      }
+}
+
+// Inside an unbounded medium that emits Le, absorbs and scatters, radiance is Le everywhere:
+// the emission sigma_a Le balances the absorption sigma_a L. Scattering carries the light
+// through many segments, each adding its emission, weighted by the hero channel's densities.
+TEST(Volpath, InsideAnEmittingMediumRadianceIsItsEmission) {
+  std::string json = R"({
+    "render": {"resolution": [16, 16], "spp": 64, "max_depth": 1000, "seed": 14},
+    "media": [{"name": "glow", "sigma_a": 0.5, "sigma_s": [0.2, 0.5, 1.0], "g": 0.3, "emission": [1, 2, 3]}],
+    "camera": {"fov": 60, "medium": "glow", "look_at": {"eye": [0, 0, 0], "target": [0, 0, 1]}}
+  })";
+  Film film = render_json(json);
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> v;
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x) v.push_back(pixel_mean(film, x, y, c));
+    auto [m, se] = mean_se(v);
+    EXPECT_NEAR(m, c + 1.0, 5 * se) << "channel " << c << ", standard error " << se;
+    EXPECT_LT(se, 0.002 * (c + 1));  // the power to see a 1% error
+  }
+}
+
 // A scene with media renders the same bits on one thread and on two.
 TEST(Volpath, SameBitsForAnyThreadCount) {
   std::string json = R"({
@@ -247,6 +295,7 @@ TEST(Volpath, SceneErrorsNameTheField) {
   EXPECT_NE(error(R"({"name": "fog", "density": 1})", "").find("media[0]"), std::string::npos);
   EXPECT_NE(error(R"({"name": "fog"}, {"name": "fog"})", "").find("media[1].name"), std::string::npos);
   EXPECT_NE(error(R"({"name": "fog"})", R"(, "emission": {"radiance": 1})").find("shapes[0].emission"), std::string::npos);
+  EXPECT_NE(error(R"({"name": "fog", "sigma_a": 1, "emission": [1, -1, 1]})", "").find("media[0].emission"), std::string::npos);
 }
 
 }  // namespace

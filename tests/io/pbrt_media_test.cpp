@@ -15,7 +15,7 @@ TEST_F(Media, HomogeneousMediaBoundShapesAndHoldTheCamera) {
   "rgb sigma_s" [1 2 3] "float scale" 2 "float g" 0.5
 MediumInterface "" "fog"
 )") + kCamera + R"(WorldBegin
-MakeNamedMedium "ink" "string type" "homogeneous"
+MakeNamedMedium "ink" "string type" "homogeneous" "rgb Le" [1 2 3] "float Lescale" 0.5
 AttributeBegin
   MediumInterface "ink" "fog"
   Material "interface"
@@ -41,6 +41,8 @@ Shape "disk" "float radius" 10
   EXPECT_NE(ink, s.camera_medium);
   EXPECT_FLOAT_EQ(s.media[size_t(ink)].sigma_a.r, 1.0f);  // pbrt-v4's defaults
   EXPECT_FLOAT_EQ(s.media[size_t(ink)].sigma_s.r, 1.0f);
+  EXPECT_FLOAT_EQ(s.media[size_t(ink)].emission.b, 1.5f);
+  EXPECT_TRUE(fog.emission.is_black());
   EXPECT_EQ(s.shapes[0].media.outside, s.camera_medium);
   EXPECT_TRUE(s.materials[s.shapes[0].material].is_interface());
   EXPECT_FALSE(s.materials[s.shapes[1].material].is_interface());

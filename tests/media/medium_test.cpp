@@ -52,6 +52,23 @@ TEST(Medium, TransmittanceIsBeerLambertPerChannel) {
   EXPECT_EQ(inf.b, 0.0f);
 }
 
+// The closed form of the emission along a ray against a midpoint sum of e^(-sigma_t t) sigma_a Le.
+TEST(Medium, EmittedIsTheIntegralOfTheEmission) {
+  Medium m{Rgb(0.5f, 0.0f, 2.0f), Rgb(0.25f, 1.0f, 0.0f), {}, Rgb(2.0f, 5.0f, 0.5f)};
+  for (float d : {0.1f, 1.0f, 4.0f}) {
+    const Rgb e = m.emitted(d);
+    const Rgb st = m.sigma_t();
+    for (int c = 0; c < 3; ++c) {
+      double sum = 0;
+      const int n = 100000;
+      for (int i = 0; i < n; ++i) sum += std::exp(-st[c] * (i + 0.5) * d / n) * m.sigma_a[c] * m.emission[c] * d / n;
+      EXPECT_NEAR(e[c], sum, 1e-5 * (1 + sum)) << "d = " << d << ", channel " << c;
+    }
+  }
+  EXPECT_FLOAT_EQ(m.emitted(kInfinity).r, 0.5f * 2.0f / 0.75f);
+  EXPECT_EQ(m.emitted(kInfinity).g, 0.0f);  // no absorption: no emission
+}
+
 TEST(MediumInterface, OnlyTransitionsChangeTheMedium) {
   const Vec3 n(0, 0, 1);
   MediumInterface none;
