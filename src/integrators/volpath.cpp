@@ -196,8 +196,8 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
   // Emission found at vertex `depth` (one past the last scattering event).
   int depth = 0;
   auto emit = [&](Rgb Le, float w, bool weighted) { add(weighted ? beta * Le * w : beta * Le, depth, diffuse); };
-  // Russian roulette on the way to vertex depth + 1: false when the path ends.
-  auto survive = [&](int depth) {
+  // Russian roulette on the way to the vertex after `depth`: false when the path ends.
+  auto survive = [&]() {
     if (depth + 1 < cfg.rr_depth) return true;
     if (sampler.get_1d() < cfg.rr_probability) return false;
     beta *= 1.0f / (1.0f - cfg.rr_probability);
@@ -240,7 +240,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
         specular = false;
         prev_p = at.p;
         prev_n = Vec3(0.0f);
-        if (!survive(depth)) break;
+        if (!survive()) break;
         ray = Ray{at.p, wi, kInfinity};
         ++depth;
         crossings = 0;
@@ -301,7 +301,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
     pdf_dir = bs->pdf;
     prev_p = sp.p;
     prev_n = sp.ng;
-    if (beta.is_black() || !survive(depth)) break;
+    if (beta.is_black() || !survive()) break;
     medium = at.medium_toward(wi);
     ray = spawn_ray(sp.p, sp.ng, wi);
     ++depth;
