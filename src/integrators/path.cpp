@@ -144,17 +144,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
   Vec3 prev_p, prev_n;   // where that ray started, and the geometric normal there
   int diffuse = 0;        // diffuse reflections so far along the path
   if (aovs) *aovs = PathAovs{};
-  // Adds a contribution that reached the camera after `bounces` scattering events (0: emission
-  // seen directly, 1: direct lighting, 2 and more: indirect light, which may be clamped), of
-  // which `diffuse_bounces` were diffuse.
-  auto add = [&](Rgb c, int bounces, int diffuse_bounces) {
-    if (cfg.clamp > 0 && bounces >= 2 && c.max() > cfg.clamp) c *= cfg.clamp / c.max();
-    L += c;
-    if (aovs) {
-      (bounces == 0 ? aovs->emitted : bounces == 1 ? aovs->direct : aovs->indirect) += c;
-      if (diffuse_bounces >= 2) aovs->diffuse2 += c;
-    }
-  };
+  auto add = [&](Rgb c, int bounces, int diffuse_bounces) { add_contribution(cfg, c, bounces, diffuse_bounces, L, aovs); };
   // Emission found at vertex `depth` (one past the last scattering event).
   int depth = 0;
   auto emit = [&](Rgb Le, float w, bool weighted) { add(weighted ? beta * Le * w : beta * Le, depth, diffuse); };

@@ -1,5 +1,6 @@
 // What the surface and the volumetric path tracers share.
 #pragma once
+#include "render/aov_film.h"
 #include "scene/scene.h"
 
 namespace tray {
@@ -9,6 +10,18 @@ namespace tray {
 inline float power_heuristic(float f, float g) {
   float f2 = f * f, g2 = g * g;
   return f2 + g2 > 0 ? f2 / (f2 + g2) : 0.0f;
+}
+
+// Adds a contribution that reached the camera after `bounces` scattering events (0: emission
+// seen directly, 1: direct lighting, 2 and more: indirect light, which may be clamped), of
+// which `diffuse_bounces` were diffuse, to the radiance L and to the separate accounts.
+inline void add_contribution(const RenderSettings& cfg, Rgb c, int bounces, int diffuse_bounces, Rgb& L, PathAovs* aovs) {
+  if (cfg.clamp > 0 && bounces >= 2 && c.max() > cfg.clamp) c *= cfg.clamp / c.max();
+  L += c;
+  if (aovs) {
+    (bounces == 0 ? aovs->emitted : bounces == 1 ? aovs->direct : aovs->indirect) += c;
+    if (diffuse_bounces >= 2) aovs->diffuse2 += c;
+  }
 }
 
 // Emission that a ray finds, given to emit(Le, w, weighted): in full after the camera or a

@@ -185,13 +185,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
   const int hero = std::min(int(sampler.get_1d() * 3), 2);
   Rgb r(1.0f);
   auto add = [&](Rgb c, int bounces, int diffuse_bounces) {
-    c *= 1.0f / r.average();
-    if (cfg.clamp > 0 && bounces >= 2 && c.max() > cfg.clamp) c *= cfg.clamp / c.max();
-    L += c;
-    if (aovs) {
-      (bounces == 0 ? aovs->emitted : bounces == 1 ? aovs->direct : aovs->indirect) += c;
-      if (diffuse_bounces >= 2) aovs->diffuse2 += c;
-    }
+    add_contribution(cfg, c * (1.0f / r.average()), bounces, diffuse_bounces, L, aovs);
   };
   // Emission found at vertex `depth` (one past the last scattering event).
   int depth = 0;

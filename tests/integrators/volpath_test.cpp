@@ -23,6 +23,27 @@ double chord(const Ray& r, Vec3 c, double radius) {
   return disc > 0 ? 2 * std::sqrt(disc / dd) : 0;
 }
 
+// Expects the film to agree with expected(x, y, c), the expected value of each pixel and
+// channel: the mean over the pixels of the differences lies within 5 standard errors of 0, and
+// that standard error is below `power` times the mean expected value (the test can see an error
+// that large).
+template <typename F>
+void expect_film_matches(const Film& film, F expected, double power) {
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> diff;
+    double expected_sum = 0;
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x) {
+        const double e = expected(x, y, c);
+        diff.push_back(pixel_mean(film, x, y, c) - e);
+        expected_sum += e;
+      }
+    auto [m, se] = mean_se(diff);
+    EXPECT_NEAR(m, 0.0, 5 * se) << "channel " << c << ", standard error " << se;
+    EXPECT_LT(se, power * expected_sum / double(diff.size())) << "channel " << c;
+  }
+}
+
 // A camera looks through a ball of absorbing medium at a uniform environment of radiance 1:
 // each pixel is the mean of exp(-sigma_a l) over its rays' chords l. The ball's boundary is
 // `material`: an interface, or glass of index 1, which refracts nothing and reflects nothing
@@ -48,23 +69,17 @@ void expect_beer_lambert(const std::string& material, uint64_t seed, bool instan
   Scene scene;
   Film film = render_json(json, 0, &scene);
   ASSERT_TRUE(scene.volumetric);
-  for (int c = 0; c < 3; ++c) {
-    std::vector<double> diff;
-    double expected_sum = 0;
-    for (int y = 0; y < film.height(); ++y)
-      for (int x = 0; x < film.width(); ++x) {
-        auto m = test::pixel_moments(
-            [&](float fx, float fy) {
-              return std::exp(-sigma[c] * chord(scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f)), Vec3(0.0f), 1.0));
-            },
-            x, y);
-        diff.push_back(pixel_mean(film, x, y, c) - m.mean);
-        expected_sum += m.mean;
-      }
-    auto [m, se] = mean_se(diff);
-    EXPECT_NEAR(m, 0.0, 5 * se) << material << ", channel " << c << ", standard error " << se;
-    EXPECT_LT(se, 0.01 * expected_sum / double(diff.size()));  // the power to see a 1% error
-  }
+  expect_film_matches(
+      film,
+      [&](int x, int y, int c) {
+        return test::pixel_moments(
+                   [&](float fx, float fy) {
+                     return std::exp(-sigma[c] * chord(scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f)), Vec3(0.0f), 1.0));
+                   },
+                   x, y)
+            .mean;
+      },
+      0.01);
 }
 
 TEST(Volpath, AbsorbingBallFollowsBeerLambert) { expect_beer_lambert(R"("type": "interface")", 4); }
@@ -134,18 +149,7 @@ TEST(Volpath, AnInterfaceWithoutMediaChangesNothing) {
   Film b = render_json(scene_json(true), 0, &bounded);
   ASSERT_FALSE(plain.volumetric);
   ASSERT_TRUE(bounded.volumetric);
-  for (int c = 0; c < 3; ++c) {
-    std::vector<double> diff;
-    double sum = 0;
-    for (int y = 0; y < a.height(); ++y)
-      for (int x = 0; x < a.width(); ++x) {
-        diff.push_back(pixel_mean(a, x, y, c) - pixel_mean(b, x, y, c));
-        sum += pixel_mean(a, x, y, c);
-      }
-    auto [m, se] = mean_se(diff);
-    EXPECT_NEAR(m, 0.0, 5 * se) << "channel " << c;
-    EXPECT_LT(se, 0.02 * sum / double(diff.size()));
-  }
+  expect_film_matches(b, [&](int x, int y, int c) { return pixel_mean(a, x, y, c); }, 0.02);
 }
 
 // Single scattering of a point light's light in an unbounded coloured medium around the camera
@@ -186,22 +190,16 @@ TEST(Volpath, PointLightInFogMatchesTheSingleScatteringIntegral) {
     for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * f(a + (b - a) * i / n);
     return intensity / dist * sum * (b - a) / (3 * n);
   };
-  for (int c = 0; c < 3; ++c) {
-    std::vector<double> diff;
-    double expected_sum = 0;
-    for (int y = 0; y < film.height(); ++y)
-      for (int x = 0; x < film.width(); ++x) {
-        auto m = test::pixel_moments(
-            [&](float fx, float fy) { return radiance(scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f)), c); }, x, y, 4);
-        diff.push_back(pixel_mean(film, x, y, c) - m.mean);
-        expected_sum += m.mean;
-      }
-    auto [m, se] = mean_se(diff);
-    EXPECT_NEAR(m, 0.0, 5 * se) << "channel " << c << ", standard error " << se;
-    // Equiangular sampling's standard error here is 0.02 % of the mean; distance sampling
-    // followed by light sampling, unbiased too, gives 0.24 %.
-    EXPECT_LT(se, 0.001 * expected_sum / double(diff.size()));
-  }
+  // Equiangular sampling's standard error here is 0.02 % of the mean; distance sampling
+  // followed by light sampling, unbiased too, gives 0.24 %.
+  expect_film_matches(
+      film,
+      [&](int x, int y, int c) {
+        return test::pixel_moments([&](float fx, float fy) { return radiance(scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f)), c); },
+                                   x, y, 4)
+            .mean;
+      },
+      0.001);
 }
 
 // An emitting, absorbing ball in the dark: each pixel is the mean of Le (1 - exp(-sigma_a l))
