@@ -176,22 +176,10 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
     surface_emission(scene, light, tri, sp, wo, specular, pdf_bsdf, prev_p, prev_n, emit);
     if (depth >= max_depth) break;
 
-    const Material& stored = scene.materials[material];
-    // A textured material is resolved into storage of its own, constructed only when needed:
-    // a Material is large, and neither zeroed nor destroyed here.
-    static_assert(std::is_trivially_destructible_v<Material>);
     alignas(Material) unsigned char textured[sizeof(Material)];
-    const Material& mat = stored.textured() ? *new (textured) Material(stored.at(sp.uv, scene.textures)) : stored;
-    if (aovs && depth == 0) aovs->albedo = mat.albedo_estimate();
+    const Material& mat = material_at(scene, scene.materials[material], sp, depth == 0, aovs, textured);
     if (mat.is_black()) break;
-    if (mat.normal_map() >= 0 || mat.bump_map() >= 0) [[unlikely]] {
-      sp.ns = mapped_normal(scene, mat, hit, sp);
-      // The normal guide a denoiser wants is the one shading used.
-      if (aovs && depth == 0) aovs->normal = dot(sp.ns, wo) < 0 ? -sp.ns : sp.ns;
-    }
-    // Isotropic BRDFs look the same in any frame around the normal; anisotropic ones are
-    // oriented by the surface's dp/du.
-    Frame frame = mat.is_anisotropic() ? Frame::from_normal_tangent(sp.ns, scene.tangent(hit)) : Frame::from_normal(sp.ns);
+    Frame frame = shading_frame(scene, mat, hit, sp, wo, depth == 0, aovs);
     Vec3 wo_local = frame.to_local(wo);
     // The BRDF is sampled before the light: the two do not depend on each other, and the
     // sampling arithmetic then overlaps the light sampling.

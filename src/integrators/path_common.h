@@ -1,5 +1,8 @@
 // What the surface and the volumetric path tracers share.
 #pragma once
+#include <new>
+#include <type_traits>
+
 #include "render/aov_film.h"
 #include "scene/scene.h"
 
@@ -62,5 +65,29 @@ inline void surface_emission(const Scene& scene, int32_t light, uint32_t tri, co
 // The shading normal of a material with a normal map and/or a bump map (the normal map
 // first). Out of line: most materials have neither, and the paths' loops stay small.
 [[gnu::noinline]] Vec3 mapped_normal(const Scene& scene, const Material& mat, const Hit& hit, const SurfacePoint& sp);
+
+// The material at a surface point: `stored` itself, or, when it has textures, its values at the
+// point, constructed in `storage` (a Material is large, and neither zeroed nor destroyed here).
+// At the path's first vertex it also sets the albedo guide.
+inline const Material& material_at(const Scene& scene, const Material& stored, const SurfacePoint& sp, bool first,
+                                   PathAovs* aovs, unsigned char* storage) {
+  static_assert(std::is_trivially_destructible_v<Material>);
+  const Material& mat = stored.textured() ? *new (storage) Material(stored.at(sp.uv, scene.textures)) : stored;
+  if (aovs && first) aovs->albedo = mat.albedo_estimate();
+  return mat;
+}
+
+// The shading frame of a material at a hit: the shading normal after its normal and bump maps
+// (sp.ns is set to it, and at the first vertex the normal guide, which a denoiser wants as
+// shading used it), and for anisotropic BRDFs the surface's dp/du as its first axis
+// (isotropic ones look the same in any frame around the normal).
+inline Frame shading_frame(const Scene& scene, const Material& mat, const Hit& hit, SurfacePoint& sp, Vec3 wo, bool first,
+                           PathAovs* aovs) {
+  if (mat.normal_map() >= 0 || mat.bump_map() >= 0) [[unlikely]] {
+    sp.ns = mapped_normal(scene, mat, hit, sp);
+    if (aovs && first) aovs->normal = dot(sp.ns, wo) < 0 ? -sp.ns : sp.ns;
+  }
+  return mat.is_anisotropic() ? Frame::from_normal_tangent(sp.ns, scene.tangent(hit)) : Frame::from_normal(sp.ns);
+}
 
 }  // namespace tray

@@ -269,16 +269,10 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
     surface_emission(scene, light, tri, sp, wo, specular, pdf_dir, prev_p, prev_n, emit);
     if (depth >= max_depth) break;
 
-    static_assert(std::is_trivially_destructible_v<Material>);
     alignas(Material) unsigned char textured[sizeof(Material)];
-    const Material& mat = stored.textured() ? *new (textured) Material(stored.at(sp.uv, scene.textures)) : stored;
-    if (aovs && depth == 0) aovs->albedo = mat.albedo_estimate();
+    const Material& mat = material_at(scene, stored, sp, depth == 0, aovs, textured);
     if (mat.is_black()) break;
-    if (mat.normal_map() >= 0 || mat.bump_map() >= 0) [[unlikely]] {
-      sp.ns = mapped_normal(scene, mat, hit, sp);
-      if (aovs && depth == 0) aovs->normal = dot(sp.ns, wo) < 0 ? -sp.ns : sp.ns;
-    }
-    Frame frame = mat.is_anisotropic() ? Frame::from_normal_tangent(sp.ns, scene.tangent(hit)) : Frame::from_normal(sp.ns);
+    Frame frame = shading_frame(scene, mat, hit, sp, wo, depth == 0, aovs);
     const Place at{sp.p, sp.ng, medium, media};
     Scatterer sc;
     sc.mat = &mat;

@@ -110,15 +110,7 @@ void expect_invisible_scattering_ball(bool camera_inside, bool area_light, const
     {}
   }})",
                                  seed, light_selection, camera_inside ? R"("medium": "cloud",)" : "", eye, environment);
-  Film film = render_json(json);
-  for (int c = 0; c < 3; ++c) {
-    std::vector<double> v;
-    for (int y = 0; y < film.height(); ++y)
-      for (int x = 0; x < film.width(); ++x) v.push_back(pixel_mean(film, x, y, c));
-    auto [m, se] = mean_se(v);
-    EXPECT_NEAR(m, 1.0, 5 * se) << "channel " << c << ", standard error " << se;
-    EXPECT_LT(se, 0.004);  // the power to see a 2% error
-  }
+  expect_film_matches(render_json(json), [](int, int, int) { return 1.0; }, 0.004);  // the power to see a 2% error
 }
 
 TEST(Volpath, ScatteringBallInAFurnaceIsInvisible) { expect_invisible_scattering_ball(false, false, "bvh", 5); }
@@ -239,15 +231,7 @@ TEST(Volpath, InsideAnEmittingMediumRadianceIsItsEmission) {
     "media": [{"name": "glow", "sigma_a": 0.5, "sigma_s": [0.2, 0.5, 1.0], "g": 0.3, "emission": [1, 2, 3]}],
     "camera": {"fov": 60, "medium": "glow", "look_at": {"eye": [0, 0, 0], "target": [0, 0, 1]}}
   })";
-  Film film = render_json(json);
-  for (int c = 0; c < 3; ++c) {
-    std::vector<double> v;
-    for (int y = 0; y < film.height(); ++y)
-      for (int x = 0; x < film.width(); ++x) v.push_back(pixel_mean(film, x, y, c));
-    auto [m, se] = mean_se(v);
-    EXPECT_NEAR(m, c + 1.0, 5 * se) << "channel " << c << ", standard error " << se;
-    EXPECT_LT(se, 0.002 * (c + 1));  // the power to see a 1% error
-  }
+  expect_film_matches(render_json(json), [](int, int, int c) { return c + 1.0; }, 0.002);  // the power to see a 1% error
 }
 
 // A scene with media renders the same bits on one thread and on two.
