@@ -1,11 +1,13 @@
 #include "integrators/volpath.h"
 
+#include <bit>
 #include <cmath>
 #include <new>
 #include <optional>
 #include <type_traits>
 #include <variant>
 
+#include "core/rng.h"
 #include "integrators/path_common.h"
 
 namespace tray {
@@ -15,6 +17,96 @@ namespace {
 // Interface crossings allowed between two scattering events (or along one shadow ray): a ray
 // caught between coincident interfaces ends instead of looping.
 constexpr int kMaxCrossings = 256;
+// Tentative collisions allowed along one segment of a grid medium: a path or shadow ray that
+// needs more ends there (a majorant so far above the medium's density that tracking would not
+// finish; docs/rendering.md).
+constexpr int kMaxCollisions = 1 << 16;
+
+Rgb exp_neg(Rgb sigma, float d) {
+  auto e = [d](float s) { return s > 0 ? std::exp(-s * d) : 1.0f; };
+  return {e(sigma.r), e(sigma.g), e(sigma.b)};
+}
+
+// The transmittance of medium m along o + t d (unit d), t in [0, dist): exact in a homogeneous
+// medium; in a grid medium an unbiased estimate of every channel by ratio tracking (Novak,
+// Selle and Jarosz 2014, "Residual Ratio Tracking for Estimating Attenuation in Participating
+// Media", eq. 9) with the largest channel's majorant, so that every factor lies in [0, 1], and
+// Russian roulette once the estimate falls below 1/16.
+Rgb medium_transmittance(const Medium& m, Vec3 o, Vec3 d, float dist, Pcg32& rng) {
+  if (m.homogeneous()) return m.transmittance(dist);
+  float t0, t1;
+  const float mu = m.majorant.max();
+  if (!(mu > 0) || !m.clip(o, d, dist, t0, t1)) return Rgb(1.0f);
+  Rgb tr(1.0f);
+  float t = t0;
+  for (int k = 0; k < kMaxCollisions; ++k) {
+    t += -std::log1p(-rng.next_float()) / mu;
+    if (t >= t1) return tr;
+    const MediumPoint mp = m.at(o + d * t);
+    const Rgb st = mp.sigma_a + mp.sigma_s;
+    tr *= Rgb(std::max(0.0f, 1 - st.r / mu), std::max(0.0f, 1 - st.g / mu), std::max(0.0f, 1 - st.b / mu));
+    if (tr.max() < 1.0f / 16) {
+      if (rng.next_float() < 0.5f) return Rgb(0.0f);
+      tr *= 2.0f;
+    }
+  }
+  return Rgb(0.0f);
+}
+
+// What delta tracking found along a segment of a grid medium.
+struct Collision {
+  enum Kind { kNone, kScatter, kAbsorb } kind = kNone;
+  float t = 0;
+};
+
+// Delta tracking with null collisions in the hero channel along o + t d (unit d), t in
+// [0, t_end), of a grid medium, in the null-scattering formulation of Miller, Georgiev and
+// Jarosz 2019 ("A Null-Scattering Path Integral Formulation of Light Transport") as pbrt-v4's
+// volumetric path tracer uses it: tentative collisions at the density
+// majorant * T_majorant of the hero channel, then absorption, scattering or a null collision
+// with probabilities sigma_a, sigma_s and sigma_n over the majorant. beta and r take each
+// channel's factors over the hero's, as for homogeneous media; emit(c, r_e) receives the
+// medium's emission estimated at every tentative collision and the channel densities to divide
+// it by.
+template <typename Emit>
+Collision delta_track(const Medium& m, Vec3 o, Vec3 d, float t_end, int hero, Pcg32& rng, Rgb& beta, Rgb& r, Emit&& emit) {
+  float t0, t1;
+  if (!m.clip(o, d, t_end, t0, t1)) return {};
+  const Rgb maj = m.majorant;
+  const float mh = maj[hero];
+  float t = t0;
+  for (int k = 0; k < kMaxCollisions; ++k) {
+    const float dt = mh > 0 ? -std::log1p(-rng.next_float()) / mh : kInfinity;
+    if (!(t + dt < t1)) {  // through to the segment's end
+      const Rgb tm = exp_neg(maj, t1 - t);
+      beta *= tm * (1.0f / tm[hero]);
+      r *= tm * (1.0f / tm[hero]);
+      return {};
+    }
+    t += dt;
+    const Rgb tm = exp_neg(maj, dt);
+    const MediumPoint mp = m.at(o + d * t);
+    const float pdf = tm[hero] * mh;
+    if (!mp.Le.is_black() && !mp.sigma_a.is_black()) emit(beta * tm * mp.sigma_a * mp.Le * (1.0f / pdf), r * maj * tm * (1.0f / pdf));
+    const float u = rng.next_float();
+    const float pa = mp.sigma_a[hero] / mh, ps = mp.sigma_s[hero] / mh;
+    if (u < pa) return {Collision::kAbsorb, t};
+    if (u < pa + ps) {
+      const Rgb f = tm * mp.sigma_s * (1.0f / (tm[hero] * mp.sigma_s[hero]));
+      beta *= f;
+      r *= f;
+      return {Collision::kScatter, t};
+    }
+    const Rgb st = mp.sigma_a + mp.sigma_s;
+    const Rgb sn(std::max(0.0f, maj.r - st.r), std::max(0.0f, maj.g - st.g), std::max(0.0f, maj.b - st.b));
+    if (!(sn[hero] > 0)) return {Collision::kAbsorb, t};  // reached only through rounding
+    const Rgb f = tm * sn * (1.0f / (tm[hero] * sn[hero]));
+    beta *= f;
+    r *= f;
+    if (beta.is_black()) return {Collision::kAbsorb, t};
+  }
+  return {Collision::kAbsorb, t};
+}
 
 // How a vertex scatters: a material in its shading frame, or a medium's phase function.
 struct Scatterer {
@@ -52,25 +144,26 @@ struct Place {
 // The fraction of light that a shadow ray from a vertex carries to its light: zero when a
 // surface other than an interface blocks it, otherwise the product of the transmittances of
 // the media it crosses. `target` is the ray's end (unused for rays toward infinite lights).
-Rgb shadow_transmittance(const Scene& scene, Ray r, int32_t medium, bool infinite, Vec3 target, PathStats& stats) {
+Rgb shadow_transmittance(const Scene& scene, Ray r, int32_t medium, bool infinite, Vec3 target, Pcg32& rng, PathStats& stats) {
   Rgb tr(1.0f);
+  auto through = [&](float t) {  // the medium's transmittance over the ray's first t units of r.d
+    if (medium < 0) return Rgb(1.0f);
+    const float len = length(r.d);
+    return medium_transmittance(scene.media[size_t(medium)], r.o, r.d * (1.0f / len), t * len, rng);
+  };
   if (!scene.interfaces) {
     // No surface lets the ray through: one occlusion query, then the one medium's attenuation.
     ++stats.rays;
     if (scene.occluded(r)) return Rgb(0.0f);
-    return medium >= 0 ? scene.media[size_t(medium)].transmittance(r.t_max * length(r.d)) : tr;
+    return through(r.t_max);
   }
   for (int crossing = 0; crossing <= kMaxCrossings; ++crossing) {
     ++stats.rays;
     Hit hit;
-    const float len = length(r.d);
-    if (!scene.intersect(r, hit)) {
-      if (medium >= 0) tr *= scene.media[size_t(medium)].transmittance(r.t_max * len);
-      return tr;
-    }
+    if (!scene.intersect(r, hit)) return tr * through(r.t_max);
     const Scene::HitInfo info = scene.resolve(r, hit);
     if (!scene.materials[info.material].is_interface()) return Rgb(0.0f);
-    if (medium >= 0) tr *= scene.media[size_t(medium)].transmittance(hit.t * len);
+    tr *= through(hit.t);
     if (tr.is_black()) return tr;
     medium = scene.medium_interface(hit).medium_toward(r.d, info.sp.ng, medium);
     r = infinite ? spawn_ray(info.sp.p, info.sp.ng, r.d) : spawn_ray_to(info.sp.p, info.sp.ng, target);
@@ -86,16 +179,17 @@ Vec3 position_of(const Light& l) {
 }
 
 // The light of the point and spot lights scattered toward the path along the segment
-// o + t d, t in [0, t_end) (unit d), of medium m: light_samples times, a light picked
+// o + t d, t in [t_begin, t_end) (unit d), of medium m: light_samples times, a light picked
 // uniformly and a distance with density proportional to 1 / (squared distance to the light),
 // equiangular sampling (Kulla and Fajardo 2012, "Importance Sampling Techniques for Path
 // Tracing in Participating Media"): t = delta + D tan(theta) for theta uniform between
 // the angles of the segment's ends seen from the light, D the light's distance from the line
 // and delta the foot of the perpendicular. Near a light, distance sampling followed by light
 // sampling is dominated by the 1 / r^2 of the rare points close to it; this density cancels it.
+// The segment of a grid medium is its part inside the grid's box, where the medium is.
 template <typename S>
-Rgb equiangular_lights(const Scene& scene, Vec3 o, Vec3 d, float t_end, const Medium& m, int32_t medium, S& sampler,
-                       PathStats& stats) {
+Rgb equiangular_lights(const Scene& scene, Vec3 o, Vec3 d, float t_begin, float t_end, const Medium& m, int32_t medium,
+                       S& sampler, Pcg32& rng, PathStats& stats) {
   const std::vector<uint32_t>& lights = scene.positional_lights;
   Rgb sum(0.0f);
   const int n = scene.settings.light_samples;
@@ -107,21 +201,23 @@ Rgb equiangular_lights(const Scene& scene, Vec3 o, Vec3 d, float t_end, const Me
     const float delta = dot(c - o, d);
     const float dist = length(c - (o + d * delta));
     if (!(dist > 0)) continue;  // a ray through the light itself: a set of measure zero
-    const float theta_a = std::atan2(-delta, dist);
+    const float theta_a = std::atan2(t_begin - delta, dist);
     const float theta_b = t_end < kInfinity ? std::atan2(t_end - delta, dist) : 0.5f * kPi;
     if (!(theta_b > theta_a)) continue;
     const float theta = theta_a + u_t * (theta_b - theta_a);
     const float x = dist * std::tan(theta);
     const float t = delta + x;
-    if (!(t >= 0 && t < t_end)) continue;
+    if (!(t >= t_begin && t < t_end)) continue;
     const float pdf = dist / ((theta_b - theta_a) * (dist * dist + x * x));
     const Vec3 p = o + d * t;
     auto ls = sample_li(l, -1, p, Vec2(0.5f, 0.5f));
     if (!ls) continue;
     const float phase = m.phase.eval(-d, ls->wi);
-    const Rgb tr = shadow_transmittance(scene, Ray{p, ls->p - p, 1.0f - 1e-4f}, medium, false, ls->p, stats);
+    const Rgb sigma_s = m.homogeneous() ? m.sigma_s : m.at(p).sigma_s;
+    if (sigma_s.is_black()) continue;
+    const Rgb tr = shadow_transmittance(scene, Ray{p, ls->p - p, 1.0f - 1e-4f}, medium, false, ls->p, rng, stats);
     if (tr.is_black()) continue;
-    sum += m.transmittance(t) * m.sigma_s * ls->L * tr * (phase / (pdf * prob * float(n)));
+    sum += medium_transmittance(m, o, d, t, rng) * sigma_s * ls->L * tr * (phase / (pdf * prob * float(n)));
   }
   return sum;
 }
@@ -132,7 +228,7 @@ Rgb equiangular_lights(const Scene& scene, Vec3 o, Vec3 d, float t_end, const Me
 // In a medium, the point and spot lights are left to equiangular sampling along the segments
 // (equiangular_lights), which estimates all of their in-scattered light.
 template <typename S>
-Rgb sample_lights(const Scene& scene, const Place& at, const Scatterer& sc, S& sampler, PathStats& stats) {
+Rgb sample_lights(const Scene& scene, const Place& at, const Scatterer& sc, S& sampler, Pcg32& rng, PathStats& stats) {
   Rgb sum(0.0f);
   if (scene.lights.empty()) return sum;
   const int n = scene.settings.light_samples;
@@ -145,7 +241,7 @@ Rgb sample_lights(const Scene& scene, const Place& at, const Scatterer& sc, S& s
     if (f.is_black()) return;
     const Vec3 target = ls->n == Vec3(0.0f) ? ls->p : offset_origin(ls->p, ls->n, -ls->wi);
     const Ray shadow = ls->infinite ? at.leave(ls->wi) : at.leave_to(target);
-    const Rgb tr = shadow_transmittance(scene, shadow, at.medium_toward(ls->wi), ls->infinite, target, stats);
+    const Rgb tr = shadow_transmittance(scene, shadow, at.medium_toward(ls->wi), ls->infinite, target, rng, stats);
     if (tr.is_black()) return;
     const float pdf = ls->pdf * prob;
     float w = 1;
@@ -164,6 +260,13 @@ Rgb sample_lights(const Scene& scene, const Place& at, const Scatterer& sc, S& s
     if (picked) one(scene.lights[pick.light], pick.slot, pick.prob, u);
   }
   return sum;
+}
+
+Pcg32 tracking_rng(const Ray& ray) {
+  auto bits = [](float f) { return uint64_t(std::bit_cast<uint32_t>(f)); };
+  const uint64_t h = hash_combine(hash_combine(bits(ray.o.x) | bits(ray.o.y) << 32, bits(ray.o.z) | bits(ray.d.x) << 32),
+                                  bits(ray.d.y) | bits(ray.d.z) << 32);
+  return Pcg32(h, mix64(h));
 }
 
 }  // namespace
@@ -197,6 +300,9 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
     beta *= 1.0f / (1.0f - cfg.rr_probability);
     return true;
   };
+  // Random numbers for tracking through grid media, whose count has no bound: a generator
+  // of the path's own, seeded from its camera ray.
+  Pcg32 rng = tracking_rng(ray);
   int crossings = 0;
   for (;;) {
     Hit hit;
@@ -209,26 +315,45 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
       const Medium& m = scene.media[size_t(medium)];
       const float len = length(ray.d);
       const float t_surface = found ? hit.t * len : kInfinity;
-      const Rgb st = m.sigma_t();
-      // The medium's own emission along the whole segment, exactly.
-      if (!m.emission.is_black()) add(beta * m.emitted(t_surface), depth, diffuse);
-      if (!scene.positional_lights.empty() && depth < max_depth && !m.sigma_s.is_black())
-        add(beta * equiangular_lights(scene, ray.o, ray.d * (1.0f / len), t_surface, m, medium, sampler, stats), depth + 1, diffuse);
-      const float sh = st[hero];
-      const float s = sh > 0 ? -std::log1p(-sampler.get_1d()) / sh : kInfinity;
+      const Vec3 dir = ray.d * (1.0f / len);
+      float s = kInfinity;  // where the path scatters, if before the surface
+      if (m.homogeneous()) {
+        const Rgb st = m.sigma_t();
+        // The medium's own emission along the whole segment, exactly.
+        if (!m.emission.is_black()) add(beta * m.emitted(t_surface), depth, diffuse);
+        if (!scene.positional_lights.empty() && depth < max_depth && !m.sigma_s.is_black())
+          add(beta * equiangular_lights(scene, ray.o, dir, 0.0f, t_surface, m, medium, sampler, rng, stats), depth + 1, diffuse);
+        const float sh = st[hero];
+        s = sh > 0 ? -std::log1p(-sampler.get_1d()) / sh : kInfinity;
+        if (s < t_surface) {
+          const Rgb tr = m.transmittance(s);
+          const Rgb density = st * tr;  // of scattering at s, per channel
+          const float ph = density[hero];
+          beta *= m.sigma_s * tr * (1.0f / ph);
+          r *= density * (1.0f / ph);
+        } else {
+          const Rgb tr = m.transmittance(t_surface);
+          if (!(tr[hero] > 0)) break;  // an unbounded medium that attenuates every channel
+          beta *= tr * (1.0f / tr[hero]);
+          r *= tr * (1.0f / tr[hero]);
+        }
+      } else {
+        float t0, t1;
+        if (!scene.positional_lights.empty() && depth < max_depth && m.clip(ray.o, dir, t_surface, t0, t1))
+          add(beta * equiangular_lights(scene, ray.o, dir, t0, t1, m, medium, sampler, rng, stats), depth + 1, diffuse);
+        auto emit = [&](Rgb c, Rgb r_e) { add_contribution(cfg, c * (1.0f / r_e.average()), depth, diffuse, L, aovs); };
+        const Collision c = delta_track(m, ray.o, dir, t_surface, hero, rng, beta, r, emit);
+        if (c.kind == Collision::kAbsorb) break;
+        if (c.kind == Collision::kScatter) s = c.t;
+      }
       if (s < t_surface) {
-        const Rgb tr = m.transmittance(s);
-        const Rgb density = st * tr;  // of scattering at s, per channel
-        const float ph = density[hero];
-        beta *= m.sigma_s * tr * (1.0f / ph);
-        r *= density * (1.0f / ph);
         if (depth >= max_depth || beta.is_black()) break;
-        const Vec3 wo = -ray.d * (1.0f / len);
+        const Vec3 wo = -dir;
         const Place at{ray.o + ray.d * (s / len), Vec3(0.0f), medium, {}};
         Scatterer sc;
         sc.phase = &m.phase;
         sc.wo = wo;
-        add(beta * sample_lights(scene, at, sc, sampler, stats), depth + 1, diffuse);
+        add(beta * sample_lights(scene, at, sc, sampler, rng, stats), depth + 1, diffuse);
         const Vec3 wi = m.phase.sample(wo, sampler.get_2d());
         pdf_dir = m.phase.eval(wo, wi);  // the phase function over its density: beta stays
         specular = false;
@@ -240,10 +365,6 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
         crossings = 0;
         continue;
       }
-      const Rgb tr = m.transmittance(t_surface);
-      if (!(tr[hero] > 0)) break;  // an unbounded medium that attenuates every channel
-      beta *= tr * (1.0f / tr[hero]);
-      r *= tr * (1.0f / tr[hero]);
     }
 
     if (!found) {
@@ -278,7 +399,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
     sc.mat = &mat;
     sc.frame = &frame;
     sc.wo_local = frame.to_local(wo);
-    if (!mat.is_delta()) add(beta * sample_lights(scene, at, sc, sampler, stats), depth + 1, diffuse + (mat.is_diffuse() ? 1 : 0));
+    if (!mat.is_delta()) add(beta * sample_lights(scene, at, sc, sampler, rng, stats), depth + 1, diffuse + (mat.is_diffuse() ? 1 : 0));
     const float u_select = sampler.get_1d();
     auto bs = mat.sample(sc.wo_local, u_select, sampler.get_2d());
     if (!bs) break;

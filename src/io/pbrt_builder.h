@@ -257,6 +257,8 @@ class PbrtBuilder : public PbrtTarget {
   // MediumInterface or MakeNamedMedium, so that a medium may be defined after its use as in
   // pbrt-v4; names still undefined at the end are errors at their first use.
   void make_named_medium(Directive& d);
+  void homogeneous_medium(Directive& d, Medium& m, const std::string& what);
+  void grid_medium(Directive& d, Medium& m, const std::string& what, bool rgb);
   void medium_interface(Directive& d);
   int32_t medium_slot(const std::string& name, const FileLoc& loc);
   void check_media_defined() const;

@@ -1,5 +1,6 @@
 // pbrt-v4's participating media: MakeNamedMedium and MediumInterface (pbrt-v4 file format,
-// "Media"). Homogeneous media become tray's; the grid, cloud and NanoVDB media are vacuum.
+// "Media"). Homogeneous, "uniformgrid" and "rgbgrid" media become tray's; the cloud and NanoVDB
+// media are vacuum.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -40,24 +41,10 @@ void PbrtBuilder::make_named_medium(Directive& d) {
   m_undefined_media.erase(name);
   Medium m;
   if (type == "homogeneous") {
-    if (const Param* q = p.find("preset"))
-      m_diag.warn(q->loc, fmt::format("{}: measured presets are not supported; sigma_a and sigma_s (default 1) are used", what));
-    const float scale = float(p.get_float("scale", 1));
-    if (!(scale >= 0) || !std::isfinite(scale)) pbrt_error(d.loc, fmt::format("{}: scale must be a non-negative number", what));
-    m.sigma_a = spectrum_or(p, "sigma_a", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
-    m.sigma_s = spectrum_or(p, "sigma_s", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
-    for (const Rgb& c : {m.sigma_a, m.sigma_s})
-      if (!c.is_finite() || c.max() > 1e30f || std::min({c.r, c.g, c.b}) < 0)
-        pbrt_error(d.loc, fmt::format("{}: sigma_a and sigma_s times scale must lie in [0, 1e30]", what));
-    m.phase.g = float(p.get_float("g", 0));
-    if (!(std::fabs(m.phase.g) < 1)) pbrt_error(d.loc, fmt::format("{}: g must lie strictly between -1 and 1", what));
-    const float le_scale = float(p.get_float("Lescale", 1));
-    if (!(le_scale >= 0) || !std::isfinite(le_scale)) pbrt_error(d.loc, fmt::format("{}: Lescale must be a non-negative number", what));
-    m.emission = spectrum_or(p, "Le", Rgb(0.0f), SpectrumUse::kIlluminant, what) * le_scale;
-    if (!m.emission.is_finite() || std::min({m.emission.r, m.emission.g, m.emission.b}) < 0 ||
-        !((m.sigma_a * m.emission).max() <= 1e30f))
-      pbrt_error(d.loc, fmt::format("{}: Le times Lescale must be non-negative, and times sigma_a at most 1e30", what));
-  } else if (type == "uniformgrid" || type == "rgbgrid" || type == "cloud" || type == "nanovdb") {
+    homogeneous_medium(d, m, what);
+  } else if (type == "uniformgrid" || type == "rgbgrid") {
+    grid_medium(d, m, what, type == "rgbgrid");
+  } else if (type == "cloud" || type == "nanovdb") {
     m_diag.warn(d.loc, fmt::format("{}: media of type \"{}\" are not supported; the medium is vacuum", what, type));
     for (const Param& q : p.params) q.used = true;
   } else {
@@ -65,6 +52,108 @@ void PbrtBuilder::make_named_medium(Directive& d) {
   }
   m_scene.media[size_t(slot)] = m;
   p.report_unused(m_diag, what);
+}
+
+// "homogeneous": sigma_a, sigma_s (default 1), scale, g, Le times Lescale; "preset" is not read.
+void PbrtBuilder::homogeneous_medium(Directive& d, Medium& m, const std::string& what) {
+  const ParamList& p = d.params;
+    if (const Param* q = p.find("preset"))
+    m_diag.warn(q->loc, fmt::format("{}: measured presets are not supported; sigma_a and sigma_s (default 1) are used", what));
+  const float scale = float(p.get_float("scale", 1));
+  if (!(scale >= 0) || !std::isfinite(scale)) pbrt_error(d.loc, fmt::format("{}: scale must be a non-negative number", what));
+  m.sigma_a = spectrum_or(p, "sigma_a", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
+  m.sigma_s = spectrum_or(p, "sigma_s", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
+  for (const Rgb& c : {m.sigma_a, m.sigma_s})
+    if (!c.is_finite() || c.max() > 1e30f || std::min({c.r, c.g, c.b}) < 0)
+      pbrt_error(d.loc, fmt::format("{}: sigma_a and sigma_s times scale must lie in [0, 1e30]", what));
+  m.phase.g = float(p.get_float("g", 0));
+  if (!(std::fabs(m.phase.g) < 1)) pbrt_error(d.loc, fmt::format("{}: g must lie strictly between -1 and 1", what));
+  const float le_scale = float(p.get_float("Lescale", 1));
+  if (!(le_scale >= 0) || !std::isfinite(le_scale)) pbrt_error(d.loc, fmt::format("{}: Lescale must be a non-negative number", what));
+  m.emission = spectrum_or(p, "Le", Rgb(0.0f), SpectrumUse::kIlluminant, what) * le_scale;
+  if (!m.emission.is_finite() || std::min({m.emission.r, m.emission.g, m.emission.b}) < 0 ||
+      !((m.sigma_a * m.emission).max() <= 1e30f))
+    pbrt_error(d.loc, fmt::format("{}: Le times Lescale must be non-negative, and times sigma_a at most 1e30", what));
+}
+
+// "uniformgrid": a density grid ("density", nx ny nz values, x fastest) that scales sigma_a and
+// sigma_s, and an optional "Lescale" grid that scales Le; "rgbgrid": RGB grids of sigma_a,
+// sigma_s and Le (each optional, a missing one 1; Le needs sigma_a), times "scale" and
+// "Lescale". Both over the box from p0 to p1 in the medium's space (the transformation where the
+// medium is defined), with pbrt-v4's defaults. Blackbody emission from a "temperature" grid is
+// not supported.
+void PbrtBuilder::grid_medium(Directive& d, Medium& m, const std::string& what, bool rgb) {
+  const ParamList& p = d.params;
+  const int nx = p.get_int("nx", 1), ny = p.get_int("ny", 1), nz = p.get_int("nz", 1);
+  if (nx < 1 || ny < 1 || nz < 1) pbrt_error(d.loc, fmt::format("{}: nx, ny and nz must be positive", what));
+  const uint64_t count = uint64_t(nx) * uint64_t(ny) * uint64_t(nz);
+  // A grid of one value per voxel (three with `channels` 3), or null when the parameter is absent.
+  auto grid = [&](const char* name, int channels) -> std::shared_ptr<const VoxelGrid> {
+    const Param* q = p.find_typed(name, channels == 3 ? std::initializer_list<ParamType>{ParamType::kRgb}
+                                                      : std::initializer_list<ParamType>{ParamType::kFloat, ParamType::kInteger});
+    if (!q) return nullptr;
+    if (q->numbers.size() != count * uint64_t(channels))
+      pbrt_error(q->loc, fmt::format("{}: \"{}\" has {} values; nx * ny * nz = {} voxels need {}", what, name, q->numbers.size(), count,
+                                     count * uint64_t(channels)));
+    auto g = std::make_shared<VoxelGrid>();
+    g->nx = nx, g->ny = ny, g->nz = nz;
+    g->values.reserve(count);
+    for (size_t i = 0; i < q->numbers.size(); i += size_t(channels)) {
+      const double* v = &q->numbers[i];
+      for (int c = 0; c < channels; ++c)
+        if (!(v[c] >= 0 && v[c] <= 1e30))
+          pbrt_error(q->loc, fmt::format("{}: \"{}\" value {} is {}; values must lie in [0, 1e30]", what, name, i / size_t(channels), v[c]));
+      g->values.push_back(channels == 3 ? Rgb(float(v[0]), float(v[1]), float(v[2])) : Rgb(float(v[0])));
+    }
+    return g;
+  };
+  auto mg = std::make_shared<MediumGrid>();
+  const float scale = float(p.get_float("scale", 1));
+  if (!(scale >= 0) || !std::isfinite(scale)) pbrt_error(d.loc, fmt::format("{}: scale must be a non-negative number", what));
+  // One Lescale scales all emission; a uniformgrid's may instead be a grid of them.
+  float le_scale_value = 1;
+  if (const Param* ls = p.find_typed("Lescale", {ParamType::kFloat, ParamType::kInteger})) {
+    if (ls->numbers.size() == 1)
+      le_scale_value = float(ls->numbers[0]);
+    else if (rgb)
+      pbrt_error(ls->loc, fmt::format("{}: \"Lescale\" of an rgbgrid medium is one number", what));
+    else
+      mg->le = grid("Lescale", 1);
+  }
+  if (!(le_scale_value >= 0) || !std::isfinite(le_scale_value)) pbrt_error(d.loc, fmt::format("{}: Lescale must be a non-negative number", what));
+  if (rgb) {
+    mg->a = grid("sigma_a", 3);
+    mg->s = grid("sigma_s", 3);
+    mg->le = grid("Le", 3);
+    if (!mg->a && !mg->s) pbrt_error(d.loc, fmt::format("{}: an rgbgrid medium needs \"rgb sigma_a\" or \"rgb sigma_s\"", what));
+    if (mg->le && !mg->a) pbrt_error(d.loc, fmt::format("{}: an rgbgrid medium with \"Le\" needs \"rgb sigma_a\"", what));
+    m.sigma_a = m.sigma_s = Rgb(scale);
+    m.emission = mg->le ? Rgb(le_scale_value) : Rgb(0.0f);
+  } else {
+    mg->a = mg->s = grid("density", 1);
+    if (!mg->a) pbrt_error(d.loc, fmt::format("{}: a uniformgrid medium needs \"float density\" (nx * ny * nz values)", what));
+    if (p.find("temperature"))
+      m_diag.warn(d.loc, fmt::format("{}: emission from a \"temperature\" grid is not supported; the medium does not emit", what));
+    for (const char* unused : {"temperaturescale", "temperatureoffset", "temperaturecutoff"}) p.find(unused);
+    m.sigma_a = spectrum_or(p, "sigma_a", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
+    m.sigma_s = spectrum_or(p, "sigma_s", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
+    m.emission = p.find("temperature") ? Rgb(0.0f) : spectrum_or(p, "Le", Rgb(0.0f), SpectrumUse::kIlluminant, what) * le_scale_value;
+  }
+  for (const Rgb& c : {m.sigma_a, m.sigma_s, m.emission})
+    if (!c.is_finite() || c.max() > 1e30f || std::min({c.r, c.g, c.b}) < 0)
+      pbrt_error(d.loc, fmt::format("{}: sigma_a, sigma_s and Le times their scales must lie in [0, 1e30]", what));
+  m.phase.g = float(p.get_float("g", 0));
+  if (!(std::fabs(m.phase.g) < 1)) pbrt_error(d.loc, fmt::format("{}: g must lie strictly between -1 and 1", what));
+  const Vec3 p0 = p.get_vec3("p0").value_or(Vec3(0.0f)), p1 = p.get_vec3("p1").value_or(Vec3(1.0f));
+  if (!(p1.x > p0.x && p1.y > p0.y && p1.z > p0.z) || !is_finite(p1 - p0))
+    pbrt_error(d.loc, fmt::format("{}: p1 must exceed p0 on every axis", what));
+  mg->to_unit = Transform::scale(Vec3(1 / (p1.x - p0.x), 1 / (p1.y - p0.y), 1 / (p1.z - p0.z))) * Transform::translate(-p0) *
+                m_gs.ctm.inverse();
+  m.grid = mg;
+  m.prepare();
+  const Rgb a_max = mg->a ? mg->a->max() : Rgb(1.0f), le_max = mg->le ? mg->le->max() : Rgb(1.0f);
+  if (!m.majorant.is_finite() || m.majorant.max() > 1e30f || !((m.sigma_a * a_max * m.emission * le_max).max() <= 1e30f))
+    pbrt_error(d.loc, fmt::format("{}: the coefficients (or the emission) times the grids' values exceed 1e30", what));
 }
 
 // MediumInterface "inside" "outside" (one name: both sides): the media of the shapes that

@@ -162,8 +162,8 @@ Param parse_param(PbrtLexer& lex, const Token& decl) {
     case ParamType::kNormal:
       if (n % 3) pbrt_error(p.loc, fmt::format("\"{}\" needs a multiple of 3 numbers, not {}", decl_text, n));
       break;
-    case ParamType::kRgb:
-      if (n != 3) pbrt_error(p.loc, fmt::format("\"{}\" needs 3 numbers, not {}", decl_text, n));
+    case ParamType::kRgb:  // one colour, or a list of them (an rgbgrid medium's voxels)
+      if (n == 0 || n % 3) pbrt_error(p.loc, fmt::format("\"{}\" needs 3 numbers (a multiple of 3 for a list of colours), not {}", decl_text, n));
       break;
     case ParamType::kBlackbody:
       if (n != 1) pbrt_error(p.loc, fmt::format("\"{}\" needs one number (the temperature in kelvin), not {}", decl_text, n));

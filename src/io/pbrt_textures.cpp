@@ -49,6 +49,7 @@ Rgb PbrtBuilder::spectrum_of(const Param& p, SpectrumUse use, const std::string&
   Rgb c;
   switch (p.type) {
     case ParamType::kRgb:
+      if (p.numbers.size() != 3) pbrt_error(p.loc, fmt::format("\"{}\" needs 3 numbers, not {}", p.declaration(), p.numbers.size()));
       c = Rgb(float(p.numbers[0]), float(p.numbers[1]), float(p.numbers[2]));
       break;
     case ParamType::kBlackbody:

@@ -890,9 +890,50 @@ struct Loader {
     m.emission = o.rgb("emission", Rgb(0.0f), 0, 1e30f);
     if (!(m.sigma_a * m.emission).is_finite() || (m.sigma_a * m.emission).max() > 1e30f)
       o.at("emission").fail("sigma_a times the emission exceeds 1e30");
+    if (const Json* g = o.optional("grid")) {
+      m.grid = medium_grid(*g, o.at("grid"));
+      m.prepare();
+      const Rgb le_max = m.grid->le ? m.grid->le->max() : Rgb(1.0f);
+      if (!m.majorant.is_finite() || m.majorant.max() > 1e30f || !((m.sigma_a * m.grid->a->max() * m.emission * le_max).max() <= 1e30f))
+        o.at("grid").fail("the coefficients (or the emission) times the grid's values exceed 1e30");
+    }
     o.finish();
     medium_ids[name] = int32_t(scene.media.size());
     scene.media.push_back(m);
+  }
+
+  // {"resolution": [nx, ny, nz], "density": [nx ny nz numbers], "emission_scale": [...],
+  // "min": [x, y, z], "max": [x, y, z]}: the grid that scales a medium's coefficients (and,
+  // with emission_scale, its emission) over the box from min to max.
+  std::shared_ptr<const MediumGrid> medium_grid(const Json& j, const JsonPath& at) {
+    JsonObject o(j, at);
+    auto res = read_numbers(o.required("resolution"), o.at("resolution"), 3);
+    size_t count = 1;
+    for (int k = 0; k < 3; ++k) {
+      if (res[k] != std::floor(res[k]) || res[k] < 1 || res[k] > 1 << 20)
+        o.at("resolution").index(size_t(k)).fail("expected a whole number of voxels between 1 and 2^20");
+      count *= size_t(res[k]);
+      if (count > size_t(1) << 27) o.at("resolution").fail("more than 2^27 voxels");
+    }
+    auto grid = [&](const char* key) {
+      auto g = std::make_shared<VoxelGrid>();
+      g->nx = int(res[0]), g->ny = int(res[1]), g->nz = int(res[2]);
+      const auto v = read_numbers(o.required(key), o.at(key), count);
+      g->values.reserve(count);
+      for (size_t i = 0; i < count; ++i) {
+        if (!(v[i] >= 0 && v[i] <= 1e30)) o.at(key).index(i).fail("expected a number in [0, 1e30]");
+        g->values.push_back(Rgb(float(v[i])));
+      }
+      return g;
+    };
+    auto mg = std::make_shared<MediumGrid>();
+    mg->a = mg->s = grid("density");
+    if (o.has("emission_scale")) mg->le = grid("emission_scale");
+    const Vec3 lo = o.vec3("min"), hi = o.vec3("max");
+    if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) o.at("max").fail("the box's max must exceed its min on every axis");
+    mg->to_unit = Transform::scale(Vec3(1 / (hi.x - lo.x), 1 / (hi.y - lo.y), 1 / (hi.z - lo.z))) * Transform::translate(-lo);
+    o.finish();
+    return mg;
   }
 
   int32_t medium_id(JsonObject& o, const char* key) {

@@ -1,5 +1,7 @@
-// Homogeneous participating media: absorption sigma_a and scattering sigma_s per unit length
-// (scene units), in RGB, the Henyey-Greenstein phase function of asymmetry g, and emission.
+// Participating media: absorption sigma_a and scattering sigma_s per unit length (scene
+// units), in RGB, the Henyey-Greenstein phase function of asymmetry g, and emission. A medium
+// is homogeneous, or its coefficients are scaled by voxel grids over a box (MediumGrid), as
+// pbrt-v4's "uniformgrid" and "rgbgrid" media are.
 //
 // A shape bounds media through its MediumInterface: the medium on the side its geometric
 // normal points to (outside) and on the other side (inside). Only a shape whose two sides
@@ -10,9 +12,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 #include "core/frame.h"
 #include "core/math.h"
+#include "core/transform.h"
 #include "core/vec.h"
 
 namespace tray {
@@ -59,10 +64,51 @@ struct HenyeyGreenstein {
   }
 };
 
+// Samples over the unit cube, interpolated trilinearly. Sample (i, j, k) sits at
+// ((i + 0.5) / nx, (j + 0.5) / ny, (k + 0.5) / nz) and samples beyond the grid count as zero,
+// so values fall to zero over the half voxel next to the cube's faces (pbrt-v4's SampledGrid).
+struct VoxelGrid {
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<Rgb> values;  // x varies fastest, then y, then z
+
+  Rgb sample(int x, int y, int z) const {
+    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return Rgb(0.0f);
+    return values[(size_t(z) * size_t(ny) + size_t(y)) * size_t(nx) + size_t(x)];
+  }
+  Rgb lookup(Vec3 u) const;
+  // The largest value of each channel: no interpolated value exceeds it.
+  Rgb max() const;
+};
+
+// What makes a medium heterogeneous: grids over a box (the unit cube of `to_unit`) that scale
+// its sigma_a, sigma_s and emission point by point. A missing grid scales by 1 inside the box;
+// outside the box the medium is vacuum.
+struct MediumGrid {
+  Transform to_unit;                      // world space to the grid's unit cube
+  std::shared_ptr<const VoxelGrid> a, s;  // scale sigma_a and sigma_s (may be the same grid)
+  std::shared_ptr<const VoxelGrid> le;    // scales the emission
+};
+
+// The coefficients of a medium at one point.
+struct MediumPoint {
+  Rgb sigma_a, sigma_s, Le;
+};
+
 struct Medium {
   Rgb sigma_a, sigma_s;  // per scene unit
   HenyeyGreenstein phase;
   Rgb emission{0.0f};  // radiance Le of the medium's emission; it emits sigma_a Le per unit length
+  std::shared_ptr<const MediumGrid> grid;  // null: homogeneous
+  Rgb majorant{0.0f};  // of a grid medium, per channel at least sigma_t anywhere (set by prepare)
+
+  bool homogeneous() const { return !grid; }
+  // Computes the majorant of a grid medium from its grids.
+  void prepare();
+  // The coefficients at the point p (world space) of a grid medium.
+  MediumPoint at(Vec3 p) const;
+  // The part [t0, t1) of the ray o + t d, t in [0, t_max), inside a grid medium's box; false
+  // when the ray misses it.
+  bool clip(Vec3 o, Vec3 d, float t_max, float& t0, float& t1) const;
 
   // The light the medium emits toward a ray's origin along the first d units of the ray:
   // the integral of e^(-sigma_t t) sigma_a Le over [0, d), in closed form,

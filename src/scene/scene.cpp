@@ -50,6 +50,7 @@ void Scene::prepare() {
     if (m < -1 || m >= int32_t(media.size())) throw std::logic_error("a medium index is out of range");
   };
   check(camera_medium);
+  for (Medium& m : media) m.prepare();
   interfaces = false;
   bool transitions = false;
   auto survey = [&](const std::vector<Shape>& ss, const std::vector<Mesh>& ms) {

@@ -72,7 +72,7 @@ struct Scene {
   std::vector<Light> lights;
   std::vector<uint32_t> infinite_lights;  // indices into lights, for rays that escape
   std::vector<uint32_t> positional_lights;  // the point and spot lights, sampled along media (set by prepare())
-  std::vector<Medium> media;              // homogeneous media, which shapes' MediumInterfaces name
+  std::vector<Medium> media;              // media, which shapes' MediumInterfaces name
   int32_t camera_medium = -1;             // the medium the camera is in (-1: vacuum)
   // Whether paths must track media: the camera is in one, a shape bounds one, or a surface has
   // the interface material. The renderer then traces them with volpath_li. Set by prepare().

@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "io/scene_json.h"
+#include "integrators/media_checks.h"
 #include "test_util.h"
 
 namespace tray {
@@ -13,36 +14,8 @@ namespace {
 using test::mean_se;
 using test::pixel_mean;
 using test::render_json;
-
-// The length of the chord that ray r cuts through the sphere (c, R), or 0.
-double chord(const Ray& r, Vec3 c, double radius) {
-  const double ox = r.o.x - c.x, oy = r.o.y - c.y, oz = r.o.z - c.z;
-  const double dd = double(r.d.x) * r.d.x + double(r.d.y) * r.d.y + double(r.d.z) * r.d.z;
-  const double b = ox * r.d.x + oy * r.d.y + oz * r.d.z;
-  const double disc = b * b - dd * (ox * ox + oy * oy + oz * oz - radius * radius);
-  return disc > 0 ? 2 * std::sqrt(disc / dd) : 0;
-}
-
-// Expects the film to agree with expected(x, y, c), the expected value of each pixel and
-// channel: the mean over the pixels of the differences lies within 5 standard errors of 0, and
-// that standard error is below `power` times the mean expected value (the test can see an error
-// that large).
-template <typename F>
-void expect_film_matches(const Film& film, F expected, double power) {
-  for (int c = 0; c < 3; ++c) {
-    std::vector<double> diff;
-    double expected_sum = 0;
-    for (int y = 0; y < film.height(); ++y)
-      for (int x = 0; x < film.width(); ++x) {
-        const double e = expected(x, y, c);
-        diff.push_back(pixel_mean(film, x, y, c) - e);
-        expected_sum += e;
-      }
-    auto [m, se] = mean_se(diff);
-    EXPECT_NEAR(m, 0.0, 5 * se) << "channel " << c << ", standard error " << se;
-    EXPECT_LT(se, power * expected_sum / double(diff.size())) << "channel " << c;
-  }
-}
+using test::chord;
+using test::expect_film_matches;
 
 // A camera looks through a ball of absorbing medium at a uniform environment of radiance 1:
 // each pixel is the mean of exp(-sigma_a l) over its rays' chords l. The ball's boundary is

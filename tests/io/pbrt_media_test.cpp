@@ -91,5 +91,81 @@ TEST_F(Media, BadMediaAreErrorsWithTheirLine) {
   EXPECT_NE(error(world + "MakeNamedMedium \"m\" \"float g\" 0\n").find("missing \"string type\""), std::string::npos);
 }
 
+// A uniformgrid's density scales sigma_a and sigma_s (times scale) and its Lescale grid the
+// emission, over the box p0-p1 in the space where the medium is defined.
+TEST_F(Media, UniformGridsScaleTheCoefficientsInTheirBox) {
+  auto l = load(std::string(kCamera) + R"(WorldBegin
+AttributeBegin
+  Translate 1 2 3
+  Scale 2 2 2
+  MakeNamedMedium "smoke" "string type" "uniformgrid" "integer nx" 2 "integer ny" 1 "integer nz" 1
+    "float density" [1 3] "rgb sigma_a" [0.1 0.2 0.3] "rgb sigma_s" [1 1 1] "float scale" 2
+    "point3 p0" [0 0 0] "point3 p1" [1 1 1] "rgb Le" [1 1 1] "float Lescale" [0.5 2] "float g" -0.3
+AttributeEnd
+MediumInterface "smoke" ""
+Material "interface"
+Shape "sphere" "float radius" 10
+)");
+  ASSERT_EQ(l.scene.shapes.size(), 1u);
+  const Medium& m = l.scene.media[size_t(l.scene.shapes[0].media.inside)];
+  ASSERT_FALSE(m.homogeneous());
+  EXPECT_FLOAT_EQ(m.phase.g, -0.3f);
+  const MediumPoint first = m.at(Vec3(1.5f, 3, 4)), second = m.at(Vec3(2.5f, 3, 4));  // the voxels' centres
+  EXPECT_FLOAT_EQ(first.sigma_a.r, 0.2f);
+  EXPECT_FLOAT_EQ(first.sigma_a.b, 0.6f);
+  EXPECT_FLOAT_EQ(second.sigma_s.g, 6.0f);
+  EXPECT_FLOAT_EQ(first.Le.r, 0.5f);
+  EXPECT_FLOAT_EQ(second.Le.r, 2.0f);
+  EXPECT_FLOAT_EQ(m.majorant.r, 6.6f);
+  EXPECT_FLOAT_EQ(m.majorant.b, 7.8f);
+  float t0, t1;
+  ASSERT_TRUE(m.clip(Vec3(0, 3, 4), Vec3(1, 0, 0), kInfinity, t0, t1));
+  EXPECT_FLOAT_EQ(t0, 1.0f);
+  EXPECT_FLOAT_EQ(t1, 3.0f);
+}
+
+// An rgbgrid's grids are RGB; a missing one scales by 1. A temperature grid is a warning.
+TEST_F(Media, RgbGridsAreColouredAndTemperatureIsAWarning) {
+  auto l = load(std::string(kCamera) + R"(WorldBegin
+MakeNamedMedium "juice" "string type" "rgbgrid" "integer nz" 2 "rgb sigma_s" [1 2 3  4 5 6] "float scale" 0.5
+MakeNamedMedium "fire" "string type" "uniformgrid" "float density" [1] "float temperature" [1500]
+MediumInterface "juice" "fire"
+Material "interface"
+Shape "sphere"
+)");
+  ASSERT_EQ(l.scene.shapes.size(), 1u);
+  const Medium& juice = l.scene.media[size_t(l.scene.shapes[0].media.inside)];
+  const MediumPoint low = juice.at(Vec3(0.5f, 0.5f, 0.25f)), high = juice.at(Vec3(0.5f, 0.5f, 0.75f));
+  EXPECT_FLOAT_EQ(low.sigma_s.b, 1.5f);
+  EXPECT_FLOAT_EQ(high.sigma_s.r, 2.0f);
+  EXPECT_FLOAT_EQ(low.sigma_a.g, 0.5f);  // no sigma_a grid: scale times 1
+  EXPECT_FLOAT_EQ(juice.majorant.b, 3.5f);
+  EXPECT_TRUE(low.Le.is_black());
+  EXPECT_NE(warning(l, "\"temperature\" grid is not supported").find("scene.pbrt:5"), std::string::npos);
+  EXPECT_TRUE(l.scene.media[size_t(l.scene.shapes[0].media.outside)].emission.is_black());
+}
+
+TEST_F(Media, BadGridsAreErrorsWithTheirLine) {
+  const std::string world = std::string(kCamera) + "WorldBegin\nMakeNamedMedium \"m\" \"string type\" ";
+  auto err = [&](const std::string& rest) { return error(world + rest + "\n"); };
+  EXPECT_NE(err(R"("uniformgrid" "integer nx" 2 "float density" [1 2 3])").find("\"density\" has 3 values; nx * ny * nz = 2"),
+            std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "integer nx" 2 "float density" [1 2 3])").find("scene.pbrt:4"), std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "float density" [-1])").find("values must lie in [0, 1e30]"), std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "float density" [1e30] "rgb sigma_s" [2 2 2])").find("exceed 1e30"), std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "integer nx" 0 "float density" [1])").find("must be positive"), std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "integer nx" 65536 "integer ny" 65536 "integer nz" 65536 "float density" [1])").find("\"density\" has 1 values"),
+            std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "float density" [1] "point3 p1" [1 0 1])").find("p1 must exceed p0"), std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "float g" 0)").find("needs \"float density\""), std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "float density" [1 1] "integer nx" 2 "float Lescale" [1 2 3])").find("\"Lescale\" has 3 values"),
+            std::string::npos);
+  EXPECT_NE(err(R"("rgbgrid" "float g" 0)").find("needs \"rgb sigma_a\" or \"rgb sigma_s\""), std::string::npos);
+  EXPECT_NE(err(R"("rgbgrid" "rgb sigma_s" [1 1 1] "rgb Le" [1 1 1])").find("with \"Le\" needs \"rgb sigma_a\""), std::string::npos);
+  EXPECT_NE(err(R"("rgbgrid" "rgb sigma_s" [1 1 1 1 1 1] "integer nx" 3)").find("\"sigma_s\" has 6 values; nx * ny * nz = 3 voxels need 9"), std::string::npos);
+  EXPECT_NE(err(R"("homogeneous" "rgb sigma_s" [1 1 1 1 1 1])").find("needs 3 numbers, not 6"), std::string::npos);
+  EXPECT_NE(err(R"("rgbgrid" "rgb sigma_s" [1 1 1] "float Lescale" [1 2])").find("is one number"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace tray

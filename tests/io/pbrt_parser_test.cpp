@@ -128,7 +128,7 @@ TEST_F(PbrtParserTest, ParameterErrorsNameTheirPlace) {
   EXPECT_EQ(error("Shape \"sphere\" \"float radius\" [ 1"), "s.pbrt:1:34: error: missing ']': the '[' at 1:31 is not closed before the end of the file");
   EXPECT_EQ(error("Shape \"sphere\" \"float radius\" WorldBegin"), "s.pbrt:1:31: error: parameter \"float radius\" has no value (found 'WorldBegin')");
   EXPECT_EQ(error("Shape \"sphere\" \"float radius\" \"big\""), "s.pbrt:1:16: error: \"float radius\" takes numbers");
-  EXPECT_EQ(error("Material \"diffuse\" \"rgb reflectance\" [1 0]"), "s.pbrt:1:20: error: \"rgb reflectance\" needs 3 numbers, not 2");
+  EXPECT_EQ(error("Material \"diffuse\" \"rgb reflectance\" [1 0]"), "s.pbrt:1:20: error: \"rgb reflectance\" needs 3 numbers (a multiple of 3 for a list of colours), not 2");
   EXPECT_EQ(error("Shape \"s\" \"point3 P\" [1 0]"), "s.pbrt:1:11: error: \"point3 P\" needs a multiple of 3 numbers, not 2");
   EXPECT_EQ(error("Shape \"s\" \"integer n\" 1.5"), "s.pbrt:1:11: error: \"integer n\": 1.5 is not an integer");
   EXPECT_EQ(error("Shape \"s\" \"bool b\" \"yes\""), "s.pbrt:1:11: error: \"bool b\" takes true or false");

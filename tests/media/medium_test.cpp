@@ -40,7 +40,9 @@ TEST(HenyeyGreenstein, PositiveAsymmetryScattersForward) {
 }
 
 TEST(Medium, TransmittanceIsBeerLambertPerChannel) {
-  Medium m{Rgb(0.1f, 0.0f, 1.0f), Rgb(0.2f, 0.0f, 0.0f), {}};
+  Medium m;
+  m.sigma_a = Rgb(0.1f, 0.0f, 1.0f);
+  m.sigma_s = Rgb(0.2f, 0.0f, 0.0f);
   Rgb t = m.transmittance(2);
   EXPECT_FLOAT_EQ(t.r, std::exp(-0.6f));
   EXPECT_FLOAT_EQ(t.g, 1.0f);
@@ -54,7 +56,10 @@ TEST(Medium, TransmittanceIsBeerLambertPerChannel) {
 
 // The closed form of the emission along a ray against a midpoint sum of e^(-sigma_t t) sigma_a Le.
 TEST(Medium, EmittedIsTheIntegralOfTheEmission) {
-  Medium m{Rgb(0.5f, 0.0f, 2.0f), Rgb(0.25f, 1.0f, 0.0f), {}, Rgb(2.0f, 5.0f, 0.5f)};
+  Medium m;
+  m.sigma_a = Rgb(0.5f, 0.0f, 2.0f);
+  m.sigma_s = Rgb(0.25f, 1.0f, 0.0f);
+  m.emission = Rgb(2.0f, 5.0f, 0.5f);
   for (float d : {0.1f, 1.0f, 4.0f}) {
     const Rgb e = m.emitted(d);
     const Rgb st = m.sigma_t();
@@ -67,6 +72,59 @@ TEST(Medium, EmittedIsTheIntegralOfTheEmission) {
   }
   EXPECT_FLOAT_EQ(m.emitted(kInfinity).r, 0.5f * 2.0f / 0.75f);
   EXPECT_EQ(m.emitted(kInfinity).g, 0.0f);  // no absorption: no emission
+}
+
+// A grid's samples sit at voxel centres; between them values are trilinear, and beyond the
+// outermost centres they fall toward zero at the faces (samples outside the grid are 0).
+TEST(VoxelGrid, InterpolatesTrilinearlyBetweenVoxelCentres) {
+  VoxelGrid g;
+  g.nx = 2, g.ny = 1, g.nz = 2;
+  g.values = {Rgb(1.0f), Rgb(3.0f), Rgb(5.0f), Rgb(7.0f)};  // (x, z): (0,0) (1,0) (0,1) (1,1)
+  EXPECT_FLOAT_EQ(g.lookup(Vec3(0.25f, 0.5f, 0.25f)).r, 1.0f);
+  EXPECT_FLOAT_EQ(g.lookup(Vec3(0.75f, 0.5f, 0.75f)).r, 7.0f);
+  EXPECT_FLOAT_EQ(g.lookup(Vec3(0.5f, 0.5f, 0.25f)).r, 2.0f);
+  EXPECT_FLOAT_EQ(g.lookup(Vec3(0.5f, 0.5f, 0.5f)).r, 4.0f);
+  EXPECT_FLOAT_EQ(g.lookup(Vec3(0.4f, 0.5f, 0.6f)).r, 0.3f * (0.7f * 1 + 0.3f * 3) + 0.7f * (0.7f * 5 + 0.3f * 7));
+  EXPECT_FLOAT_EQ(g.lookup(Vec3(0.0f, 0.5f, 0.25f)).r, 0.5f);   // half way to the zero beyond x = 0
+  EXPECT_FLOAT_EQ(g.lookup(Vec3(0.75f, 0.25f, 0.75f)).r, 5.25f);  // y: one voxel, zero beyond both faces
+  EXPECT_EQ(g.lookup(Vec3(-1.0f, 0.5f, 0.5f)).r, 0.0f);
+  EXPECT_EQ(g.lookup(Vec3(0.5f, 0.5f, 2.0f)).r, 0.0f);
+  EXPECT_EQ(g.max().r, 7.0f);
+}
+
+// A grid medium's coefficients are its constants times the grids at the point's place in the
+// box, its majorant the constants times the grids' maxima, and a ray's part in the box is
+// found in any direction, also along the box's faces' planes.
+TEST(Medium, GridScalesTheCoefficientsInsideItsBox) {
+  auto density = std::make_shared<VoxelGrid>();
+  density->nx = density->ny = density->nz = 1;
+  density->values = {Rgb(2.0f)};
+  auto grid = std::make_shared<MediumGrid>();
+  grid->a = grid->s = density;
+  grid->to_unit = Transform::scale(Vec3(0.5f)) * Transform::translate(Vec3(1, 1, 1));  // the box [-1, 1]^3
+  Medium m;
+  m.sigma_a = Rgb(0.1f, 0.2f, 0.3f);
+  m.sigma_s = Rgb(1.0f, 0.0f, 0.5f);
+  m.grid = grid;
+  m.prepare();
+  EXPECT_FALSE(m.homogeneous());
+  EXPECT_FLOAT_EQ(m.majorant.r, 2.2f);
+  EXPECT_FLOAT_EQ(m.majorant.g, 0.4f);
+  EXPECT_FLOAT_EQ(m.majorant.b, 1.6f);
+  const MediumPoint centre = m.at(Vec3(0.0f));
+  EXPECT_FLOAT_EQ(centre.sigma_a.b, 0.6f);
+  EXPECT_FLOAT_EQ(centre.sigma_s.r, 2.0f);
+  EXPECT_EQ(m.at(Vec3(0, 3, 0)).sigma_s.r, 0.0f);
+  float t0, t1;
+  ASSERT_TRUE(m.clip(Vec3(0, 0, -5), Vec3(0, 0, 1), kInfinity, t0, t1));
+  EXPECT_FLOAT_EQ(t0, 4.0f);
+  EXPECT_FLOAT_EQ(t1, 6.0f);
+  ASSERT_TRUE(m.clip(Vec3(0, 0, 0), Vec3(0, -1, 0), 0.5f, t0, t1));  // from inside, ending inside
+  EXPECT_EQ(t0, 0.0f);
+  EXPECT_EQ(t1, 0.5f);
+  EXPECT_FALSE(m.clip(Vec3(0, 2, -5), Vec3(0, 0, 1), kInfinity, t0, t1));  // parallel, above the box
+  EXPECT_FALSE(m.clip(Vec3(0, 0, -5), Vec3(0, 0, 1), 3.0f, t0, t1));     // ends before it
+  EXPECT_FALSE(m.clip(Vec3(0, 0, 5), Vec3(0, 0, 1), kInfinity, t0, t1));  // moving away
 }
 
 TEST(MediumInterface, OnlyTransitionsChangeTheMedium) {
