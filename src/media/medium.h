@@ -89,6 +89,38 @@ struct MediumGrid {
   std::shared_ptr<const VoxelGrid> le;    // scales the emission
 };
 
+// Bounds of a grid medium's sigma_t over the cells of a coarse grid over its box, so that
+// tracking takes large steps where the medium is thin and none where it is empty (pbrt-v4's
+// majorant grid, 16^3 cells).
+struct MajorantGrid {
+  int n[3] = {0, 0, 0};
+  std::vector<Rgb> cells;  // x fastest
+  Rgb cell(int x, int y, int z) const { return cells[(size_t(z) * size_t(n[1]) + size_t(y)) * size_t(n[0]) + size_t(x)]; }
+};
+
+// A piece [t0, t1) of a ray inside one cell of a majorant grid, with the cell's majorant.
+struct MajorantSegment {
+  float t0, t1;
+  Rgb majorant;
+};
+
+// The cells of a majorant grid that a ray o + t d crosses, in order (3D DDA, Amanatides and
+// Woo 1987, "A Fast Voxel Traversal Algorithm for Ray Tracing").
+class MajorantWalk {
+ public:
+  MajorantWalk() = default;
+  // Walks [t0, t1), a part of the ray inside the grid's box; uo and ud are the ray in the box's
+  // unit cube.
+  MajorantWalk(const MajorantGrid* grid, Vec3 uo, Vec3 ud, float t0, float t1);
+  bool next(MajorantSegment& s);
+
+ private:
+  const MajorantGrid* m_grid = nullptr;
+  float m_t = 0, m_t1 = 0;
+  int m_cell[3] = {0, 0, 0}, m_step[3] = {0, 0, 0};
+  float m_next[3] = {0, 0, 0}, m_delta[3] = {0, 0, 0};
+};
+
 // The coefficients of a medium at one point.
 struct MediumPoint {
   Rgb sigma_a, sigma_s, Le;
@@ -100,15 +132,18 @@ struct Medium {
   Rgb emission{0.0f};  // radiance Le of the medium's emission; it emits sigma_a Le per unit length
   std::shared_ptr<const MediumGrid> grid;  // null: homogeneous
   Rgb majorant{0.0f};  // of a grid medium, per channel at least sigma_t anywhere (set by prepare)
+  std::shared_ptr<const MajorantGrid> majorants;  // of a grid medium, per cell (set by prepare)
 
   bool homogeneous() const { return !grid; }
-  // Computes the majorant of a grid medium from its grids.
+  // Computes the majorants of a grid medium from its grids.
   void prepare();
-  // The coefficients at the point p (world space) of a grid medium.
+  // The coefficients at the point p (world space) of a grid medium, inside its box.
   MediumPoint at(Vec3 p) const;
   // The part [t0, t1) of the ray o + t d, t in [0, t_max), inside a grid medium's box; false
   // when the ray misses it.
   bool clip(Vec3 o, Vec3 d, float t_max, float& t0, float& t1) const;
+  // The majorant grid's cells along the ray's part in the box (an empty walk when it misses).
+  MajorantWalk walk(Vec3 o, Vec3 d, float t_max) const;
 
   // The light the medium emits toward a ray's origin along the first d units of the ray:
   // the integral of e^(-sigma_t t) sigma_a Le over [0, d), in closed form,

@@ -109,7 +109,7 @@ const char* kBase = R"({
 
 TEST(DocsExamples, EveryJsonExampleIsAccepted) {
   auto dir = test::temp_dir("docs-examples");
-  int scenes = 0, materials = 0, cameras = 0, shapes = 0, settings = 0, objects = 0;
+  int scenes = 0, materials = 0, cameras = 0, shapes = 0, settings = 0, objects = 0, media = 0;
   auto is_shape = [](const json& v) {
     const std::string type = v.value("type", "");
     return type == "sphere" || type == "disc" || type == "quad" || type == "triangle" || type == "mesh" || type == "curves";
@@ -153,6 +153,12 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
           scene = json::parse(kBase);
           scene["camera"] = v["camera"];
           ++cameras;
+        } else if (v.contains("grid") || v.contains("sigma_s") || v.contains("sigma_a")) {
+          // A medium: the camera's.
+          scene = json::parse(kBase);
+          scene["media"] = json::array({v});
+          scene["camera"]["medium"] = v.value("name", "");
+          ++media;
         } else {
           scene = json::parse(kBase);
           scene["materials"].push_back(v);
@@ -180,6 +186,7 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
   EXPECT_GE(shapes, 1);
   EXPECT_GE(settings, 3);
   EXPECT_GE(objects, 1);
+  EXPECT_GE(media, 1);
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,7 @@
 // The Henyey-Greenstein phase function against its density, and a medium's transmittance.
 #include <gtest/gtest.h>
 
+#include "core/rng.h"
 #include "media/medium.h"
 #include "stats/chi2.h"
 
@@ -125,6 +126,58 @@ TEST(Medium, GridScalesTheCoefficientsInsideItsBox) {
   EXPECT_FALSE(m.clip(Vec3(0, 2, -5), Vec3(0, 0, 1), kInfinity, t0, t1));  // parallel, above the box
   EXPECT_FALSE(m.clip(Vec3(0, 0, -5), Vec3(0, 0, 1), 3.0f, t0, t1));     // ends before it
   EXPECT_FALSE(m.clip(Vec3(0, 0, 5), Vec3(0, 0, 1), kInfinity, t0, t1));  // moving away
+}
+
+// The majorant grid bounds sigma_t everywhere in each cell, is zero in cells whose samples are
+// all zero, and the walk along a ray visits the cells it crosses in order, end to end, each
+// with that cell's majorant: at points of every segment sigma_t stays below it.
+TEST(Medium, MajorantWalkBoundsSigmaTAlongAnyRay) {
+  Pcg32 rng(7, 1);
+  auto density = std::make_shared<VoxelGrid>();
+  density->nx = 40, density->ny = 24, density->nz = 3;
+  for (int i = 0; i < density->nx * density->ny * density->nz; ++i) {
+    const int x = i % density->nx;
+    density->values.push_back(Rgb(x < 20 ? 0.0f : 5 * rng.next_float()));  // empty in the lower half of x
+  }
+  auto grid = std::make_shared<MediumGrid>();
+  grid->a = grid->s = density;
+  grid->to_unit = Transform::scale(Vec3(0.25f, 0.5f, 1.0f)) * Transform::translate(Vec3(2, 1, 0));  // [-2, 2] x [-1, 1] x [0, 1]
+  Medium m;
+  m.sigma_a = Rgb(0.5f, 1.0f, 0.1f);
+  m.sigma_s = Rgb(1.0f, 0.2f, 3.0f);
+  m.grid = grid;
+  m.prepare();
+  ASSERT_EQ(m.majorants->n[0], 16);
+  ASSERT_EQ(m.majorants->n[1], 16);
+  ASSERT_EQ(m.majorants->n[2], 3);
+  EXPECT_TRUE(m.majorants->cell(3, 5, 1).is_black());  // only zeros in reach
+  EXPECT_GT(m.majorants->cell(12, 5, 1).max(), 0.0f);
+  int segments = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 o(6 * rng.next_float() - 3, 3 * rng.next_float() - 1.5f, 2 * rng.next_float() - 0.5f);
+    Vec3 d = normalize(Vec3(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f));
+    if (k % 10 == 0) d = Vec3(k % 20 ? 1.0f : -1.0f, 0, 0);  // along an axis
+    float t0, t1;
+    const bool hit = m.clip(o, d, kInfinity, t0, t1);
+    MajorantWalk walk = m.walk(o, d, kInfinity);
+    MajorantSegment seg;
+    float t = t0;
+    while (walk.next(seg)) {
+      ASSERT_TRUE(hit);
+      EXPECT_NEAR(seg.t0, t, 1e-5f);
+      EXPECT_GE(seg.t1, seg.t0);
+      for (int j = 0; j < 4; ++j) {
+        const float u = (j + 0.5f) / 4;
+        const MediumPoint mp = m.at(o + d * (seg.t0 + u * (seg.t1 - seg.t0)));
+        const Rgb st = mp.sigma_a + mp.sigma_s;
+        for (int c = 0; c < 3; ++c) EXPECT_LE(st[c], seg.majorant[c] * (1 + 1e-5f)) << "ray " << k;
+      }
+      t = seg.t1;
+      ++segments;
+    }
+    if (hit) EXPECT_NEAR(t, t1, 1e-4f) << "ray " << k;
+  }
+  EXPECT_GT(segments, 400);
 }
 
 TEST(MediumInterface, OnlyTransitionsChangeTheMedium) {
