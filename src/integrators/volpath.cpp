@@ -301,11 +301,18 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
   // Emission found at vertex `depth` (one past the last scattering event).
   int depth = 0;
   auto emit = [&](Rgb Le, float w, bool weighted) { add(weighted ? beta * Le * w : beta * Le, depth, diffuse); };
-  // Russian roulette on the way to the vertex after `depth`: false when the path ends.
+  // Russian roulette on the way to the vertex after `depth`: false when the path ends. As on
+  // surfaces, the path ends with probability rr_probability, except that one still carrying
+  // more than 1 - rr_probability of its light (its throughput over the channel balance) ends
+  // only with probability 1 - that, and one carrying all of it goes on for sure: in media that
+  // lose little light a walk takes hundreds of scattering events, and a fixed probability
+  // would give the few long walks weights of (1 - q)^-n.
   auto survive = [&]() {
     if (depth + 1 < cfg.rr_depth) return true;
-    if (sampler.get_1d() < cfg.rr_probability) return false;
-    beta *= 1.0f / (1.0f - cfg.rr_probability);
+    const float carried = (beta * (1.0f / r.average())).max();
+    const float q = std::min(cfg.rr_probability, std::max(0.0f, 1.0f - carried));
+    if (sampler.get_1d() < q) return false;
+    beta *= 1.0f / (1.0f - q);
     return true;
   };
   // Random numbers for tracking through grid media, whose count has no bound: a generator

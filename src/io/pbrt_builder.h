@@ -29,6 +29,7 @@ namespace tray {
 struct PbrtMaterialRef {
   int index = -1;
   bool interface = false;
+  int32_t interior_medium = -1;  // the medium inside the shapes of a subsurface material
 };
 
 // The emission that AreaLightSource gives the shapes after it.

@@ -10,6 +10,7 @@
 #include "core/math.h"
 #include "io/pbrt_builder.h"
 #include "io/pbrt_spectrum.h"
+#include "media/measured_media.h"
 
 namespace tray {
 
@@ -326,7 +327,59 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     approx("the hair model is approximated by its colour under a rough coating (tray's plastic)");
     return add(Material(Plastic(colour, eta, TrowbridgeReitz{std::max(beta_m, 1e-3f), std::max(beta_m, 1e-3f)})));
   }
-  if (type == "measured" || type == "subsurface") {
+  if (type == "subsurface") {
+    // A dielectric boundary around a homogeneous medium, traced by the volumetric path tracer:
+    // the random walk that pbrt's BSSRDF approximates.
+    Medium medium;
+    const float scale = float(p.get_float("scale", 1));
+    if (!(scale >= 0) || !std::isfinite(scale)) pbrt_error(loc, fmt::format("{}: scale must be a non-negative number", what));
+    const float eta = eta_of("eta", 1.33f);
+    if (!(eta > 0)) pbrt_error(loc, fmt::format("{}: eta must be positive", what));
+    medium.phase.g = float(p.get_float("g", 0));
+    const std::string name = p.get_string("name", "");
+    if (!name.empty()) {
+      const auto measured = measured_medium(name);
+      if (!measured) pbrt_error(p.find("name")->loc, fmt::format("{}: no measured medium is named \"{}\"", what, name));
+      if (medium.phase.g != 0) approx("\"g\" is ignored with named coefficients (they are reduced scattering coefficients, for g = 0)");
+      medium.phase.g = 0;
+      medium.sigma_a = measured->sigma_a;
+      medium.sigma_s = measured->sigma_s;
+    } else if (p.find("sigma_a") || p.find("sigma_s")) {
+      if (!p.find("sigma_a") || !p.find("sigma_s")) pbrt_error(loc, fmt::format("{}: \"sigma_a\" and \"sigma_s\" go together", what));
+      medium.sigma_a = spectrum_or(p, "sigma_a", Rgb(0.0f), SpectrumUse::kUnbounded, what);
+      medium.sigma_s = spectrum_or(p, "sigma_s", Rgb(0.0f), SpectrumUse::kUnbounded, what);
+    } else if (p.find("reflectance")) {
+      // The albedo whose diffusion reflectance is the colour asked for, the mean free path mfp.
+      const Rgb r = spectrum_or(p, "reflectance", Rgb(0.5f), SpectrumUse::kAlbedo, what);
+      const Rgb mfp = spectrum_or(p, "mfp", Rgb(1.0f), SpectrumUse::kUnbounded, what);
+      for (int c = 0; c < 3; ++c) {
+        if (!(mfp[c] > 0)) pbrt_error(loc, fmt::format("{}: \"mfp\" must be positive", what));
+        const float a = albedo_for_diffuse_reflectance(std::clamp(r[c], 0.0f, 1.0f), eta);
+        (c == 0 ? medium.sigma_s.r : c == 1 ? medium.sigma_s.g : medium.sigma_s.b) = a / mfp[c];
+        (c == 0 ? medium.sigma_a.r : c == 1 ? medium.sigma_a.g : medium.sigma_a.b) = (1 - a) / mfp[c];
+      }
+      approx("\"reflectance\" is turned into coefficients by the diffusion dipole's reflectance (Jensen et al. 2001); "
+             "the random walk's reflectance is close to it, not equal");
+    } else {
+      const MeasuredMedium milk = *measured_medium("Wholemilk");  // pbrt-v4's default coefficients
+      medium.sigma_a = milk.sigma_a;
+      medium.sigma_s = milk.sigma_s;
+    }
+    medium.sigma_a *= scale;
+    medium.sigma_s *= scale;
+    for (const Rgb& c : {medium.sigma_a, medium.sigma_s})
+      if (!c.is_finite() || c.max() > 1e30f || std::min({c.r, c.g, c.b}) < 0)
+        pbrt_error(loc, fmt::format("{}: sigma_a and sigma_s times scale must lie in [0, 1e30]", what));
+    if (!(std::fabs(medium.phase.g) < 1)) pbrt_error(loc, fmt::format("{}: g must lie strictly between -1 and 1", what));
+    TrowbridgeReitz d = distribution("");
+    Material m = d.is_smooth() && roughness_bindings.empty() ? Material(Dielectric{eta, false}) : Material(RoughDielectric{eta, d});
+    if (!d.is_smooth() || !roughness_bindings.empty()) bind_roughness(m, 0, roughness_bindings);
+    PbrtMaterialRef ref = add(m);
+    ref.interior_medium = int32_t(m_scene.media.size());
+    m_scene.media.push_back(medium);
+    return ref;
+  }
+  if (type == "measured") {
     Rgb r = spectrum_or(p, "reflectance", Rgb(0.5f), SpectrumUse::kAlbedo, what);
     for (const Param& q : p.params) q.used = true;
     approx("this material is not supported; it is approximated by a diffuse one");

@@ -1,12 +1,14 @@
 // pbrt-v4's participating media: MakeNamedMedium and MediumInterface (pbrt-v4 file format,
-// "Media"). Homogeneous, "uniformgrid" and "rgbgrid" media become tray's; the cloud and NanoVDB
-// media are vacuum.
+// "Media"). Homogeneous (with pbrt's measured presets), "uniformgrid" and "rgbgrid" media become
+// tray's; the cloud and NanoVDB media are vacuum.
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "io/pbrt_builder.h"
+#include "media/measured_media.h"
 
 namespace tray {
 
@@ -54,15 +56,27 @@ void PbrtBuilder::make_named_medium(Directive& d) {
   p.report_unused(m_diag, what);
 }
 
-// "homogeneous": sigma_a, sigma_s (default 1), scale, g, Le times Lescale; "preset" is not read.
+// "homogeneous": sigma_a, sigma_s (default 1) or the measured coefficients of a "preset" (per
+// millimetre), times scale; g; Le times Lescale.
 void PbrtBuilder::homogeneous_medium(Directive& d, Medium& m, const std::string& what) {
   const ParamList& p = d.params;
-    if (const Param* q = p.find("preset"))
-    m_diag.warn(q->loc, fmt::format("{}: measured presets are not supported; sigma_a and sigma_s (default 1) are used", what));
+  std::optional<MeasuredMedium> preset;
+  if (const Param* q = p.find("preset")) {
+    const std::string name = p.get_string("preset", "");
+    preset = measured_medium(name);
+    if (!preset) m_diag.warn(q->loc, fmt::format("{}: no measured medium is named \"{}\"; sigma_a and sigma_s (default 1) are used", what, name));
+  }
   const float scale = float(p.get_float("scale", 1));
   if (!(scale >= 0) || !std::isfinite(scale)) pbrt_error(d.loc, fmt::format("{}: scale must be a non-negative number", what));
-  m.sigma_a = spectrum_or(p, "sigma_a", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
-  m.sigma_s = spectrum_or(p, "sigma_s", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
+  if (preset) {  // as pbrt-v4, the preset wins over sigma_a and sigma_s
+    m.sigma_a = preset->sigma_a * scale;
+    m.sigma_s = preset->sigma_s * scale;
+    p.find("sigma_a");
+    p.find("sigma_s");
+  } else {
+    m.sigma_a = spectrum_or(p, "sigma_a", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
+    m.sigma_s = spectrum_or(p, "sigma_s", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
+  }
   for (const Rgb& c : {m.sigma_a, m.sigma_s})
     if (!c.is_finite() || c.max() > 1e30f || std::min({c.r, c.g, c.b}) < 0)
       pbrt_error(d.loc, fmt::format("{}: sigma_a and sigma_s times scale must lie in [0, 1e30]", what));

@@ -239,7 +239,6 @@ void PbrtBuilder::integrator(Directive& d) {
   if (type == "path" || type == "volpath") {
     if (p.get_bool("regularize", false))
       m_diag.warn(p.find("regularize")->loc, fmt::format("{}: path regularization is not supported", what));
-    if (type == "volpath") m_diag.warn(d.loc, fmt::format("{}: media are not supported; rendered as \"path\"", what));
   } else {
     m_diag.warn(d.loc, fmt::format("{} is not supported; tray renders it with its path tracer", what));
     for (const Param& q : p.params) q.used = true;

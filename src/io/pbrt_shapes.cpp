@@ -273,6 +273,7 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
     target.material = m_black_material;
   } else {
     target.material = material_index(ref);
+    if (ref.interior_medium >= 0) target.media.inside = ref.interior_medium;  // subsurface: the medium inside
   }
   if (alpha < 1 || alpha_texture >= 0) target.material = cut_out_material(target.material, std::min(alpha, 1.0f), alpha_texture);
 

@@ -90,6 +90,24 @@ TEST(Volpath, ScatteringBallInAFurnaceIsInvisible) { expect_invisible_scattering
 TEST(Volpath, ScatteringBallSeenFromInsideIsInvisible) { expect_invisible_scattering_ball(true, false, "all", 6); }
 TEST(Volpath, ScatteringBallInsideAnEmittingSphereIsInvisible) { expect_invisible_scattering_ball(false, true, "bvh", 11); }
 
+// Subsurface scattering as tray traces it: a glass ball (index 1.33, so that light reflects off
+// and inside its boundary, also totally) full of a coloured medium that scatters and absorbs
+// nothing, in a uniform environment of radiance 1: no light is lost, every pixel is 1. Light
+// leaves such a ball after up to hundreds of scattering events; Russian roulette leaves walks
+// that carry all their light alone (with the fixed survival probability of surfaces, the few
+// long walks get weights (1 - q)^-n, and the standard error here is three times the bound).
+TEST(Volpath, ScatteringBallInGlassIsInvisibleInAFurnace) {
+  std::string json = R"({
+    "render": {"resolution": [24, 24], "spp": 256, "max_depth": 1024, "seed": 15},
+    "media": [{"name": "milk", "sigma_s": [2, 4, 8], "g": 0.3}],
+    "camera": {"fov": 40, "look_at": {"eye": [0, 0, 4], "target": [0.1, 0.2, -1]}},
+    "materials": [{"name": "glass", "type": "dielectric", "eta": 1.33}],
+    "shapes": [{"type": "sphere", "radius": 1, "material": "glass", "interior": "milk"}],
+    "lights": [{"type": "infinite", "radiance": 1}]
+  })";
+  expect_film_matches(render_json(json), [](int, int, int) { return 1.0; }, 0.004);  // the power to see a 2% error
+}
+
 // An interface around a scene changes no expectation: the same scene without it (traced by
 // path_li) and with it (by volpath_li) agree pixel by pixel within their noise.
 TEST(Volpath, AnInterfaceWithoutMediaChangesNothing) {

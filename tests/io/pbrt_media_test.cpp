@@ -167,5 +167,68 @@ TEST_F(Media, BadGridsAreErrorsWithTheirLine) {
   EXPECT_NE(err(R"("rgbgrid" "rgb sigma_s" [1 1 1] "float Lescale" [1 2])").find("is one number"), std::string::npos);
 }
 
+// The subsurface material is a dielectric boundary (index 1.33 by default) around a medium of
+// its coefficients: measured by name (per mm, times scale), given, from a diffuse reflectance
+// and mean free path, or pbrt-v4's default (whole milk). MakeNamedMedium reads presets too.
+TEST_F(Media, SubsurfaceMaterialsHoldTheirMedium) {
+  auto l = load(std::string(R"(MakeNamedMedium "air" "string type" "homogeneous" "rgb sigma_s" [0.01 0.01 0.01] "rgb sigma_a" [0 0 0]
+MediumInterface "" "air"
+)") + kCamera + R"(WorldBegin
+MakeNamedMedium "stone" "string type" "homogeneous" "string preset" "Marble" "float scale" 10
+MakeNamedMedium "fluff" "string type" "homogeneous" "string preset" "Candyfloss"
+AttributeBegin
+  Material "subsurface" "string name" "Ketchup" "float scale" 2 "float eta" 1.5
+  Shape "sphere"
+AttributeEnd
+AttributeBegin
+  Material "subsurface" "rgb sigma_a" [0.1 0.2 0.3] "rgb sigma_s" [1 2 3] "float g" 0.5 "float roughness" 0.3
+  Shape "sphere"
+AttributeEnd
+AttributeBegin
+  Material "subsurface" "rgb reflectance" [0.2 0.5 0.8] "rgb mfp" [1 2 4]
+  Shape "sphere"
+AttributeEnd
+Material "subsurface"
+Shape "sphere"
+)");
+  const Scene& s = l.scene;
+  ASSERT_EQ(s.shapes.size(), 4u);
+  auto medium = [&](size_t i) -> const Medium& {
+    EXPECT_EQ(s.shapes[i].media.outside, s.camera_medium);  // the medium around stays outside
+    EXPECT_GE(s.shapes[i].media.inside, 0);
+    return s.media[size_t(s.shapes[i].media.inside)];
+  };
+  const Medium& ketchup = medium(0);
+  EXPECT_FLOAT_EQ(ketchup.sigma_a.g, 2 * 0.97f);
+  EXPECT_FLOAT_EQ(ketchup.sigma_s.r, 2 * 0.18f);
+  EXPECT_EQ(ketchup.phase.g, 0.0f);
+  const auto* glass = std::get_if<Dielectric>(&s.materials[s.shapes[0].material].component(0).brdf);
+  ASSERT_NE(glass, nullptr);
+  EXPECT_FLOAT_EQ(glass->eta, 1.5f);
+  const Medium& given = medium(1);
+  EXPECT_FLOAT_EQ(given.sigma_s.b, 3.0f);
+  EXPECT_FLOAT_EQ(given.phase.g, 0.5f);
+  EXPECT_NE(std::get_if<RoughDielectric>(&s.materials[s.shapes[1].material].component(0).brdf), nullptr);
+  const Medium& diffuse = medium(2);
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(diffuse.sigma_t()[c], 1.0f / float(1 << c));  // 1 / mfp
+  const Rgb albedo = diffuse.sigma_s * Rgb(1, 2, 4);
+  EXPECT_LT(albedo.r, albedo.g);  // a brighter reflectance needs a higher albedo
+  EXPECT_LT(albedo.g, albedo.b);
+  EXPECT_NE(warning(l, "diffusion dipole").find("scene.pbrt"), std::string::npos);
+  EXPECT_FLOAT_EQ(medium(3).sigma_s.g, 3.21f);  // whole milk
+  EXPECT_FLOAT_EQ(glass->eta, 1.5f);
+  // The named media: the preset's coefficients times scale; an unknown preset is a warning.
+  bool marble = false;
+  for (const Medium& m : s.media) marble = marble || std::fabs(m.sigma_s.b - 30.0f) < 1e-4f;
+  EXPECT_TRUE(marble);
+  EXPECT_NE(warning(l, "no measured medium is named \"Candyfloss\"").find("scene.pbrt:7"), std::string::npos);
+  const std::string world = std::string(kCamera) + "WorldBegin\n";
+  EXPECT_NE(error(world + "Material \"subsurface\" \"string name\" \"Candyfloss\"\n").find("no measured medium is named \"Candyfloss\""),
+            std::string::npos);
+  EXPECT_NE(error(world + "Material \"subsurface\" \"rgb sigma_a\" [1 1 1]\n").find("go together"), std::string::npos);
+  EXPECT_NE(error(world + "Material \"subsurface\" \"rgb reflectance\" [0.5 0.5 0.5] \"rgb mfp\" [0 1 1]\n").find("must be positive"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace tray

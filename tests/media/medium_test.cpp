@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "core/rng.h"
+#include "media/measured_media.h"
 #include "media/medium.h"
 #include "stats/chi2.h"
 
@@ -178,6 +179,24 @@ TEST(Medium, MajorantWalkBoundsSigmaTAlongAnyRay) {
     if (hit) EXPECT_NEAR(t, t1, 1e-4f) << "ray " << k;
   }
   EXPECT_GT(segments, 400);
+}
+
+// The albedo found for a diffuse reflectance gives that reflectance in the dipole's closed
+// form (Jensen et al. 2001), and rises with it.
+TEST(MeasuredMedia, AlbedoForDiffuseReflectanceInvertsTheDipole) {
+  for (float eta : {1.0f, 1.33f, 1.5f}) {
+    const double fdr = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta, A = (1 + fdr) / (1 - fdr);
+    float previous = -1;
+    for (float rd : {0.0f, 0.05f, 0.2f, 0.5f, 0.8f}) {
+      const double a = albedo_for_diffuse_reflectance(rd, eta), s = std::sqrt(3 * (1 - a));
+      EXPECT_NEAR(0.5 * a * (1 + std::exp(-4.0 / 3.0 * A * s)) * std::exp(-s), rd, 1e-5) << "eta " << eta;
+      EXPECT_GT(a, previous);
+      previous = float(a);
+    }
+  }
+  ASSERT_TRUE(measured_medium("Skin1").has_value());
+  EXPECT_FLOAT_EQ(measured_medium("Skin1")->sigma_a.b, 0.48f);
+  EXPECT_FALSE(measured_medium("skin1").has_value());
 }
 
 TEST(MediumInterface, OnlyTransitionsChangeTheMedium) {
