@@ -365,6 +365,16 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
         if (depth >= max_depth || beta.is_black()) break;
         const Vec3 wo = -dir;
         const Place at{ray.o + ray.d * (s / len), Vec3(0.0f), medium, {}};
+        if (aovs && depth == 0) {
+          // The denoiser's guides where the camera ray scatters first: the medium's colour (its
+          // single-scattering albedo), a normal facing the camera and the distance.
+          const MediumPoint mp = m.homogeneous() ? MediumPoint{m.sigma_a, m.sigma_s, m.emission} : m.at(at.p);
+          const Rgb st = mp.sigma_a + mp.sigma_s;
+          auto ratio = [](float a, float b) { return b > 0 ? a / b : 0.0f; };
+          aovs->albedo = Rgb(ratio(mp.sigma_s.r, st.r), ratio(mp.sigma_s.g, st.g), ratio(mp.sigma_s.b, st.b));
+          aovs->normal = wo;
+          aovs->depth = s;
+        }
         Scatterer sc;
         sc.phase = &m.phase;
         sc.wo = wo;

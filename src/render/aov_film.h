@@ -19,9 +19,11 @@ namespace tray {
 // What one path sample contributes to the accounts.
 struct PathAovs {
   Rgb emitted, direct, indirect, diffuse2;
-  Rgb albedo;     // of the first surface hit (0 when the ray escapes)
-  Vec3 normal;    // shading normal there, facing the camera
-  float depth = 0;  // distance to it (0 when the ray escapes)
+  // Of the first surface hit, or of the point where the camera ray first scatters in a medium
+  // (its single-scattering albedo, and a normal facing the camera); 0 when the ray escapes.
+  Rgb albedo;
+  Vec3 normal;      // shading normal there, facing the camera
+  float depth = 0;  // distance to it
 };
 
 class AovFilm {

@@ -67,6 +67,29 @@ TEST(Aovs, AlbedoNormalDepthAndCounts) {
   EXPECT_GT(a.variance[c], 0.0f);
 }
 
+// Where the camera ray scatters in a medium before reaching a surface, the guides are the
+// medium's single-scattering albedo, a normal facing the camera and the distance to the
+// scattering point: in fog that fills everything, every sample's.
+TEST(Aovs, GuidesInAMediumAreItsAlbedoFacingTheCamera) {
+  AovImages a = render_aovs(R"({
+    "render": {"resolution": [8, 6], "spp": 4, "max_depth": 3, "seed": 4},
+    "media": [{"name": "fog", "sigma_a": [0.5, 0.25, 0.1], "sigma_s": [0.5, 0.75, 0.9]}],
+    "camera": {"fov": 30, "medium": "fog", "look_at": {"eye": [0, 0, 0], "target": [0, 0, -1]}},
+    "lights": [{"type": "infinite", "radiance": 1}]
+  })");
+  double depth = 0;
+  for (size_t i = 0; i < a.count.size(); ++i) {
+    EXPECT_NEAR(a.albedo[3 * i], 0.5f, 1e-5f) << i;
+    EXPECT_NEAR(a.albedo[3 * i + 1], 0.75f, 1e-5f) << i;
+    EXPECT_NEAR(a.albedo[3 * i + 2], 0.9f, 1e-5f) << i;
+    EXPECT_GT(a.normal[3 * i + 2], 0.9f) << i;  // toward the camera, which looks along -z
+    EXPECT_GT(a.depth[i], 0.0f) << i;
+    depth += a.depth[i];
+  }
+  // The mean free path is 1 in every channel: the mean distance to the first scattering.
+  EXPECT_NEAR(depth / double(a.count.size()), 1.0, 0.35);
+}
+
 // The normal layer holds the normal that shading used: with a normal map, the mapped one.
 TEST(Aovs, NormalIsAfterNormalMapping) {
   const float tilt = 25.0f * float(M_PI) / 180.0f;
