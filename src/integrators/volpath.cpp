@@ -18,9 +18,10 @@ namespace {
 // caught between coincident interfaces ends instead of looping.
 constexpr int kMaxCrossings = 256;
 // Tentative collisions allowed along one segment of a grid medium: a path or shadow ray that
-// needs more ends there (a majorant so far above the medium's density that tracking would not
-// finish; docs/rendering.md).
-constexpr int kMaxCollisions = 1 << 16;
+// needs more ends there, as does one whose steps no longer move it (a majorant so far above
+// the medium's density, or so large for the scene's scale, that tracking would not finish;
+// docs/rendering.md).
+constexpr int kMaxCollisions = 1 << 12;
 
 Rgb exp_neg(Rgb sigma, float d) {
   auto e = [d](float s) { return s > 0 ? std::exp(-s * d) : 1.0f; };
@@ -43,9 +44,10 @@ Rgb medium_transmittance(const Medium& m, Vec3 o, Vec3 d, float dist, Pcg32& rng
     const float mu = seg.majorant.max();
     if (!(mu > 0)) continue;  // an empty cell
     for (float t = seg.t0;;) {
-      t += -std::log1p(-rng.next_float()) / mu;
-      if (!(t < seg.t1)) break;
-      if (++collisions > kMaxCollisions) return Rgb(0.0f);
+      const float next = t + -std::log1p(-rng.next_float()) / mu;
+      if (!(next < seg.t1)) break;
+      if (++collisions > kMaxCollisions || !(next > t)) return Rgb(0.0f);
+      t = next;
       const MediumPoint mp = m.at(o + d * t);
       const Rgb st = mp.sigma_a + mp.sigma_s;
       tr *= Rgb(std::max(0.0f, 1 - st.r / mu), std::max(0.0f, 1 - st.g / mu), std::max(0.0f, 1 - st.b / mu));
@@ -89,7 +91,7 @@ Collision delta_track(const Medium& m, Vec3 o, Vec3 d, float t_end, int hero, Pc
         r *= tm * (1.0f / tm[hero]);
         break;
       }
-      if (++collisions > kMaxCollisions) return {Collision::kAbsorb, t};
+      if (++collisions > kMaxCollisions || !(t + dt > t)) return {Collision::kAbsorb, t};
       t += dt;
       const Rgb tm = exp_neg(maj, dt);
       const MediumPoint mp = m.at(o + d * t);

@@ -25,14 +25,17 @@ Rgb VoxelGrid::max() const {
 namespace {
 
 // The largest value of each channel among the samples that interpolation reads anywhere in
-// the box [lo, hi] of the unit cube (1 for a missing grid).
+// the box [lo, hi] of the unit cube (1 for a missing grid): from the one at or below lo's
+// position on the sample lattice to the one at or above hi's.
 Rgb max_in(const VoxelGrid* g, Vec3 lo, Vec3 hi) {
   if (!g) return Rgb(1.0f);
   const int n[3] = {g->nx, g->ny, g->nz};
   int from[3], to[3];
   for (int k = 0; k < 3; ++k) {
     from[k] = std::max(0, int(std::floor(lo[k] * float(n[k]) - 0.5f)));
-    to[k] = std::min(n[k] - 1, int(std::floor(hi[k] * float(n[k]) - 0.5f)) + 1);
+    // The sample after floor(...) carries weight only beyond it: at hi itself, when hi falls on
+    // a sample's centre, the next one is not read.
+    to[k] = std::min(n[k] - 1, int(std::ceil(hi[k] * float(n[k]) - 0.5f)));
   }
   Rgb m(0.0f);
   for (int z = from[2]; z <= to[2]; ++z)
@@ -53,7 +56,11 @@ void Medium::prepare() {
   const VoxelGrid* any = grid->a ? grid->a.get() : grid->s.get();
   auto mg = std::make_shared<MajorantGrid>();
   const int res[3] = {any ? any->nx : 1, any ? any->ny : 1, any ? any->nz : 1};
-  for (int k = 0; k < 3; ++k) mg->n[k] = std::min(16, res[k]);
+  // Half-voxel cells, aligned with the samples, for grids of up to 8 voxels along an axis: each
+  // bounds the trilinear interpolation between the 8 samples around it, which keeps cells
+  // next to dense voxels tight. Larger grids: 16 cells, each over several voxels (finer grids
+  // of majorants cost more in cell crossings than they save in null collisions).
+  for (int k = 0; k < 3; ++k) mg->n[k] = std::min(16, 2 * res[k]);
   mg->cells.reserve(size_t(mg->n[0]) * size_t(mg->n[1]) * size_t(mg->n[2]));
   for (int z = 0; z < mg->n[2]; ++z)
     for (int y = 0; y < mg->n[1]; ++y)

@@ -90,8 +90,8 @@ struct MediumGrid {
 };
 
 // Bounds of a grid medium's sigma_t over the cells of a coarse grid over its box, so that
-// tracking takes large steps where the medium is thin and none where it is empty (pbrt-v4's
-// majorant grid, 16^3 cells).
+// tracking takes large steps where the medium is thin and none where it is empty (as pbrt-v4's
+// majorant grid; 16 cells along an axis, two per voxel for grids of fewer voxels).
 struct MajorantGrid {
   int n[3] = {0, 0, 0};
   std::vector<Rgb> cells;  // x fastest

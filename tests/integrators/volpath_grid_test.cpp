@@ -226,6 +226,27 @@ TEST(VolpathGrid, PointLightInGridFogMatchesTheSingleScatteringIntegral) {
   expect_film_matches(film, [&](int x, int y, int c) { return double(expected[size_t(y * film.width() + x)][c]); }, 0.01);
 }
 
+// A grid whose majorant is far above its density along the rays (a voxel of density 1e29 next
+// to empty ones) renders in bounded time to finite pixels: tracking ends where its steps stop
+// moving or exceed their budget. Behind the dense voxel the environment is hidden, beside it seen.
+TEST(VolpathGrid, ExtremeContrastEndsTrackingInBoundedTime) {
+  const std::string json = R"({
+    "render": {"resolution": [16, 16], "spp": 2, "seed": 27},
+    "media": [{"name": "smoke", "sigma_s": 1, "sigma_a": 0.5,
+               "grid": {"resolution": [4, 1, 1], "min": [-1, -1, -1], "max": [1, 1, 1], "density": [1e29, 0, 0, 1e29]}}],
+    "camera": {"medium": "smoke", "fov": 60, "look_at": {"eye": [0, 0, 3], "target": [0, 0, 0]}},
+    "lights": [{"type": "infinite", "radiance": 1}]
+  })";
+  Film film = render_json(json);
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double v = pixel_mean(film, x, y, c);
+        ASSERT_TRUE(std::isfinite(v) && v >= 0) << x << "," << y;
+      }
+  EXPECT_NEAR(pixel_mean(film, 8, 8, 0), 1.0, 1e-6);  // through the empty middle
+}
+
 // A scene with a grid medium renders the same bits on one thread and on two.
 TEST(VolpathGrid, SameBitsForAnyThreadCount) {
   const std::string json = fmt::format(R"({{

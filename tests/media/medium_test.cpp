@@ -148,9 +148,9 @@ TEST(Medium, MajorantWalkBoundsSigmaTAlongAnyRay) {
   m.sigma_s = Rgb(1.0f, 0.2f, 3.0f);
   m.grid = grid;
   m.prepare();
-  ASSERT_EQ(m.majorants->n[0], 16);
+  ASSERT_EQ(m.majorants->n[0], 16);  // 16 cells an axis, two a voxel for smaller grids
   ASSERT_EQ(m.majorants->n[1], 16);
-  ASSERT_EQ(m.majorants->n[2], 3);
+  ASSERT_EQ(m.majorants->n[2], 6);
   EXPECT_TRUE(m.majorants->cell(3, 5, 1).is_black());  // only zeros in reach
   EXPECT_GT(m.majorants->cell(12, 5, 1).max(), 0.0f);
   int segments = 0;
@@ -197,6 +197,23 @@ TEST(MeasuredMedia, AlbedoForDiffuseReflectanceInvertsTheDipole) {
   ASSERT_TRUE(measured_medium("Skin1").has_value());
   EXPECT_FLOAT_EQ(measured_medium("Skin1")->sigma_a.b, 0.48f);
   EXPECT_FALSE(measured_medium("skin1").has_value());
+}
+
+// Half-voxel cells keep the majorant tight next to a dense voxel: beyond the centre of an empty
+// voxel, where the interpolation reads only it and the zeros outside, the majorant is zero.
+TEST(Medium, MajorantIsZeroBeyondAnEmptyVoxelNextToADenseOne) {
+  auto density = std::make_shared<VoxelGrid>();
+  density->nx = 2, density->ny = density->nz = 1;
+  density->values = {Rgb(1e20f), Rgb(0.0f)};
+  auto grid = std::make_shared<MediumGrid>();
+  grid->a = grid->s = density;
+  Medium m;
+  m.sigma_s = Rgb(1.0f);
+  m.grid = grid;
+  m.prepare();
+  ASSERT_EQ(m.majorants->n[0], 4);
+  EXPECT_EQ(m.majorants->cell(2, 0, 0).r, 1e20f);
+  EXPECT_EQ(m.majorants->cell(3, 0, 0).r, 0.0f);
 }
 
 TEST(MediumInterface, OnlyTransitionsChangeTheMedium) {
