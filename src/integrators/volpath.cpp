@@ -190,7 +190,7 @@ Vec3 position_of(const Light& l) {
 
 // The light of the point and spot lights scattered toward the path along the segment
 // o + t d, t in [t_begin, t_end) (unit d), of medium m: light_samples times, a light picked
-// uniformly and a distance with density proportional to 1 / (squared distance to the light),
+// by power and a distance with density proportional to 1 / (squared distance to the light),
 // equiangular sampling (Kulla and Fajardo 2012, "Importance Sampling Techniques for Path
 // Tracing in Participating Media"): t = delta + D tan(theta) for theta uniform between
 // the angles of the segment's ends seen from the light, D the light's distance from the line
@@ -203,10 +203,14 @@ Rgb equiangular_lights(const Scene& scene, Vec3 o, Vec3 d, float t_begin, float 
   const std::vector<uint32_t>& lights = scene.positional_lights;
   Rgb sum(0.0f);
   const int n = scene.settings.light_samples;
-  const float prob = 1.0f / float(lights.size());
   for (int k = 0; k < n; ++k) {
     const float u_pick = sampler.get_1d(), u_t = sampler.get_1d();
-    const Light& l = scene.lights[lights[std::min(size_t(u_pick * float(lights.size())), lights.size() - 1)]];
+    float pick_pdf;
+    size_t index;
+    scene.positional_power.sample(u_pick, pick_pdf, index);
+    const float prob = pick_pdf / float(lights.size());  // the density over [0, 1) is n times the cell's probability
+    if (!(prob > 0)) continue;
+    const Light& l = scene.lights[lights[std::min(index, lights.size() - 1)]];
     const Vec3 c = position_of(l);
     const float delta = dot(c - o, d);
     const float dist = length(c - (o + d * delta));

@@ -112,8 +112,12 @@ MajorantWalk Medium::walk(Vec3 o, Vec3 d, float t_max) const {
 MediumPoint Medium::at(Vec3 p) const {
   const Vec3 u = grid->to_unit.point(p);
   MediumPoint mp{sigma_a, sigma_s, emission};
-  if (grid->a) mp.sigma_a *= grid->a->lookup(u);
-  if (grid->s) mp.sigma_s *= grid->s->lookup(u);
+  if (grid->a) {
+    const Rgb da = grid->a->lookup(u);
+    mp.sigma_a *= da;
+    if (grid->s == grid->a) mp.sigma_s *= da;  // one density grid: one lookup
+  }
+  if (grid->s && grid->s != grid->a) mp.sigma_s *= grid->s->lookup(u);
   if (grid->le && !emission.is_black()) mp.Le *= grid->le->lookup(u);
   return mp;
 }

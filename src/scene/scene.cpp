@@ -115,6 +115,19 @@ void Scene::prepare() {
     if (std::holds_alternative<ConstantInfiniteLight>(lights[i]) || std::holds_alternative<EnvironmentLight>(lights[i]))
       infinite_lights.push_back(i);
   }
+  // The power of each point and spot light (a spot light's over its cone, taking the falloff
+  // as halfway), uniform when none has any.
+  std::vector<float> power;
+  for (uint32_t i : positional_lights) {
+    if (const auto* pl = std::get_if<PointLight>(&lights[i])) {
+      power.push_back(4 * kPi * pl->intensity.average());
+    } else {
+      const SpotLight& sl = std::get<SpotLight>(lights[i]);
+      power.push_back(2 * kPi * sl.intensity.average() * (1 - 0.5f * (sl.cos_falloff_start + sl.cos_total_width)));
+    }
+  }
+  if (std::none_of(power.begin(), power.end(), [](float w) { return w > 0; })) std::fill(power.begin(), power.end(), 1.0f);
+  positional_power = power.empty() ? Distribution1D() : Distribution1D(power);
   light_sampler.build(lights, settings.light_selection);
 }
 

@@ -9,6 +9,7 @@
 
 #include "accel/accelerator.h"
 #include "cameras/camera.h"
+#include "core/distribution.h"
 #include "filters/pixel_filter.h"
 #include "lights/light.h"
 #include "lights/light_sampler.h"
@@ -72,6 +73,7 @@ struct Scene {
   std::vector<Light> lights;
   std::vector<uint32_t> infinite_lights;  // indices into lights, for rays that escape
   std::vector<uint32_t> positional_lights;  // the point and spot lights, sampled along media (set by prepare())
+  Distribution1D positional_power;         // picks among them by power, for equiangular sampling (set by prepare())
   std::vector<Medium> media;              // media, which shapes' MediumInterfaces name
   int32_t camera_medium = -1;             // the medium the camera is in (-1: vacuum)
   // Whether paths must track media: the camera is in one, a shape bounds one, or a surface has

@@ -135,11 +135,35 @@ TEST(Volpath, AnInterfaceWithoutMediaChangesNothing) {
   expect_film_matches(b, [&](int x, int y, int c) { return pixel_mean(a, x, y, c); }, 0.02);
 }
 
+// The single scattering toward the camera of a point light's light in an unbounded medium,
+// along the ray r (max_depth 1): the integral of e^(-sigma_t t) sigma_s p(cos) I / r^2
+// e^(-sigma_t r), which the substitution of equiangular sampling, t = delta + D tan(theta),
+// turns into (I / D) times a smooth integral over theta, here by Simpson's rule.
+double single_scattering(const Ray& r, Vec3 light, double intensity, double sigma_a, double sigma_s, double g) {
+  const double dl = std::sqrt(double(dot(r.d, r.d)));
+  const double dx = r.d.x / dl, dy = r.d.y / dl, dz = r.d.z / dl;
+  const double cx = light.x - r.o.x, cy = light.y - r.o.y, cz = light.z - r.o.z;
+  const double delta = cx * dx + cy * dy + cz * dz;
+  const double px = cx - delta * dx, py = cy - delta * dy, pz = cz - delta * dz;
+  const double dist = std::sqrt(px * px + py * py + pz * pz);
+  const double a = std::atan2(-delta, dist), b = 0.5 * 3.14159265358979323846;
+  const double st = sigma_a + sigma_s;
+  auto f = [&](double theta) {
+    const double t = delta + dist * std::tan(theta), rr = dist / std::cos(theta);
+    // The cosine between the ray's direction and the direction from the point to the light.
+    const double wx = cx - t * dx, wy = cy - t * dy, wz = cz - t * dz;
+    const double mu = (wx * dx + wy * dy + wz * dz) / rr;
+    const double hg = (1 - g * g) / (4 * 3.14159265358979323846 * std::pow(1 + g * g - 2 * g * mu, 1.5));
+    return std::exp(-st * (t + rr)) * sigma_s * hg;
+  };
+  const int n = 400;  // even
+  double sum = f(a) + f(b - 1e-9);
+  for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * f(a + (b - a) * i / n);
+  return intensity / dist * sum * (b - a) / (3 * n);
+}
+
 // Single scattering of a point light's light in an unbounded coloured medium around the camera
-// (max_depth 1): each pixel is the integral along its rays of
-// e^(-sigma_t t) sigma_s p(cos) I / r^2 e^(-sigma_t r), which the substitution of equiangular
-// sampling, t = delta + D tan(theta), turns into (I / D) times a smooth integral over theta,
-// here by Simpson's rule. The light lies outside the view; its glow does not.
+// against the integral along each ray. The light lies outside the view; its glow does not.
 TEST(Volpath, PointLightInFogMatchesTheSingleScatteringIntegral) {
   const double sigma_a = 0.05, sigma_s[3] = {0.1, 0.2, 0.3}, g = 0.4, intensity = 2;
   const Vec3 light(2, 0.3f, 3);
@@ -151,35 +175,47 @@ TEST(Volpath, PointLightInFogMatchesTheSingleScatteringIntegral) {
   })";
   Scene scene;
   Film film = render_json(json, 0, &scene);
-  auto radiance = [&](const Ray& r, int c) {
-    const double dl = std::sqrt(double(dot(r.d, r.d)));
-    const double dx = r.d.x / dl, dy = r.d.y / dl, dz = r.d.z / dl;
-    const double cx = light.x - r.o.x, cy = light.y - r.o.y, cz = light.z - r.o.z;
-    const double delta = cx * dx + cy * dy + cz * dz;
-    const double px = cx - delta * dx, py = cy - delta * dy, pz = cz - delta * dz;
-    const double dist = std::sqrt(px * px + py * py + pz * pz);
-    const double a = std::atan2(-delta, dist), b = 0.5 * 3.14159265358979323846;
-    const double st = sigma_a + sigma_s[c];
-    auto f = [&](double theta) {
-      const double t = delta + dist * std::tan(theta), rr = dist / std::cos(theta);
-      // The cosine between the ray's direction and the direction from the point to the light.
-      const double wx = cx - t * dx, wy = cy - t * dy, wz = cz - t * dz;
-      const double mu = (wx * dx + wy * dy + wz * dz) / rr;
-      const double hg = (1 - g * g) / (4 * 3.14159265358979323846 * std::pow(1 + g * g - 2 * g * mu, 1.5));
-      return std::exp(-st * (t + rr)) * sigma_s[c] * hg;
-    };
-    const int n = 400;  // even
-    double sum = f(a) + f(b - 1e-9);
-    for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * f(a + (b - a) * i / n);
-    return intensity / dist * sum * (b - a) / (3 * n);
-  };
   // Equiangular sampling's standard error here is 0.02 % of the mean; distance sampling
   // followed by light sampling, unbiased too, gives 0.24 %.
   expect_film_matches(
       film,
       [&](int x, int y, int c) {
-        return test::pixel_moments([&](float fx, float fy) { return radiance(scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f)), c); },
-                                   x, y, 4)
+        return test::pixel_moments(
+                   [&](float fx, float fy) {
+                     return single_scattering(scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f)), light, intensity, sigma_a, sigma_s[c], g);
+                   },
+                   x, y, 4)
+            .mean;
+      },
+      0.001);
+}
+
+// Two point lights of very different power: equiangular sampling picks one by power (a spot
+// light's over its cone) and weights it by that probability; the image is the sum of the two
+// lights' single scattering.
+TEST(Volpath, PointLightsInFogArePickedByPower) {
+  const double sigma_a = 0.05, sigma_s = 0.2, g = 0.3;
+  const Vec3 bright(2, 0.3f, 3), dim(-1.5f, -0.4f, 2);
+  std::string json = R"({
+    "render": {"resolution": [24, 24], "spp": 64, "max_depth": 1, "seed": 16},
+    "media": [{"name": "fog", "sigma_a": 0.05, "sigma_s": 0.2, "g": 0.3}],
+    "camera": {"fov": 30, "medium": "fog", "look_at": {"eye": [0, 0, 0], "target": [0, 0, 1]}},
+    "lights": [{"type": "point", "position": [2, 0.3, 3], "intensity": 4},
+               {"type": "point", "position": [-1.5, -0.4, 2], "intensity": 0.05}]
+  })";
+  Scene scene;
+  Film film = render_json(json, 0, &scene);
+  ASSERT_EQ(scene.positional_power.size(), 2u);
+  EXPECT_NEAR(scene.positional_power.value(0) / scene.positional_power.value(1), 80.0, 1e-3);
+  expect_film_matches(
+      film,
+      [&](int x, int y, int) {
+        return test::pixel_moments(
+                   [&](float fx, float fy) {
+                     const Ray r = scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f));
+                     return single_scattering(r, bright, 4, sigma_a, sigma_s, g) + single_scattering(r, dim, 0.05, sigma_a, sigma_s, g);
+                   },
+                   x, y, 4)
             .mean;
       },
       0.001);
