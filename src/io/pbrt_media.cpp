@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "io/pbrt_builder.h"
+#include "io/pbrt_spectrum.h"
 #include "media/measured_media.h"
 
 namespace tray {
@@ -94,8 +95,8 @@ void PbrtBuilder::homogeneous_medium(Directive& d, Medium& m, const std::string&
 // sigma_s, and an optional "Lescale" grid that scales Le; "rgbgrid": RGB grids of sigma_a,
 // sigma_s and Le (each optional, a missing one 1; Le needs sigma_a), times "scale" and
 // "Lescale". Both over the box from p0 to p1 in the medium's space (the transformation where the
-// medium is defined), with pbrt-v4's defaults. Blackbody emission from a "temperature" grid is
-// not supported.
+// medium is defined), with pbrt-v4's defaults. A uniformgrid's "temperature" grid (with
+// temperatureoffset or temperaturecutoff, and temperaturescale) emits as blackbodies instead of Le.
 void PbrtBuilder::grid_medium(Directive& d, Medium& m, const std::string& what, bool rgb) {
   const ParamList& p = d.params;
   const int nx = p.get_int("nx", 1), ny = p.get_int("ny", 1), nz = p.get_int("nz", 1);
@@ -146,12 +147,16 @@ void PbrtBuilder::grid_medium(Directive& d, Medium& m, const std::string& what, 
   } else {
     mg->a = mg->s = grid("density", 1);
     if (!mg->a) pbrt_error(d.loc, fmt::format("{}: a uniformgrid medium needs \"float density\" (nx * ny * nz values)", what));
-    if (p.find("temperature"))
-      m_diag.warn(d.loc, fmt::format("{}: emission from a \"temperature\" grid is not supported; the medium does not emit", what));
-    for (const char* unused : {"temperaturescale", "temperatureoffset", "temperaturecutoff"}) p.find(unused);
     m.sigma_a = spectrum_or(p, "sigma_a", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
     m.sigma_s = spectrum_or(p, "sigma_s", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
-    m.emission = p.find("temperature") ? Rgb(0.0f) : spectrum_or(p, "Le", Rgb(0.0f), SpectrumUse::kIlluminant, what) * le_scale_value;
+    if (auto temperature = grid("temperature", 1)) {
+      if (p.find("Le")) pbrt_error(d.loc, fmt::format("{}: give \"Le\" or \"temperature\", not both", what));
+      mg->le = blackbody_grid(*temperature, float(p.get_float("temperatureoffset", p.get_float("temperaturecutoff", 0))),
+                              float(p.get_float("temperaturescale", 1)), mg->le.get());
+      m.emission = Rgb(le_scale_value);
+    } else {
+      m.emission = spectrum_or(p, "Le", Rgb(0.0f), SpectrumUse::kIlluminant, what) * le_scale_value;
+    }
   }
   for (const Rgb& c : {m.sigma_a, m.sigma_s, m.emission})
     if (!c.is_finite() || c.max() > 1e30f || std::min({c.r, c.g, c.b}) < 0)
@@ -168,6 +173,30 @@ void PbrtBuilder::grid_medium(Directive& d, Medium& m, const std::string& what, 
   const Rgb a_max = mg->a ? mg->a->max() : Rgb(1.0f), le_max = mg->le ? mg->le->max() : Rgb(1.0f);
   if (!m.majorant.is_finite() || m.majorant.max() > 1e30f || !((m.sigma_a * a_max * m.emission * le_max).max() <= 1e30f))
     pbrt_error(d.loc, fmt::format("{}: the coefficients (or the emission) times the grids' values exceed 1e30", what));
+}
+
+// The emission of a grid of temperatures, voxel by voxel: pbrt's peak-normalised blackbody at
+// (T - offset) * scale kelvin where that exceeds 100 K (none below), times the voxel's Lescale
+// when a grid of them is given. Interpolated as colours between voxels, where pbrt interpolates
+// the temperature. Colours come from a table every 10 K up to 50,000 K, beyond that each its own.
+std::shared_ptr<const VoxelGrid> PbrtBuilder::blackbody_grid(const VoxelGrid& temperature, float offset, float scale, const VoxelGrid* le_scale) {
+  constexpr double kStep = 10, kTableTop = 50000;
+  std::vector<Rgb> table;
+  for (double t = 100; t <= kTableTop + kStep; t += kStep) table.push_back(blackbody_emission_rgb(t));
+  auto colour = [&](double t) -> Rgb {
+    if (!(t > 100) || !std::isfinite(t)) return Rgb(0.0f);
+    if (t > kTableTop) return blackbody_emission_rgb(t);
+    const double x = (t - 100) / kStep;
+    const size_t i = std::min(size_t(x), table.size() - 2);
+    const float f = float(x - double(i));
+    return table[i] * (1 - f) + table[i + 1] * f;
+  };
+  auto g = std::make_shared<VoxelGrid>(temperature);
+  for (size_t i = 0; i < g->values.size(); ++i) {
+    g->values[i] = colour((double(temperature.values[i].r) - offset) * scale);
+    if (le_scale) g->values[i] *= le_scale->values[i];
+  }
+  return g;
 }
 
 // MediumInterface "inside" "outside" (one name: both sides): the media of the shapes that

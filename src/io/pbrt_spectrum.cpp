@@ -174,6 +174,13 @@ Rgb blackbody_reflectance_rgb(double temperature) {
   return balanced({c.x / n, c.y / n, c.z / n});
 }
 
+Rgb blackbody_emission_rgb(double temperature) {
+  const double peak = planck(2.897771955e6 / temperature, temperature);
+  const Xyz c = integrate([&](double l) { return planck(l, temperature) / peak; });
+  const double y_bar = integrate([](double) { return 1.0; }).y;
+  return light_rgb(c) * float(c.y / y_bar);
+}
+
 std::optional<NamedSpectrum> named_spectrum(std::string_view name) {
   if (name == "stdillum-D65") return NamedSpectrum{Rgb(1.0f), true, false};
   if (name == "stdillum-A") return NamedSpectrum{blackbody_light_rgb(2856), true, false};

@@ -53,6 +53,10 @@ Rgb reflectance_rgb(const SampledSpectrum& s);
 // used as a reflectance.
 Rgb blackbody_light_rgb(double temperature);
 Rgb blackbody_reflectance_rgb(double temperature);
+// Radiance of pbrt's peak-normalised blackbody spectrum as it emits (a grid medium's
+// "temperature"): the colour of a blackbody light times the spectrum's luminance,
+// integral(y_bar s) / integral(y_bar).
+Rgb blackbody_emission_rgb(double temperature);
 
 // pbrt-v4's named spectra, as colours: the metals' eta and k ("metal-Cu-eta", ...), glasses'
 // indices of refraction ("glass-BK7", ... at the sodium d line, 587.6 nm), and standard

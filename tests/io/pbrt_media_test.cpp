@@ -1,4 +1,5 @@
 // pbrt-v4 media: MakeNamedMedium, MediumInterface on shapes and the camera, interface shapes.
+#include "io/pbrt_spectrum.h"
 #include "io/pbrt_test_util.h"
 
 namespace tray {
@@ -124,11 +125,13 @@ Shape "sphere" "float radius" 10
   EXPECT_FLOAT_EQ(t1, 3.0f);
 }
 
-// An rgbgrid's grids are RGB; a missing one scales by 1. A temperature grid is a warning.
-TEST_F(Media, RgbGridsAreColouredAndTemperatureIsAWarning) {
+// An rgbgrid's grids are RGB; a missing one scales by 1. A uniformgrid's temperatures glow as
+// pbrt's peak-normalised blackbodies at (T - offset) * scale, none at 100 K or below.
+TEST_F(Media, RgbGridsAreColouredAndTemperaturesGlow) {
   auto l = load(std::string(kCamera) + R"(WorldBegin
 MakeNamedMedium "juice" "string type" "rgbgrid" "integer nz" 2 "rgb sigma_s" [1 2 3  4 5 6] "float scale" 0.5
-MakeNamedMedium "fire" "string type" "uniformgrid" "float density" [1] "float temperature" [1500]
+MakeNamedMedium "fire" "string type" "uniformgrid" "integer nx" 3 "float density" [1 1 1] "float temperature" [1500 1040 3000]
+  "float temperatureoffset" 1000 "float temperaturescale" 2 "float Lescale" 3
 MediumInterface "juice" "fire"
 Material "interface"
 Shape "sphere"
@@ -141,8 +144,26 @@ Shape "sphere"
   EXPECT_FLOAT_EQ(low.sigma_a.g, 0.5f);  // no sigma_a grid: scale times 1
   EXPECT_FLOAT_EQ(juice.majorant.b, 3.5f);
   EXPECT_TRUE(low.Le.is_black());
-  EXPECT_NE(warning(l, "\"temperature\" grid is not supported").find("scene.pbrt:5"), std::string::npos);
-  EXPECT_TRUE(l.scene.media[size_t(l.scene.shapes[0].media.outside)].emission.is_black());
+  const Medium& fire = l.scene.media[size_t(l.scene.shapes[0].media.outside)];
+  const Rgb k1000 = fire.at(Vec3(1 / 6.0f, 0.5f, 0.5f)).Le, k80 = fire.at(Vec3(0.5f, 0.5f, 0.5f)).Le,
+            k4000 = fire.at(Vec3(5 / 6.0f, 0.5f, 0.5f)).Le;
+  const Rgb expected = blackbody_emission_rgb(1000) * 3.0f;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(k1000[c], expected[c], 1e-4f * expected.max());
+  EXPECT_TRUE(k80.is_black());                  // (1040 - 1000) * 2 = 80 K
+  EXPECT_GT(k1000.r, 5 * k1000.g);              // a red glow
+  EXPECT_GT(k4000.r / k4000.b, 1.0f);           // warmer than white, and far brighter
+  EXPECT_LT(k4000.r / k4000.b, k1000.r / std::max(k1000.b, 1e-30f));
+  EXPECT_GT(k4000.g, 100 * k1000.g);
+}
+
+// pbrt's normalisation: at the peak the spectrum is 1, so the luminance of a hot blackbody
+// approaches (from below) that of a constant spectrum of 1, and its colour white's.
+TEST(BlackbodyEmission, IsPeakNormalised) {
+  const Rgb hot = blackbody_emission_rgb(6504);
+  EXPECT_GT(hot.g, 0.5f);
+  EXPECT_LT(hot.g, 1.0f);
+  EXPECT_NEAR(hot.r / hot.g, 1.0f, 0.1f);
+  EXPECT_NEAR(hot.b / hot.g, 1.0f, 0.1f);
 }
 
 TEST_F(Media, BadGridsAreErrorsWithTheirLine) {
@@ -165,6 +186,8 @@ TEST_F(Media, BadGridsAreErrorsWithTheirLine) {
   EXPECT_NE(err(R"("rgbgrid" "rgb sigma_s" [1 1 1 1 1 1] "integer nx" 3)").find("\"sigma_s\" has 6 values; nx * ny * nz = 3 voxels need 9"), std::string::npos);
   EXPECT_NE(err(R"("homogeneous" "rgb sigma_s" [1 1 1 1 1 1])").find("needs 3 numbers, not 6"), std::string::npos);
   EXPECT_NE(err(R"("rgbgrid" "rgb sigma_s" [1 1 1] "float Lescale" [1 2])").find("is one number"), std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "float density" [1] "float temperature" [1 2])").find("\"temperature\" has 2 values"), std::string::npos);
+  EXPECT_NE(err(R"("uniformgrid" "float density" [1] "float temperature" [900] "rgb Le" [1 1 1])").find("not both"), std::string::npos);
 }
 
 // The subsurface material is a dielectric boundary (index 1.33 by default) around a medium of
