@@ -22,6 +22,7 @@
 #include "io/obj.h"
 #include "io/ply.h"
 #include "io/transform_json.h"
+#include "io/volume_io.h"
 
 namespace fs = std::filesystem;
 
@@ -903,21 +904,34 @@ struct Loader {
   }
 
   // {"resolution": [nx, ny, nz], "density": [nx ny nz numbers], "emission_scale": [...],
-  // "min": [x, y, z], "max": [x, y, z]}: the grid that scales a medium's coefficients (and,
-  // with emission_scale, its emission) over the box from min to max.
+  // "min": [x, y, z], "max": [x, y, z]}, or {"file": "smoke.vol", ...} for a density grid from a
+  // file (whose box is the default min and max): the grid that scales a medium's coefficients
+  // (and, with emission_scale, its emission) over the box from min to max.
   std::shared_ptr<const MediumGrid> medium_grid(const Json& j, const JsonPath& at) {
     JsonObject o(j, at);
-    auto res = read_numbers(o.required("resolution"), o.at("resolution"), 3);
-    size_t count = 1;
-    for (int k = 0; k < 3; ++k) {
-      if (res[k] != std::floor(res[k]) || res[k] < 1 || res[k] > 1 << 20)
-        o.at("resolution").index(size_t(k)).fail("expected a whole number of voxels between 1 and 2^20");
-      count *= size_t(res[k]);
-      if (count > size_t(1) << 27) o.at("resolution").fail("more than 2^27 voxels");
+    auto mg = std::make_shared<MediumGrid>();
+    int res[3];
+    Bounds3 file_box;
+    if (o.has("file")) {
+      if (o.has("resolution") || o.has("density")) o.at("file").fail("give a file, or a resolution and densities, not both");
+      auto g = std::make_shared<VoxelGrid>(read_mitsuba_vol(resolve_path(o.string("file")), file_box));
+      res[0] = g->nx, res[1] = g->ny, res[2] = g->nz;
+      mg->a = mg->s = g;
+    } else {
+      auto r = read_numbers(o.required("resolution"), o.at("resolution"), 3);
+      size_t count = 1;
+      for (int k = 0; k < 3; ++k) {
+        if (r[k] != std::floor(r[k]) || r[k] < 1 || r[k] > 1 << 20)
+          o.at("resolution").index(size_t(k)).fail("expected a whole number of voxels between 1 and 2^20");
+        count *= size_t(r[k]);
+        if (count > size_t(1) << 27) o.at("resolution").fail("more than 2^27 voxels");
+        res[k] = int(r[k]);
+      }
     }
+    const size_t count = size_t(res[0]) * size_t(res[1]) * size_t(res[2]);
     auto grid = [&](const char* key) {
       auto g = std::make_shared<VoxelGrid>();
-      g->nx = int(res[0]), g->ny = int(res[1]), g->nz = int(res[2]);
+      g->nx = res[0], g->ny = res[1], g->nz = res[2];
       const auto v = read_numbers(o.required(key), o.at(key), count);
       g->values.reserve(count);
       for (size_t i = 0; i < count; ++i) {
@@ -926,11 +940,12 @@ struct Loader {
       }
       return g;
     };
-    auto mg = std::make_shared<MediumGrid>();
-    mg->a = mg->s = grid("density");
+    if (!mg->a) mg->a = mg->s = grid("density");
     if (o.has("emission_scale")) mg->le = grid("emission_scale");
-    const Vec3 lo = o.vec3("min"), hi = o.vec3("max");
-    if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) o.at("max").fail("the box's max must exceed its min on every axis");
+    const bool boxed = !file_box.empty();
+    const Vec3 lo = boxed ? o.vec3("min", file_box.lo) : o.vec3("min"), hi = boxed ? o.vec3("max", file_box.hi) : o.vec3("max");
+    if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z) || !is_finite(hi - lo))
+      o.at(o.has("max") || !boxed ? "max" : "file").fail("the box's max must exceed its min on every axis");
     mg->to_unit = Transform::scale(Vec3(1 / (hi.x - lo.x), 1 / (hi.y - lo.y), 1 / (hi.z - lo.z))) * Transform::translate(-lo);
     o.finish();
     return mg;
