@@ -82,7 +82,8 @@ Collision delta_track(const Medium& m, Vec3 o, Vec3 d, float t_end, int hero, Pc
       const Rgb f = tm * sn * (1.0f / (tm[hero] * sn[hero]));
       beta *= f;
       r *= f;
-      if (beta.is_black()) return {Collision::kAbsorb, t};
+      // Channels far apart in density can carry ratios past float's range: such a path ends.
+      if (beta.is_black() || !(r.max() < 1e30f)) return {Collision::kAbsorb, t};
     }
   }
   return {};
