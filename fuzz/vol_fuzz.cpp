@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     tray::Bounds3 box;
     tray::VoxelGrid g = tray::read_mitsuba_vol(path, box);
-    if (g.values.size() != size_t(g.nx) * size_t(g.ny) * size_t(g.nz)) std::abort();
+    if (g.data.size() != g.voxels() * size_t(g.channels)) std::abort();
   } catch (const tray::InputError&) {
   }
   return 0;

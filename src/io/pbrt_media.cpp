@@ -110,15 +110,12 @@ void PbrtBuilder::grid_medium(Directive& d, Medium& m, const std::string& what, 
     if (q->numbers.size() != count * uint64_t(channels))
       pbrt_error(q->loc, fmt::format("{}: \"{}\" has {} values; nx * ny * nz = {} voxels need {}", what, name, q->numbers.size(), count,
                                      count * uint64_t(channels)));
-    auto g = std::make_shared<VoxelGrid>();
-    g->nx = nx, g->ny = ny, g->nz = nz;
-    g->values.reserve(count);
-    for (size_t i = 0; i < q->numbers.size(); i += size_t(channels)) {
-      const double* v = &q->numbers[i];
-      for (int c = 0; c < channels; ++c)
-        if (!(v[c] >= 0 && v[c] <= 1e30))
-          pbrt_error(q->loc, fmt::format("{}: \"{}\" value {} is {}; values must lie in [0, 1e30]", what, name, i / size_t(channels), v[c]));
-      g->values.push_back(channels == 3 ? Rgb(float(v[0]), float(v[1]), float(v[2])) : Rgb(float(v[0])));
+    auto g = std::make_shared<VoxelGrid>(VoxelGrid::zeros(nx, ny, nz, channels));
+    for (size_t i = 0; i < q->numbers.size(); ++i) {
+      const double v = q->numbers[i];
+      if (!(v >= 0 && v <= 1e30))
+        pbrt_error(q->loc, fmt::format("{}: \"{}\" value {} is {}; values must lie in [0, 1e30]", what, name, i / size_t(channels), v));
+      g->data[i] = float(v);
     }
     return g;
   };
@@ -191,10 +188,11 @@ std::shared_ptr<const VoxelGrid> PbrtBuilder::blackbody_grid(const VoxelGrid& te
     const float f = float(x - double(i));
     return table[i] * (1 - f) + table[i + 1] * f;
   };
-  auto g = std::make_shared<VoxelGrid>(temperature);
-  for (size_t i = 0; i < g->values.size(); ++i) {
-    g->values[i] = colour((double(temperature.values[i].r) - offset) * scale);
-    if (le_scale) g->values[i] *= le_scale->values[i];
+  auto g = std::make_shared<VoxelGrid>(VoxelGrid::zeros(temperature.nx, temperature.ny, temperature.nz, 3));
+  for (size_t i = 0; i < g->voxels(); ++i) {
+    Rgb c = colour((double(temperature.value(i).r) - offset) * scale);
+    if (le_scale) c *= le_scale->value(i);
+    g->set(i, c);
   }
   return g;
 }

@@ -930,13 +930,11 @@ struct Loader {
     }
     const size_t count = size_t(res[0]) * size_t(res[1]) * size_t(res[2]);
     auto grid = [&](const char* key) {
-      auto g = std::make_shared<VoxelGrid>();
-      g->nx = res[0], g->ny = res[1], g->nz = res[2];
       const auto v = read_numbers(o.required(key), o.at(key), count);
-      g->values.reserve(count);
+      auto g = std::make_shared<VoxelGrid>(VoxelGrid::zeros(res[0], res[1], res[2], 1));
       for (size_t i = 0; i < count; ++i) {
         if (!(v[i] >= 0 && v[i] <= 1e30)) o.at(key).index(i).fail("expected a number in [0, 1e30]");
-        g->values.push_back(Rgb(float(v[i])));
+        g->data[i] = float(v[i]);
       }
       return g;
     };

@@ -61,9 +61,7 @@ VoxelGrid read_mitsuba_vol(const std::string& path, Bounds3& box) {
   box = Bounds3{};
   box.expand(Vec3(f32_at(h + 24), f32_at(h + 28), f32_at(h + 32)));
   box.expand(Vec3(f32_at(h + 36), f32_at(h + 40), f32_at(h + 44)));
-  VoxelGrid g;
-  g.nx = int(res[0]), g.ny = int(res[1]), g.nz = int(res[2]);
-  g.values.resize(voxels);
+  VoxelGrid g = VoxelGrid::zeros(int(res[0]), int(res[1]), int(res[2]), int(channels));
   std::vector<unsigned char> chunk(size_t(1) << 20);
   uint64_t done = 0;  // values read
   const uint64_t total = voxels * channels;
@@ -74,9 +72,7 @@ VoxelGrid read_mitsuba_vol(const std::string& path, Bounds3& box) {
       const float v = f32_at(&chunk[size_t(i) * 4]);
       const uint64_t k = done + i;
       if (!(v >= 0 && v <= 1e30f)) fail(fmt::format("voxel {} holds {}; values must lie in [0, 1e30]", k / channels, v));
-      Rgb& out = g.values[size_t(k / channels)];
-      if (channels == 1) out = Rgb(v);
-      else (k % 3 == 0 ? out.r : k % 3 == 1 ? out.g : out.b) = v;
+      g.data[size_t(k)] = v;
     }
     done += n;
   }

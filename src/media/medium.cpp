@@ -10,6 +10,15 @@ Rgb VoxelGrid::lookup(Vec3 u) const {
   const float fx = std::floor(gx), fy = std::floor(gy), fz = std::floor(gz);
   const int x = int(fx), y = int(fy), z = int(fz);
   const float dx = gx - fx, dy = gy - fy, dz = gz - fz;
+  if (channels == 1) {  // one float a voxel: interpolate floats
+    auto at = [&](int xx, int yy, int zz) {
+      if (xx < 0 || yy < 0 || zz < 0 || xx >= nx || yy >= ny || zz >= nz) return 0.0f;
+      return data[(size_t(zz) * size_t(ny) + size_t(yy)) * size_t(nx) + size_t(xx)];
+    };
+    auto row = [&](int yy, int zz) { return at(x, yy, zz) * (1 - dx) + at(x + 1, yy, zz) * dx; };
+    auto plane = [&](int zz) { return row(y, zz) * (1 - dy) + row(y + 1, zz) * dy; };
+    return Rgb(plane(z) * (1 - dz) + plane(z + 1) * dz);
+  }
   auto lerp = [](float t, Rgb a, Rgb b) { return a * (1 - t) + b * t; };
   auto row = [&](int yy, int zz) { return lerp(dx, sample(x, yy, zz), sample(x + 1, yy, zz)); };
   auto plane = [&](int zz) { return lerp(dy, row(y, zz), row(y + 1, zz)); };
@@ -18,7 +27,10 @@ Rgb VoxelGrid::lookup(Vec3 u) const {
 
 Rgb VoxelGrid::max() const {
   Rgb m(0.0f);
-  for (const Rgb& v : values) m = Rgb(std::max(m.r, v.r), std::max(m.g, v.g), std::max(m.b, v.b));
+  for (size_t i = 0; i < voxels(); ++i) {
+    const Rgb v = value(i);
+    m = Rgb(std::max(m.r, v.r), std::max(m.g, v.g), std::max(m.b, v.b));
+  }
   return m;
 }
 

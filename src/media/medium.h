@@ -69,11 +69,29 @@ struct HenyeyGreenstein {
 // so values fall to zero over the half voxel next to the cube's faces (pbrt-v4's SampledGrid).
 struct VoxelGrid {
   int nx = 0, ny = 0, nz = 0;
-  std::vector<Rgb> values;  // x varies fastest, then y, then z
+  int channels = 1;         // 1: one value a voxel (grey), 3: a colour
+  std::vector<float> data;  // `channels` floats a voxel, x varying fastest, then y, then z
 
+  // A grid of zeros.
+  static VoxelGrid zeros(int nx, int ny, int nz, int channels) {
+    VoxelGrid g;
+    g.nx = nx, g.ny = ny, g.nz = nz, g.channels = channels;
+    g.data.assign(g.voxels() * size_t(channels), 0.0f);
+    return g;
+  }
+  size_t voxels() const { return size_t(nx) * size_t(ny) * size_t(nz); }
+  Rgb value(size_t i) const {
+    const float* v = &data[i * size_t(channels)];
+    return channels == 3 ? Rgb(v[0], v[1], v[2]) : Rgb(v[0]);
+  }
+  void set(size_t i, Rgb c) {
+    float* v = &data[i * size_t(channels)];
+    v[0] = c.r;
+    if (channels == 3) v[1] = c.g, v[2] = c.b;
+  }
   Rgb sample(int x, int y, int z) const {
     if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return Rgb(0.0f);
-    return values[(size_t(z) * size_t(ny) + size_t(y)) * size_t(nx) + size_t(x)];
+    return value((size_t(z) * size_t(ny) + size_t(y)) * size_t(nx) + size_t(x));
   }
   Rgb lookup(Vec3 u) const;
   // The largest value of each channel: no interpolated value exceeds it.

@@ -81,7 +81,7 @@ TEST(Medium, EmittedIsTheIntegralOfTheEmission) {
 TEST(VoxelGrid, InterpolatesTrilinearlyBetweenVoxelCentres) {
   VoxelGrid g;
   g.nx = 2, g.ny = 1, g.nz = 2;
-  g.values = {Rgb(1.0f), Rgb(3.0f), Rgb(5.0f), Rgb(7.0f)};  // (x, z): (0,0) (1,0) (0,1) (1,1)
+  g.data = {1.0f, 3.0f, 5.0f, 7.0f};  // (x, z): (0,0) (1,0) (0,1) (1,1)
   EXPECT_FLOAT_EQ(g.lookup(Vec3(0.25f, 0.5f, 0.25f)).r, 1.0f);
   EXPECT_FLOAT_EQ(g.lookup(Vec3(0.75f, 0.5f, 0.75f)).r, 7.0f);
   EXPECT_FLOAT_EQ(g.lookup(Vec3(0.5f, 0.5f, 0.25f)).r, 2.0f);
@@ -92,6 +92,15 @@ TEST(VoxelGrid, InterpolatesTrilinearlyBetweenVoxelCentres) {
   EXPECT_EQ(g.lookup(Vec3(-1.0f, 0.5f, 0.5f)).r, 0.0f);
   EXPECT_EQ(g.lookup(Vec3(0.5f, 0.5f, 2.0f)).r, 0.0f);
   EXPECT_EQ(g.max().r, 7.0f);
+  // Three channels: colours, interpolated channel by channel.
+  VoxelGrid c = VoxelGrid::zeros(2, 1, 1, 3);
+  c.set(0, Rgb(1, 2, 3));
+  c.set(1, Rgb(3, 2, 0));
+  const Rgb mid = c.lookup(Vec3(0.5f, 0.5f, 0.5f));
+  EXPECT_FLOAT_EQ(mid.r, 2.0f);
+  EXPECT_FLOAT_EQ(mid.b, 1.5f);
+  EXPECT_EQ(c.max(), Rgb(3, 2, 3));
+  EXPECT_EQ(c.sample(1, 0, 0).g, 2.0f);
 }
 
 // A grid medium's coefficients are its constants times the grids at the point's place in the
@@ -100,7 +109,7 @@ TEST(VoxelGrid, InterpolatesTrilinearlyBetweenVoxelCentres) {
 TEST(Medium, GridScalesTheCoefficientsInsideItsBox) {
   auto density = std::make_shared<VoxelGrid>();
   density->nx = density->ny = density->nz = 1;
-  density->values = {Rgb(2.0f)};
+  density->data = {2.0f};
   auto grid = std::make_shared<MediumGrid>();
   grid->a = grid->s = density;
   grid->to_unit = Transform::scale(Vec3(0.5f)) * Transform::translate(Vec3(1, 1, 1));  // the box [-1, 1]^3
@@ -138,7 +147,7 @@ TEST(Medium, MajorantWalkBoundsSigmaTAlongAnyRay) {
   density->nx = 40, density->ny = 24, density->nz = 3;
   for (int i = 0; i < density->nx * density->ny * density->nz; ++i) {
     const int x = i % density->nx;
-    density->values.push_back(Rgb(x < 20 ? 0.0f : 5 * rng.next_float()));  // empty in the lower half of x
+    density->data.push_back(x < 20 ? 0.0f : 5 * rng.next_float());  // empty in the lower half of x
   }
   auto grid = std::make_shared<MediumGrid>();
   grid->a = grid->s = density;
@@ -204,7 +213,7 @@ TEST(MeasuredMedia, AlbedoForDiffuseReflectanceInvertsTheDipole) {
 TEST(Medium, MajorantIsZeroBeyondAnEmptyVoxelNextToADenseOne) {
   auto density = std::make_shared<VoxelGrid>();
   density->nx = 2, density->ny = density->nz = 1;
-  density->values = {Rgb(1e20f), Rgb(0.0f)};
+  density->data = {1e20f, 0.0f};
   auto grid = std::make_shared<MediumGrid>();
   grid->a = grid->s = density;
   Medium m;
