@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -62,9 +63,9 @@ VoxelGrid read_mitsuba_vol(const std::string& path, Bounds3& box) {
   box.expand(Vec3(f32_at(h + 24), f32_at(h + 28), f32_at(h + 32)));
   box.expand(Vec3(f32_at(h + 36), f32_at(h + 40), f32_at(h + 44)));
   VoxelGrid g = VoxelGrid::zeros(int(res[0]), int(res[1]), int(res[2]), int(channels));
-  std::vector<unsigned char> chunk(size_t(1) << 20);
-  uint64_t done = 0;  // values read
   const uint64_t total = voxels * channels;
+  std::vector<unsigned char> chunk(size_t(std::min<uint64_t>(total * 4, uint64_t(1) << 20)));  // read a MiB at a time
+  uint64_t done = 0;  // values read
   while (done < total) {
     const uint64_t n = std::min<uint64_t>(total - done, chunk.size() / 4);
     if (!f.read(reinterpret_cast<char*>(chunk.data()), std::streamsize(n * 4))) fail("cannot read the voxels");
