@@ -1,5 +1,6 @@
-// The path tracer of integrators/path.h, extended to homogeneous participating media (pbrt-v4
-// ch. 14, "Light Transport II: Volume Rendering").
+// The path tracer of integrators/path.h, extended to participating media (pbrt-v4 ch. 14,
+// "Light Transport II: Volume Rendering"): homogeneous media in closed form, grid media by
+// delta and ratio tracking through their majorant grids (media/tracking.h).
 //
 // A path knows the medium it travels in: the camera's at first, then the one on the side of
 // each surface that it leaves toward (MediumInterface). Along a segment in a medium, a distance
@@ -17,8 +18,9 @@
 // change the medium: paths and shadow rays pass through them. A shadow ray carries the
 // transmittance of every medium it crosses (exact for homogeneous media), and stops at any
 // other surface. Emission that a sampled direction finds is weighted against light sampling by
-// the power heuristic of the two directional densities, as in path_li. A medium's emission
-// along a segment is added in closed form.
+// the power heuristic of the two directional densities, as in path_li. A homogeneous medium's
+// emission along a segment is added in closed form, a grid medium's at its tentative
+// collisions. Russian roulette spares a path that still carries all its light.
 #pragma once
 #include "integrators/path.h"
 
