@@ -1,9 +1,11 @@
-// Checks shared by the tests of the volumetric path tracer: chords through balls of medium,
-// and a film's agreement with the expected value of every pixel within its noise.
+// Checks shared by the tests of the volumetric path tracer: chords through balls of medium, a
+// film's agreement with the expected value of every pixel within its noise, and the same bits
+// for any thread count.
 #pragma once
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/ray.h"
@@ -40,6 +42,19 @@ void expect_film_matches(const Film& film, F expected, double power) {
     EXPECT_NEAR(m, 0.0, 5 * se) << "channel " << c << ", standard error " << se;
     EXPECT_LT(se, power * expected_sum / double(diff.size())) << "channel " << c;
   }
+}
+
+// Expects the scene to render to the same bits on one thread and on two, and not to black.
+inline void expect_same_bits_on_one_and_two_threads(const std::string& json) {
+  Film one = render_json(json, 1), two = render_json(json, 2);
+  double total = 0;
+  for (int y = 0; y < one.height(); ++y)
+    for (int x = 0; x < one.width(); ++x)
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_EQ(pixel_mean(one, x, y, c), pixel_mean(two, x, y, c)) << x << "," << y;
+        total += pixel_mean(one, x, y, c);
+      }
+  EXPECT_GT(total, 0);
 }
 
 }  // namespace tray::test

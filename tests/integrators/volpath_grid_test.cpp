@@ -15,6 +15,7 @@ namespace {
 
 using test::chord;
 using test::expect_film_matches;
+using test::expect_same_bits_on_one_and_two_threads;
 using test::pixel_mean;
 using test::render_json;
 
@@ -259,15 +260,7 @@ TEST(VolpathGrid, SameBitsForAnyThreadCount) {
     "lights": [{{"type": "point", "position": [0, 4, 2], "intensity": 30}}, {{"type": "infinite", "radiance": 0.2}}]
   }})",
                                        grid_json(4, -1, 1, 2, 6, true));
-  Film one = render_json(json, 1), two = render_json(json, 2);
-  double total = 0;
-  for (int y = 0; y < one.height(); ++y)
-    for (int x = 0; x < one.width(); ++x)
-      for (int c = 0; c < 3; ++c) {
-        ASSERT_EQ(pixel_mean(one, x, y, c), pixel_mean(two, x, y, c)) << x << "," << y;
-        total += pixel_mean(one, x, y, c);
-      }
-  EXPECT_GT(total, 0);
+  expect_same_bits_on_one_and_two_threads(json);
 }
 
 TEST(VolpathGrid, SceneErrorsNameTheField) {

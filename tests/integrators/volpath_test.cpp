@@ -16,6 +16,7 @@ using test::pixel_mean;
 using test::render_json;
 using test::chord;
 using test::expect_film_matches;
+using test::expect_same_bits_on_one_and_two_threads;
 
 // A camera looks through a ball of absorbing medium at a uniform environment of radiance 1:
 // each pixel is the mean of exp(-sigma_a l) over its rays' chords l. The ball's boundary is
@@ -274,15 +275,7 @@ TEST(Volpath, SameBitsForAnyThreadCount) {
                {"type": "sphere", "center": [1.2, 1, 0], "radius": 0.9, "material": "glass", "interior": "ink", "exterior": "fog"}],
     "lights": [{"type": "point", "position": [0, 4, 2], "intensity": 30}]
   })";
-  Film one = render_json(json, 1), two = render_json(json, 2);
-  double total = 0;
-  for (int y = 0; y < one.height(); ++y)
-    for (int x = 0; x < one.width(); ++x)
-      for (int c = 0; c < 3; ++c) {
-        ASSERT_EQ(pixel_mean(one, x, y, c), pixel_mean(two, x, y, c)) << x << "," << y;
-        total += pixel_mean(one, x, y, c);
-      }
-  EXPECT_GT(total, 0);
+  expect_same_bits_on_one_and_two_threads(json);
 }
 
 TEST(Volpath, SceneErrorsNameTheField) {
