@@ -1,12 +1,13 @@
 // pbrt-v4's participating media: MakeNamedMedium and MediumInterface (pbrt-v4 file format,
-// "Media"). Homogeneous (with pbrt's measured presets), "uniformgrid" and "rgbgrid" media become
-// tray's; the cloud and NanoVDB media are vacuum.
+// "Media"). Homogeneous (with pbrt's measured presets), "uniformgrid", "rgbgrid" and "nanovdb"
+// media become tray's; the cloud medium is vacuum.
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 
+#include "io/nanovdb_io.h"
 #include "io/pbrt_builder.h"
 #include "io/pbrt_spectrum.h"
 #include "media/measured_media.h"
@@ -47,7 +48,9 @@ void PbrtBuilder::make_named_medium(Directive& d) {
     homogeneous_medium(d, m, what);
   } else if (type == "uniformgrid" || type == "rgbgrid") {
     grid_medium(d, m, what, type == "rgbgrid");
-  } else if (type == "cloud" || type == "nanovdb") {
+  } else if (type == "nanovdb") {
+    nanovdb_medium(d, m, what);
+  } else if (type == "cloud") {
     m_diag.warn(d.loc, fmt::format("{}: media of type \"{}\" are not supported; the medium is vacuum", what, type));
     for (const Param& q : p.params) q.used = true;
   } else {
@@ -155,21 +158,58 @@ void PbrtBuilder::grid_medium(Directive& d, Medium& m, const std::string& what, 
       m.emission = spectrum_or(p, "Le", Rgb(0.0f), SpectrumUse::kIlluminant, what) * le_scale_value;
     }
   }
-  for (const Rgb& c : {m.sigma_a, m.sigma_s, m.emission})
-    if (!c.is_finite() || c.max() > 1e30f || std::min({c.r, c.g, c.b}) < 0)
-      pbrt_error(d.loc, fmt::format("{}: sigma_a, sigma_s and Le times their scales must lie in [0, 1e30]", what));
-  m.phase.g = float(p.get_float("g", 0));
-  if (!(std::fabs(m.phase.g) < 1)) pbrt_error(d.loc, fmt::format("{}: g must lie strictly between -1 and 1", what));
   const Vec3 p0 = p.get_vec3("p0").value_or(Vec3(0.0f)), p1 = p.get_vec3("p1").value_or(Vec3(1.0f));
   if (!(p1.x > p0.x && p1.y > p0.y && p1.z > p0.z) || !is_finite(p1 - p0))
     pbrt_error(d.loc, fmt::format("{}: p1 must exceed p0 on every axis", what));
   mg->to_unit = Transform::scale(Vec3(1 / (p1.x - p0.x), 1 / (p1.y - p0.y), 1 / (p1.z - p0.z))) * Transform::translate(-p0) *
                 m_gs.ctm.inverse();
+  finish_grid_medium(d, m, std::move(mg), what);
+}
+
+// What every grid medium checks once its grids and coefficients are set: g, the coefficients'
+// range, and their products with the grids' largest values.
+void PbrtBuilder::finish_grid_medium(Directive& d, Medium& m, std::shared_ptr<MediumGrid> mg, const std::string& what) {
+  for (const Rgb& c : {m.sigma_a, m.sigma_s, m.emission})
+    if (!c.is_finite() || c.max() > 1e30f || std::min({c.r, c.g, c.b}) < 0)
+      pbrt_error(d.loc, fmt::format("{}: sigma_a, sigma_s and Le times their scales must lie in [0, 1e30]", what));
+  m.phase.g = float(d.params.get_float("g", 0));
+  if (!(std::fabs(m.phase.g) < 1)) pbrt_error(d.loc, fmt::format("{}: g must lie strictly between -1 and 1", what));
   m.grid = mg;
   m.prepare();
   const Rgb a_max = mg->a ? mg->a->max() : Rgb(1.0f), le_max = mg->le ? mg->le->max() : Rgb(1.0f);
   if (!m.majorant.is_finite() || m.majorant.max() > 1e30f || !((m.sigma_a * a_max * m.emission * le_max).max() <= 1e30f))
     pbrt_error(d.loc, fmt::format("{}: the coefficients (or the emission) times the grids' values exceed 1e30", what));
+}
+
+// "nanovdb": the float grid "density" (or `gridname`) of a NanoVDB file scales sigma_a and
+// sigma_s (default 1) times scale, over the grid's active box mapped by its index-to-world map
+// into the medium's space; an optional "temperature" grid (or `temperaturename`) glows as
+// blackbodies, as a uniformgrid's temperatures do, times Lescale.
+void PbrtBuilder::nanovdb_medium(Directive& d, Medium& m, const std::string& what) {
+  const ParamList& p = d.params;
+  const std::string file = p.get_string("filename", "");
+  if (file.empty()) pbrt_error(d.loc, fmt::format("{}: a nanovdb medium needs \"string filename\"", what));
+  const std::string path = resolve_path(file, p.find("filename")->loc);
+  const std::string density_name = p.get_string("gridname", "density"), temperature_name = p.get_string("temperaturename", "temperature");
+  std::optional<NanoVdbGrid> density = read_nanovdb_grid(path, density_name);
+  if (!density) pbrt_error(d.loc, fmt::format("{}: {} holds no grid named \"{}\"", what, path, density_name));
+  require_non_negative(*density, path);
+  auto mg = std::make_shared<MediumGrid>();
+  const float scale = float(p.get_float("scale", 1));
+  if (!(scale >= 0) || !std::isfinite(scale)) pbrt_error(d.loc, fmt::format("{}: scale must be a non-negative number", what));
+  m.sigma_a = spectrum_or(p, "sigma_a", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
+  m.sigma_s = spectrum_or(p, "sigma_s", Rgb(1.0f), SpectrumUse::kUnbounded, what) * scale;
+  const float le_scale = float(p.get_float("Lescale", 1));
+  if (!(le_scale >= 0) || !std::isfinite(le_scale)) pbrt_error(d.loc, fmt::format("{}: Lescale must be a non-negative number", what));
+  const float offset = float(p.get_float("temperatureoffset", p.get_float("temperaturecutoff", 0)));
+  const float temperature_scale = float(p.get_float("temperaturescale", 1));
+  if (std::optional<NanoVdbGrid> temperature = read_nanovdb_grid(path, temperature_name)) {
+    mg->le = blackbody_grid(nanovdb_resample(*temperature, *density), offset, temperature_scale, nullptr);
+    m.emission = Rgb(le_scale);
+  }
+  mg->to_unit = nanovdb_world_to_unit(*density) * m_gs.ctm.inverse();
+  mg->a = mg->s = std::make_shared<VoxelGrid>(std::move(density->values));
+  finish_grid_medium(d, m, std::move(mg), what);
 }
 
 // The emission of a grid of temperatures, voxel by voxel: pbrt's peak-normalised blackbody at

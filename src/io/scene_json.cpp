@@ -22,6 +22,7 @@
 #include "io/obj.h"
 #include "io/ply.h"
 #include "io/transform_json.h"
+#include "io/nanovdb_io.h"
 #include "io/volume_io.h"
 
 namespace fs = std::filesystem;
@@ -912,9 +913,23 @@ struct Loader {
     auto mg = std::make_shared<MediumGrid>();
     int res[3];
     Bounds3 file_box;
+    std::optional<Transform> file_to_unit;  // a NanoVDB grid's own map
     if (o.has("file")) {
       if (o.has("resolution") || o.has("density")) o.at("file").fail("give a file, or a resolution and densities, not both");
-      auto g = std::make_shared<VoxelGrid>(read_mitsuba_vol(resolve_path(o.string("file")), file_box));
+      const std::string path = resolve_path(o.string("file"));
+      std::shared_ptr<VoxelGrid> g;
+      std::string ext = fs::path(path).extension().string();
+      for (auto& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+      if (ext == ".nvdb") {
+        const std::string name = o.string("name", "density");
+        std::optional<NanoVdbGrid> nv = read_nanovdb_grid(path, name);
+        if (!nv) o.at("file").fail(fmt::format("{} holds no grid named \"{}\"", path, name));
+        require_non_negative(*nv, path);
+        file_to_unit = nanovdb_world_to_unit(*nv);
+        g = std::make_shared<VoxelGrid>(std::move(nv->values));
+      } else {
+        g = std::make_shared<VoxelGrid>(read_mitsuba_vol(path, file_box));
+      }
       res[0] = g->nx, res[1] = g->ny, res[2] = g->nz;
       mg->a = mg->s = g;
     } else {
@@ -940,6 +955,11 @@ struct Loader {
     };
     if (!mg->a) mg->a = mg->s = grid("density");
     if (o.has("emission_scale")) mg->le = grid("emission_scale");
+    if (file_to_unit && !o.has("min") && !o.has("max")) {
+      mg->to_unit = *file_to_unit;
+      o.finish();
+      return mg;
+    }
     const bool boxed = !file_box.empty();
     const Vec3 lo = boxed ? o.vec3("min", file_box.lo) : o.vec3("min"), hi = boxed ? o.vec3("max", file_box.hi) : o.vec3("max");
     if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z) || !is_finite(hi - lo))

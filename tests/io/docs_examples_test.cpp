@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "io/image_io.h"
+#include "io/nanovdb_test_util.h"
 #include "io/scene_json.h"
 #include "test_util.h"
 
@@ -78,7 +79,7 @@ std::vector<json> values_of(const std::string& block) {
   return out;
 }
 
-// Makes every "file" the value names, in dir: meshes of one triangle, 2x2 images.
+// Makes every "file" the value names, in dir: meshes of one triangle, NanoVDB grids, 2x2 images.
 void make_files(const json& j, const fs::path& dir) {
   if (j.is_object() || j.is_array())
     for (const auto& [key, v] : j.items()) {
@@ -91,6 +92,8 @@ void make_files(const json& j, const fs::path& dir) {
                               "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
         else if (ext == ".obj")
           std::ofstream(p) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        else if (ext == ".nvdb")
+          test::write_nanovdb(p, test::make_nanovdb_grid("density", false));
         else
           write_image(p.string(), Image{2, 2, std::vector<float>(12, 0.5f)});
       } else {

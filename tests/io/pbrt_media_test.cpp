@@ -1,4 +1,9 @@
 // pbrt-v4 media: MakeNamedMedium, MediumInterface on shapes and the camera, interface shapes.
+#include <nanovdb/NanoVDB.h>  // before the sampler, which uses its traits
+#include <nanovdb/util/SampleFromVoxels.h>
+
+#include "core/rng.h"
+#include "io/nanovdb_test_util.h"
 #include "io/pbrt_spectrum.h"
 #include "io/pbrt_test_util.h"
 
@@ -67,14 +72,14 @@ MakeNamedMedium "smoke" "string type" "homogeneous" "rgb sigma_s" [0.5 0.5 0.5] 
 
 TEST_F(Media, UnsupportedMediaAreVacuumAndNeutralInterfacesLeftOut) {
   auto l = load(std::string(kCamera) + R"(WorldBegin
-MakeNamedMedium "cloud" "string type" "nanovdb" "string filename" "cloud.nvdb"
+MakeNamedMedium "cloud" "string type" "cloud"
 MediumInterface "cloud" ""
 Material "interface"
 Shape "sphere"
 MediumInterface "" ""
 Shape "sphere"
 )");
-  EXPECT_NE(warning(l, "\"nanovdb\" are not supported").find("scene.pbrt:4"), std::string::npos);
+  EXPECT_NE(warning(l, "\"cloud\" are not supported").find("scene.pbrt:4"), std::string::npos);
   EXPECT_NE(warning(l, "changes nothing").find("scene.pbrt:9"), std::string::npos);
   ASSERT_EQ(l.scene.shapes.size(), 1u);
   EXPECT_TRUE(l.scene.media[size_t(l.scene.shapes[0].media.inside)].sigma_t().is_black());
@@ -154,6 +159,61 @@ Shape "sphere"
   EXPECT_GT(k4000.r / k4000.b, 1.0f);           // warmer than white, and far brighter
   EXPECT_LT(k4000.r / k4000.b, k1000.r / std::max(k1000.b, 1e-30f));
   EXPECT_GT(k4000.g, 100 * k1000.g);
+}
+
+// A nanovdb medium: the file's density grid (NanoVDB's trilinear sample at the point's index
+// coordinates) times sigma and scale, in the space where the medium is defined; its temperature
+// grid glows as blackbodies times Lescale.
+TEST_F(Media, NanoVdbMediaReadTheirDensityAndTemperatureGrids) {
+  {
+    std::ofstream os(path("fire.nvdb"), std::ios::binary);
+    nanovdb::io::writeGrid(os, test::make_nanovdb_grid("density", false));
+    nanovdb::io::writeGrid(os, test::make_nanovdb_grid("temperature", false, 0.5, {1, -2, 3}, 1000), nanovdb::io::Codec::ZIP);
+  }
+  auto l = load(std::string(kCamera) + R"(WorldBegin
+AttributeBegin
+  Translate 10 0 0
+  MakeNamedMedium "fire" "string type" "nanovdb" "string filename" "fire.nvdb" "rgb sigma_a" [1 2 3] "rgb sigma_s" [0.5 0.5 0.5]
+    "float scale" 3 "float Lescale" 2 "float temperatureoffset" 500 "float temperaturescale" 2 "float g" 0.4
+AttributeEnd
+MediumInterface "fire" ""
+Material "interface"
+Shape "sphere" "float radius" 100
+)");
+  ASSERT_EQ(l.scene.shapes.size(), 1u);
+  const Medium& m = l.scene.media[size_t(l.scene.shapes[0].media.inside)];
+  ASSERT_FALSE(m.homogeneous());
+  EXPECT_FLOAT_EQ(m.phase.g, 0.4f);
+  auto h = test::make_nanovdb_grid("density", false);
+  const auto* grid = h.grid<float>();
+  auto acc = grid->getAccessor();
+  nanovdb::SampleFromVoxels<decltype(acc), 1, false> sampler(acc);
+  const nanovdb::CoordBBox box = grid->tree().root().bbox();
+  Pcg32 rng(5, 1);
+  for (int n = 0; n < 200; ++n) {
+    nanovdb::Vec3d idx;
+    for (int k = 0; k < 3; ++k) idx[k] = box.min()[k] + rng.next_float() * float(box.max()[k] - box.min()[k] + 1);
+    const nanovdb::Vec3d w = grid->indexToWorld(idx);
+    const float density = sampler(nanovdb::Vec3f(float(idx[0]), float(idx[1]), float(idx[2])));
+    const MediumPoint mp = m.at(Vec3(float(w[0]) + 10, float(w[1]), float(w[2])));
+    EXPECT_NEAR(mp.sigma_a.b, 9 * density, 1e-4f);
+    EXPECT_NEAR(mp.sigma_s.r, 1.5f * density, 1e-4f);
+  }
+  // At a voxel: temperature (1000 + density - 500) * 2 kelvin.
+  const nanovdb::Coord c(2, 7, 4);
+  const nanovdb::Vec3d w = grid->indexToWorld(nanovdb::Vec3d(c[0], c[1], c[2]));
+  const Rgb le = m.at(Vec3(float(w[0]) + 10, float(w[1]), float(w[2]))).Le;
+  const Rgb expected = blackbody_emission_rgb((500.0 + test::nanovdb_density_at(c[0], c[1], c[2])) * 2) * 2.0f;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(le[k], expected[k], 2e-3f * expected.max());
+  // Errors: no file name, a missing grid, a damaged file (named).
+  const std::string world = std::string(kCamera) + "WorldBegin\n";
+  EXPECT_NE(error(world + "MakeNamedMedium \"m\" \"string type\" \"nanovdb\"\n").find("needs \"string filename\""), std::string::npos);
+  EXPECT_NE(error(world + "MakeNamedMedium \"m\" \"string type\" \"nanovdb\" \"string filename\" \"fire.nvdb\" \"string gridname\" \"smoke\"\n")
+                .find("holds no grid named \"smoke\""),
+            std::string::npos);
+  write("bad.nvdb", "NanoVDB0 but not really");
+  EXPECT_NE(error(world + "MakeNamedMedium \"m\" \"string type\" \"nanovdb\" \"string filename\" \"bad.nvdb\"\n").find("bad.nvdb: error:"),
+            std::string::npos);
 }
 
 // pbrt's normalisation: at the peak the spectrum is 1, so the luminance of a hot blackbody
