@@ -62,7 +62,7 @@ bool SceneGeometry::alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv
       st = mesh.geom.uvs[i[0]] * (1 - uv.x - uv.y) + mesh.geom.uvs[i[1]] * uv.x + mesh.geom.uvs[i[2]] * uv.y;
     }
   }
-  const float a = opacity(m_materials[material], m_textures, st);
+  const float a = opacity(m_materials[material], m_textures, TexturePoint{st, ray.o + ray.d * t});
   if (a >= 1) return true;
   if (!(a > 0)) return false;
   // A uniform number from the ray's origin and direction (pbrt-v4's HashFloat(r.o, r.d)).

@@ -124,12 +124,16 @@ void draw_vertex_numbers(S& sampler, const std::vector<uint8_t>& widths, size_t 
 
 Vec3 mapped_normal(const Scene& scene, const Material& mat, const Hit& hit, const SurfacePoint& sp) {
   Vec3 ns = sp.ns;
-  if (mat.normal_map() >= 0) ns = normal_mapped(ns, scene.tangent(hit), eval_texture(scene.textures[size_t(mat.normal_map())], sp.uv));
+  if (mat.normal_map() >= 0)
+    ns = normal_mapped(ns, scene.tangent(hit), eval_texture(scene.textures[size_t(mat.normal_map())], TexturePoint{sp.uv, sp.p}));
   if (mat.bump_map() >= 0) {
     const Texture& bump = scene.textures[size_t(mat.bump_map())];
-    auto height = [&](Vec2 uv) { return mat.bump_scale() * eval_texture(bump, uv).average(); };
-    ns = bump_mapped(ns, scene.tangent(hit), scene.bitangent(hit), height(sp.uv), height(sp.uv + Vec2(kBumpStep, 0)),
-                     height(sp.uv + Vec2(0, kBumpStep)));
+    // A step in u moves the point by dp/du times the step (solid textures read the point).
+    const Vec3 dpdu = scene.tangent(hit), dpdv = scene.bitangent(hit);
+    auto height = [&](Vec2 duv) {
+      return mat.bump_scale() * eval_texture(bump, TexturePoint{sp.uv + duv, sp.p + dpdu * duv.x + dpdv * duv.y}).average();
+    };
+    ns = bump_mapped(ns, dpdu, dpdv, height(Vec2(0, 0)), height(Vec2(kBumpStep, 0)), height(Vec2(0, kBumpStep)));
   }
   return ns;
 }

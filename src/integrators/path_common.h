@@ -51,7 +51,7 @@ template <typename Emit>
 inline void surface_emission(const Scene& scene, int32_t light, uint32_t tri, const SurfacePoint& sp, Vec3 wo, bool specular,
                              float pdf_dir, Vec3 prev_p, Vec3 prev_n, Emit&& emit) {
   if (light < 0) return;
-  Rgb Le = surface_emitted(scene.lights[size_t(light)], tri, sp.ng, wo, sp.uv);
+  Rgb Le = surface_emitted(scene.lights[size_t(light)], tri, sp.ng, wo, TexturePoint{sp.uv, sp.p});
   if (Le.is_black()) return;
   if (specular) {
     emit(Le, 1.0f, false);
@@ -72,7 +72,7 @@ inline void surface_emission(const Scene& scene, int32_t light, uint32_t tri, co
 inline const Material& material_at(const Scene& scene, const Material& stored, const SurfacePoint& sp, bool first,
                                    PathAovs* aovs, unsigned char* storage) {
   static_assert(std::is_trivially_destructible_v<Material>);
-  const Material& mat = stored.textured() ? *new (storage) Material(stored.at(sp.uv, scene.textures)) : stored;
+  const Material& mat = stored.textured() ? *new (storage) Material(stored.at(TexturePoint{sp.uv, sp.p}, scene.textures)) : stored;
   if (aovs && first) aovs->albedo = mat.albedo_estimate();
   return mat;
 }

@@ -25,7 +25,10 @@ namespace {
 constexpr size_t kHeaderBytes = 16, kMetaBytes = 176;
 constexpr uint16_t kCodecNone = 0, kCodecZip = 1, kCodecBlosc = 2;
 constexpr uint64_t kMaxGridBytes = uint64_t(1) << 34;  // 16 GiB, a grid's buffer
-constexpr uint64_t kMaxVoxels = uint64_t(1) << 27;     // of the dense grid
+// The dense grid: up to 2^27 voxels for any file, and up to 2^30 (4 GiB) for grids of at least
+// a sixteenth of a byte per voxel, so that the memory a file costs stays within 64 times its
+// own size (large clouds are grids of hundreds of megabytes).
+constexpr uint64_t kMaxVoxels = uint64_t(1) << 27, kMaxLargeVoxels = uint64_t(1) << 30, kVoxelsPerByte = 16;
 constexpr uint32_t kMaxNameBytes = 1 << 16;
 constexpr uint64_t kZlibMaxRatio = 1100;  // zlib's deflate expands at most about 1032 times
 
@@ -211,9 +214,12 @@ NanoVdbGrid dense_grid(const std::string& path, const std::string& name, const A
     d.n[k] = d.hi[k] - d.lo[k] + 1;
     if (d.n[k] > (int64_t(1) << 20)) r.fail(fmt::format("its active box spans {} voxels along an axis; at most 2^20 are read", d.n[k]));
     voxels *= uint64_t(d.n[k]);
-    if (voxels > kMaxVoxels) r.fail("its active box spans more than 2^27 voxels");
+    if (voxels > kMaxLargeVoxels) r.fail("its active box spans more than 2^30 voxels");
     out.lo[k] = int(d.lo[k]);
   }
+  if (voxels > kMaxVoxels && voxels > buf.size * kVoxelsPerByte)
+    r.fail(fmt::format("its active box spans {} voxels, more than tray makes dense from a grid of {} bytes (2^27, or 16 a byte up to 2^30)",
+                       voxels, buf.size));
   out.values = VoxelGrid::zeros(int(d.n[0]), int(d.n[1]), int(d.n[2]), 1);
   std::fill(out.values.data.begin(), out.values.data.end(), out.background);  // what no tile covers
   d.values = &out.values.data;

@@ -7,7 +7,8 @@
 // offsets anywhere. tray therefore walks the tree itself: every offset is checked to land on a
 // whole node inside the grid's buffer before the node is read, the root's tiles must be
 // distinct, and only the parts of the tree over the grid's active box are visited, so the work
-// is bounded by the dense grid it fills (at most 2^27 voxels).
+// is bounded by the dense grid it fills (at most 2^27 voxels, or 16 for each byte of the grid
+// up to 2^30).
 #pragma once
 #include <optional>
 #include <string>

@@ -204,6 +204,7 @@ class PbrtBuilder : public PbrtTarget {
     Rgb average;
     int scene_texture = -1;
     bool constant = true;
+    int height_texture = -1;  // of noise: the unclamped values, for displacement (else scene_texture)
   };
   std::map<std::string, NamedTexture> m_float_textures, m_spectrum_textures;
   // Textured parameters read as their averages and not (yet) bound to their texture.

@@ -32,7 +32,7 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
   if (const Param* q = p.find("displacement")) {
     auto named = q->type == ParamType::kTexture ? m_float_textures.find(q->strings.at(0)) : m_float_textures.end();
     if (named != m_float_textures.end() && named->second.scene_texture >= 0)
-      bump_map = named->second.scene_texture;
+      bump_map = named->second.height_texture >= 0 ? named->second.height_texture : named->second.scene_texture;
     else
       float_value(p, "displacement", what);
   }

@@ -245,7 +245,17 @@ void PbrtBuilder::texture(Directive& d) {
     const Value& img = t.constant ? s : t;
     float k = (t.constant ? t : s).average.average();
     if (img.texture >= 0 && (t.constant || s.constant)) {
-      if (auto* it = std::get_if<ImageTexture>(&m_scene.textures[size_t(img.texture)])) {
+      if (const auto* n = std::get_if<NoiseTexture>(&m_scene.textures[size_t(img.texture)])) {
+        // Noise times a constant: the same pattern with a gain (and its unclamped heights).
+        NoiseTexture scaled = *n;
+        scaled.gain *= k;
+        out.scene_texture = int(m_scene.textures.size());
+        m_scene.textures.push_back(scaled);
+        scaled.clamp = false;
+        out.height_texture = int(m_scene.textures.size());
+        m_scene.textures.push_back(scaled);
+        out.average = texture_mean(m_scene.textures[size_t(out.scene_texture)]);
+      } else if (auto* it = std::get_if<ImageTexture>(&m_scene.textures[size_t(img.texture)])) {
         ImageTexture scaled = *it;
         auto texels = std::make_shared<std::vector<Rgb>>(*it->texels);
         for (Rgb& v : *texels) v = v * k;
@@ -264,15 +274,26 @@ void PbrtBuilder::texture(Directive& d) {
   } else if (cls == "checkerboard") {
     Value a = value("tex1", 1), b = value("tex2", 0);
     int dim = p.get_int("dimension", 2);
-    UvTransform uv;
-    bool mapped = uv_mapping(uv);
+    if (dim != 2 && dim != 3) pbrt_error(d.loc, fmt::format("{}: dimension {}; a checkerboard has 2 or 3", what, dim));
     out.average = (a.average + b.average) * 0.5f;
     out.constant = false;
-    if (dim == 2 && mapped && a.constant && b.constant) {
-      out.scene_texture = int(m_scene.textures.size());
-      m_scene.textures.push_back(CheckerboardTexture{a.average, b.average, uv});
-    } else if (mapped) {
-      averaged("the average of its two colours (tray's checkerboard is two-dimensional, of two colours)");
+    if (dim == 3) {
+      // Unit cubes of the space where the texture is defined (pbrt's 3D mapping).
+      if (a.constant && b.constant) {
+        out.scene_texture = int(m_scene.textures.size());
+        m_scene.textures.push_back(Checkerboard3DTexture{a.average, b.average, m_gs.ctm.inverse()});
+      } else {
+        averaged("the average of its two colours (tray's checkerboards are of two colours)");
+      }
+    } else {
+      UvTransform uv;
+      bool mapped = uv_mapping(uv);
+      if (mapped && a.constant && b.constant) {
+        out.scene_texture = int(m_scene.textures.size());
+        m_scene.textures.push_back(CheckerboardTexture{a.average, b.average, uv});
+      } else if (mapped) {
+        averaged("the average of its two colours (tray's checkerboards are of two colours)");
+      }
     }
   } else if (cls == "imagemap") {
     std::string file = p.get_string("filename", "");
@@ -337,12 +358,45 @@ void PbrtBuilder::texture(Directive& d) {
       averaged("the average of its corners (tray interpolates constant corners only)");
     }
   } else if (cls == "dots") {
-    out.average = (value("inside", 1).average + value("outside", 0).average) * 0.5f;
+    Value in = value("inside", 1), outside = value("outside", 0);
+    out.average = (in.average + outside.average) * 0.5f;
     out.constant = false;
     UvTransform uv;
-    uv_mapping(uv);
-    averaged("the average of its two colours");
-  } else if (cls == "fbm" || cls == "wrinkled" || cls == "windy" || cls == "marble" || cls == "ptex") {
+    const bool mapped = uv_mapping(uv);
+    if (mapped && in.constant && outside.constant) {
+      out.scene_texture = int(m_scene.textures.size());
+      m_scene.textures.push_back(DotsTexture{in.average, outside.average, uv});
+      out.average = texture_mean(m_scene.textures.back());
+    } else if (mapped) {
+      averaged("the average of its two colours (tray's dots are of two colours)");
+    }
+  } else if (cls == "fbm" || cls == "wrinkled" || cls == "windy" || cls == "marble") {
+    // Noise in the space where the texture is defined (pbrt's 3D mapping).
+    NoiseTexture n;
+    n.pattern = cls == "fbm" ? NoiseTexture::Pattern::kFbm
+                : cls == "wrinkled" ? NoiseTexture::Pattern::kWrinkled
+                : cls == "windy" ? NoiseTexture::Pattern::kWindy
+                                 : NoiseTexture::Pattern::kMarble;
+    n.to_texture = m_gs.ctm.inverse();
+    if (cls != "windy") {
+      n.octaves = p.get_int("octaves", 8);
+      n.omega = float(p.get_float("roughness", 0.5));
+      if (n.octaves < 1 || n.octaves > 32) pbrt_error(d.loc, fmt::format("{}: octaves must lie in 1..32", what));
+      if (!(std::fabs(n.omega) <= 1)) pbrt_error(d.loc, fmt::format("{}: roughness must lie in [-1, 1]", what));
+    }
+    if (cls == "marble") {
+      n.scale = float(p.get_float("scale", 1));
+      n.variation = float(p.get_float("variation", 0.2));
+      if (!std::isfinite(n.scale) || !std::isfinite(n.variation)) pbrt_error(d.loc, fmt::format("{}: scale and variation must be finite", what));
+    }
+    out.constant = false;
+    out.scene_texture = int(m_scene.textures.size());
+    m_scene.textures.push_back(n);
+    out.average = texture_mean(m_scene.textures.back());
+    n.clamp = false;  // heights for displacement go below 0
+    out.height_texture = int(m_scene.textures.size());
+    m_scene.textures.push_back(n);
+  } else if (cls == "ptex") {
     for (const Param& q : p.params) q.used = true;
     out.average = Rgb(0.5f);
     out.constant = false;

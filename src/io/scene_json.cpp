@@ -270,6 +270,15 @@ struct Loader {
     JsonObject o(j, at);
     if (name_out) *name_out = o.string("name");
     std::string type = o.string("type");
+    const bool solid = type == "noise" || type == "solid_checkerboard";
+    if (solid)
+      for (const char* key : {"scale", "offset"})
+        if (o.has(key)) o.at(key).fail("a solid texture takes a \"transform\" (of its pattern into the scene), not a (u, v) scale or offset");
+    // A solid texture's pattern is placed in the scene by its transform: world to texture space
+    // is the inverse.
+    Transform to_texture;
+    if (solid)
+      if (const Json* tr = o.optional("transform")) to_texture = read_transform(*tr, o.at("transform")).inverse();
     UvTransform uv;
     if (const Json* sc = o.optional("scale")) {
       if (sc->is_number()) {
@@ -317,8 +326,33 @@ struct Loader {
       t = b;
     } else if (type == "constant") {
       t = ConstantTexture{o.rgb("value", 0, 1)};
+    } else if (type == "dots" || type == "solid_checkerboard") {
+      // Two colours: inside and outside the dots, or of the two kinds of cube.
+      Rgb c[2] = {Rgb(1.0f), Rgb(0.0f)};
+      if (const Json* cs = o.optional("colors")) {
+        JsonPath cp = o.at("colors");
+        if (!cs->is_array() || cs->size() != 2) cp.fail("expected 2 colours");
+        for (int i = 0; i < 2; ++i) c[i] = read_rgb((*cs)[size_t(i)], cp.index(size_t(i)), 0, 1);
+      }
+      if (type == "dots")
+        t = DotsTexture{c[0], c[1], uv};
+      else
+        t = Checkerboard3DTexture{c[0], c[1], to_texture};
+    } else if (type == "noise") {
+      NoiseTexture n;
+      const std::string pattern = o.string("pattern", "fbm");
+      if (pattern == "fbm") n.pattern = NoiseTexture::Pattern::kFbm;
+      else if (pattern == "wrinkled") n.pattern = NoiseTexture::Pattern::kWrinkled;
+      else if (pattern == "windy") n.pattern = NoiseTexture::Pattern::kWindy;
+      else if (pattern == "marble") n.pattern = NoiseTexture::Pattern::kMarble;
+      else o.at("pattern").fail(fmt::format("unknown pattern \"{}\" (expected fbm, wrinkled, windy or marble)", pattern));
+      n.to_texture = to_texture;
+      n.octaves = int(o.integer("octaves", 8, 1, 32));
+      n.omega = float(o.number("roughness", 0.5, 0, 1));
+      n.variation = float(o.number("variation", 0.2, 0, 1e6));
+      t = n;
     } else {
-      o.at("type").fail(fmt::format("unknown texture type \"{}\" (expected image, checkerboard, bilerp or constant)", type));
+      o.at("type").fail(fmt::format("unknown texture type \"{}\" (expected image, checkerboard, bilerp, constant, dots, solid_checkerboard or noise)", type));
     }
     o.finish();
     scene.textures.push_back(std::move(t));
@@ -372,6 +406,10 @@ struct Loader {
             for (Rgb v : *x.texels) m = Rgb(std::max(m.r, v.r), std::max(m.g, v.g), std::max(m.b, v.b));
             return m;
           }
+          if constexpr (std::is_same_v<T, DotsTexture>)
+            return Rgb(std::max(x.inside.r, x.outside.r), std::max(x.inside.g, x.outside.g), std::max(x.inside.b, x.outside.b));
+          if constexpr (std::is_same_v<T, Checkerboard3DTexture>) return Rgb(std::max(x.a.r, x.b.r), std::max(x.a.g, x.b.g), std::max(x.a.b, x.b.b));
+          if constexpr (std::is_same_v<T, NoiseTexture>) return Rgb(x.clamp ? 1.0f : noise_texture_bound(x));
         },
         t);
   }
@@ -465,6 +503,13 @@ struct Loader {
     if (auto it = j.find("bump_map"); it != j.end()) {
       bump_map = int32_t(texture_field(*it, at.key("bump_map"), false));
       j.erase("bump_map");
+      // Noise heights go below 0: a bump map reads them unclamped (a copy of a named texture).
+      if (const auto* n = std::get_if<NoiseTexture>(&scene.textures[size_t(bump_map)]); n && n->clamp) {
+        NoiseTexture heights = *n;
+        heights.clamp = false;
+        bump_map = int32_t(scene.textures.size());
+        scene.textures.push_back(heights);
+      }
     }
     if (bump_map < 0 && j.contains("bump_scale")) at.key("bump_scale").fail("bump_scale needs a bump_map");
     JsonObject o(j, at);

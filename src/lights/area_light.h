@@ -29,10 +29,10 @@ struct AreaLight {
   std::span<const Texture> textures{};
   float mean_opacity = 1;  // the cut-out's opacity averaged over its texture
 
-  // Emitted radiance leaving a point with normal n and coordinates uv in direction w.
-  Rgb emitted(Vec3 n, Vec3 w, Vec2 uv) const {
+  // Emitted radiance leaving a point (its coordinates and position q) with normal n in direction w.
+  Rgb emitted(Vec3 n, Vec3 w, const TexturePoint& q) const {
     if (!faces(n, w)) return Rgb(0.0f);
-    return emission ? Le * eval_texture(*emission, uv) : Le;
+    return emission ? Le * eval_texture(*emission, q) : Le;
   }
   bool faces(Vec3 n, Vec3 w) const { return two_sided || dot(n, w) > 0; }
   // The radiance averaged over the surface (of a cut-out, times its mean opacity), which
@@ -57,8 +57,8 @@ struct AreaLight {
     Vec3 wi = d / std::sqrt(r2);
     float cos_l = std::fabs(dot(s.n, wi));
     if (cos_l == 0) return std::nullopt;
-    Rgb L = emitted(s.n, -wi, s.uv);
-    if (cut_out) L *= opacity(*cut_out, textures, s.uv);
+    Rgb L = emitted(s.n, -wi, TexturePoint{s.uv, s.p});
+    if (cut_out) L *= opacity(*cut_out, textures, TexturePoint{s.uv, s.p});
     if (L.is_black()) return std::nullopt;
     return LightSample{L, wi, s.p, s.n, s.pdf_area * r2 / cos_l, false, false};
   }
@@ -104,9 +104,9 @@ struct AreaLight {
     Vec3 ns = s.flip ? -n : n;
     Rgb L = Le;
     if (emission || cut_out) {
-      const Vec2 uv = s.param(p);
-      if (emission) L *= eval_texture(*emission, uv);
-      if (cut_out) L *= opacity(*cut_out, textures, uv);
+      const TexturePoint q{s.param(p), p};
+      if (emission) L *= eval_texture(*emission, q);
+      if (cut_out) L *= opacity(*cut_out, textures, q);
       if (L.is_black()) return std::nullopt;
     }
     return LightSample{L, wi, p, ns, uniform_cone_pdf(cos_max), false, false};

@@ -17,9 +17,9 @@ using Light = std::variant<PointLight, SpotLight, DirectionalLight, AreaLight, M
 
 // Radiance leaving an emitting surface point (of triangle `tri` for mesh lights, with surface
 // coordinates uv) toward w.
-inline Rgb surface_emitted(const Light& l, uint32_t tri, Vec3 ng, Vec3 w, Vec2 uv) {
-  if (auto* a = std::get_if<AreaLight>(&l)) return a->emitted(ng, w, uv);
-  if (auto* m = std::get_if<MeshLight>(&l)) return m->emitted(tri, ng, w, uv);
+inline Rgb surface_emitted(const Light& l, uint32_t tri, Vec3 ng, Vec3 w, const TexturePoint& q) {
+  if (auto* a = std::get_if<AreaLight>(&l)) return a->emitted(ng, w, q);
+  if (auto* m = std::get_if<MeshLight>(&l)) return m->emitted(tri, ng, w, q);
   return Rgb(0.0f);
 }
 

@@ -38,14 +38,14 @@ struct MeshLight {
   // `textures` set, each textured entry's texture_mean over its triangle.
   void finish(const Mesh& m);
 
-  Rgb emitted(uint32_t tri, Vec3 n, Vec3 w, Vec2 uv) const {
+  Rgb emitted(uint32_t tri, Vec3 n, Vec3 w, const TexturePoint& q) const {
     int32_t s = slot_of(tri);
     if (s < 0 || !(two_sided || dot(n, w) > 0)) return Rgb(0.0f);
-    return radiance_at(size_t(s), uv);
+    return radiance_at(size_t(s), q);
   }
-  Rgb radiance_at(size_t s, Vec2 uv) const {
+  Rgb radiance_at(size_t s, const TexturePoint& q) const {
     if (texture.empty() || texture[s] < 0) return radiance[s];
-    return radiance[s] * eval_texture((*textures)[size_t(texture[s])], uv);
+    return radiance[s] * eval_texture((*textures)[size_t(texture[s])], q);
   }
   // Entry s's radiance averaged over the surface (with its texture's mean, and of a cut-out
   // its mean opacity), which weighs its choice.

@@ -11,6 +11,7 @@
 
 #include "core/frame.h"
 #include "materials/brdf.h"
+#include "textures/texture.h"
 
 namespace tray {
 
@@ -101,9 +102,9 @@ class Material {
   bool textured() const { return m_binding_count > 0; }
   int binding_count() const { return m_binding_count; }
   const TextureBinding& binding(int i) const { return m_bindings[i]; }
-  // This material with its textured parameters set to the textures' values at uv.
+  // This material with its textured parameters set to the textures' values at q.
   template <typename Textures>
-  Material at(Vec2 uv, const Textures& textures) const;
+  Material at(const TexturePoint& q, const Textures& textures) const;
 
  private:
   // What every path vertex reads comes first, so that a one-component material is read from
@@ -214,12 +215,12 @@ bool set_roughness(M& m, TextureBinding::Param p, float alpha) {
 }
 
 template <typename Textures>
-Material Material::at(Vec2 uv, const Textures& textures) const {
+Material Material::at(const TexturePoint& q, const Textures& textures) const {
   Material m = *this;
   m.m_binding_count = 0;
   for (int i = 0; i < m_binding_count; ++i) {
     const TextureBinding& b = m_bindings[i];
-    Rgb v = eval_texture(textures[b.texture], uv);
+    Rgb v = eval_texture(textures[b.texture], q);
     MaterialComponent& c = m.m_components[b.component];
     if (b.param == TextureBinding::kWeight) {
       c.weight = v;

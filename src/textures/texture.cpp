@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/rng.h"
+#include "textures/noise.h"
+
 namespace tray {
 
 namespace {
@@ -58,9 +61,103 @@ float ImageTexture::eval_alpha(Vec2 st) const {
   return bilinear<float>(st, [&](size_t i) { return (*alpha)[i]; });
 }
 
+Rgb DotsTexture::eval(Vec2 st) const {
+  const Vec2 p = uv.apply(st);
+  const double fs = std::floor(double(p.x) + 0.5), ft = std::floor(double(p.y) + 0.5);
+  if (!(std::fabs(fs) < 1e7 && std::fabs(ft) < 1e7)) return outside;
+  const float s = float(fs), t = float(ft);
+  // Noise at points off the lattice (where it is 0): whether the square has a dot, and its shift.
+  if (perlin_noise(Vec3(s + 0.5f, t + 0.5f, 0.5f)) > 0) {
+    constexpr float kRadius = 0.35f, kShift = 0.5f - kRadius;
+    const float cs = s + kShift * perlin_noise(Vec3(s + 1.5f, t + 2.8f, 0.5f));
+    const float ct = t + kShift * perlin_noise(Vec3(s + 4.5f, t + 9.8f, 0.5f));
+    const float ds = p.x - cs, dt = p.y - ct;
+    if (ds * ds + dt * dt < kRadius * kRadius) return inside;
+  }
+  return outside;
+}
+
+Rgb Checkerboard3DTexture::eval(const TexturePoint& q) const {
+  const Vec3 p = to_texture.point(q.p);
+  const double f[3] = {std::floor(double(p.x)), std::floor(double(p.y)), std::floor(double(p.z))};
+  long parity = 0;
+  for (double x : f) {
+    if (!std::isfinite(x)) return a;
+    parity += long(std::fmod(x, 2.0));  // as the 2D checkerboard: no conversion of a huge floor
+  }
+  return (parity & 1) ? b : a;
+}
+
+Rgb NoiseTexture::eval(const TexturePoint& q) const {
+  const Vec3 p = to_texture.point(q.p);
+  Rgb v(0.0f);
+  switch (pattern) {
+    case Pattern::kFbm:
+      v = Rgb(fbm(p, omega, octaves));
+      break;
+    case Pattern::kWrinkled:
+      v = Rgb(turbulence(p, omega, octaves));
+      break;
+    case Pattern::kWindy:
+      v = Rgb(std::fabs(fbm(p * 0.1f, 0.5f, 3)) * fbm(p, 0.5f, 6));
+      break;
+    case Pattern::kMarble: {
+      // pbrt's nine colours of marble: t picks four consecutive ones, the control points of a cubic Bezier.
+      static constexpr float kColours[9][3] = {{.58f, .58f, .6f}, {.58f, .58f, .6f}, {.58f, .58f, .6f},
+                                               {.5f, .5f, .5f},   {.6f, .59f, .58f}, {.58f, .58f, .6f},
+                                               {.58f, .58f, .6f}, {.2f, .2f, .33f},  {.58f, .58f, .6f}};
+      const Vec3 ps = p * scale;
+      float t = 0.5f + 0.5f * std::sin(ps.y + variation * fbm(ps, omega, octaves));
+      if (!std::isfinite(t)) t = 0.5f;
+      constexpr int kSegments = 6;
+      const int first = std::clamp(int(t * kSegments), 0, kSegments - 1);
+      t = t * kSegments - float(first);
+      auto c = [&](int i) { return Rgb(kColours[first + i][0], kColours[first + i][1], kColours[first + i][2]); };
+      auto lerp = [&](const Rgb& x, const Rgb& y) { return x * (1 - t) + y * t; };
+      // de Casteljau's algorithm on the four control colours from `first`.
+      Rgb s0 = lerp(c(0), c(1)), s1 = lerp(c(1), c(2)), s2 = lerp(c(2), c(3));
+      s0 = lerp(s0, s1);
+      s1 = lerp(s1, s2);
+      v = lerp(s0, s1) * 1.5f;  // pbrt's extra contrast
+      break;
+    }
+  }
+  v = v * gain;
+  if (clamp) v = Rgb(std::clamp(v.r, 0.0f, 1.0f), std::clamp(v.g, 0.0f, 1.0f), std::clamp(v.b, 0.0f, 1.0f));
+  return v;
+}
+
+float noise_texture_bound(const NoiseTexture& t) { return std::fabs(t.gain) * noise_pattern_bound(t); }
+
+float noise_pattern_bound(const NoiseTexture& t) {
+  if (t.pattern == NoiseTexture::Pattern::kMarble) return 0.9f;
+  auto sum = [](float omega, int octaves) {
+    float s = 0, o = 1;
+    for (int i = 0; i < octaves; ++i) s += o, o *= std::fabs(omega);
+    return s + o;  // and turbulence's last term
+  };
+  if (t.pattern == NoiseTexture::Pattern::kWindy) return 1.05f * sum(0.5f, 3) * 1.05f * sum(0.5f, 6);
+  return 1.05f * sum(t.omega, t.octaves);
+}
+
 Rgb texture_mean(const Texture& t) {
   if (const auto* c = std::get_if<ConstantTexture>(&t)) return c->value;
   if (const auto* k = std::get_if<CheckerboardTexture>(&t)) return (k->a + k->b) * 0.5f;
+  if (const auto* k = std::get_if<Checkerboard3DTexture>(&t)) return (k->a + k->b) * 0.5f;
+  if (std::holds_alternative<NoiseTexture>(t) || std::holds_alternative<DotsTexture>(t)) {
+    // Procedural patterns: their mean over 4096 points of a span of 64 units (noise's features
+    // are a unit across), from a fixed seed so that every load gets the same mean.
+    Texture at_identity = t;
+    if (auto* n = std::get_if<NoiseTexture>(&at_identity)) n->to_texture = Transform();
+    if (auto* d = std::get_if<DotsTexture>(&at_identity)) d->uv = UvTransform{};
+    Pcg32 rng(0x5eed, 1);
+    Rgb sum(0.0f);
+    for (int i = 0; i < 4096; ++i) {
+      const Vec3 p(64 * rng.next_float(), 64 * rng.next_float(), 64 * rng.next_float());
+      sum += eval_texture(at_identity, TexturePoint{Vec2(p.x, p.y), p});
+    }
+    return sum * (1.0f / 4096);
+  }
   if (const auto* b = std::get_if<BilerpTexture>(&t)) {
     // Over the unit square of (u, v), which the transform may map anywhere: a 32 x 32 grid.
     Rgb sum(0.0f);

@@ -1,6 +1,9 @@
-// Textures: colour values that vary over a surface with its (u, v) coordinates. A constant, an
-// image (bilinearly filtered, repeating, with a scale and offset of the coordinates), a
-// procedural checkerboard, or four corner colours interpolated bilinearly. Images are stored linear (sRGB files are decoded when loaded).
+// Textures: colour values that vary over a surface with its (u, v) coordinates or, for solid
+// textures, with the position in space. A constant, an image (bilinearly filtered, repeating,
+// with a scale and offset of the coordinates), a procedural checkerboard (of squares or of
+// cubes), four corner colours interpolated bilinearly, polka dots, and patterns of Perlin noise
+// (pbrt's fbm, wrinkled, windy and marble). Images are stored linear (sRGB files are decoded
+// when loaded).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -8,9 +11,19 @@
 #include <variant>
 #include <vector>
 
+#include "core/transform.h"
 #include "core/vec.h"
 
 namespace tray {
+
+// Where a texture is looked up: the surface coordinates and the point in world space. From
+// coordinates alone (for surface textures; solid ones then see the origin).
+struct TexturePoint {
+  Vec2 uv;
+  Vec3 p{0.0f};
+  TexturePoint(Vec2 uv_, Vec3 p_) : uv(uv_), p(p_) {}
+  TexturePoint(Vec2 uv_) : uv(uv_) {}  // NOLINT: implicit, for surface textures
+};
 
 struct UvTransform {
   Vec2 scale{1, 1}, offset{0, 0};
@@ -78,18 +91,82 @@ struct BilerpTexture {
   float eval_alpha(Vec2 st) const { return eval(st).average(); }
 };
 
-using Texture = std::variant<ConstantTexture, ImageTexture, CheckerboardTexture, BilerpTexture>;
+// Polka dots on the unit squares of the transformed coordinates (pbrt's "dots"): a square
+// holds a dot where noise at its centre is positive, of radius 0.35, shifted by noise.
+struct DotsTexture {
+  Rgb inside{1.0f}, outside{0.0f};
+  UvTransform uv;
+  Rgb eval(Vec2 st) const;
+  float eval_alpha(Vec2 st) const { return eval(st).average(); }
+};
+
+// Solid textures: functions of the point in texture space (`to_texture` maps world space there,
+// the space where the texture was defined). Unit cubes of alternating colours, a 3D
+// checkerboard:
+struct Checkerboard3DTexture {
+  Rgb a{1.0f}, b{0.0f};
+  Transform to_texture;
+  Rgb eval(const TexturePoint& q) const;
+  float eval_alpha(const TexturePoint& q) const { return eval(q).average(); }
+};
+
+// Patterns of Perlin noise (textures/noise.h), as pbrt-v4 defines them (section 10.6):
+// fbm(p); wrinkled, turbulence(p); windy, |fbm(p / 10, 3 octaves)| fbm(p, 6 octaves); marble,
+// veins of sin(y + variation fbm(p)) coloured by pbrt's spline of nine greys and blues, p
+// scaled by `scale`; all times `gain`. Values are grey but marble's; `clamp` keeps them in [0, 1] (reflectances
+// and weights), off for heights of bump maps, which noise makes negative half the time.
+struct NoiseTexture {
+  enum class Pattern : uint8_t { kFbm, kWrinkled, kWindy, kMarble };
+  Pattern pattern = Pattern::kFbm;
+  Transform to_texture;
+  int octaves = 8;
+  float omega = 0.5f;  // pbrt's "roughness": each octave's weight relative to the one before
+  float scale = 1, variation = 0.2f;  // marble
+  float gain = 1;  // multiplies the value (pbrt's "scale" texture of a noise texture)
+  bool clamp = true;
+  Rgb eval(const TexturePoint& q) const;
+  float eval_alpha(const TexturePoint& q) const { return eval(q).average(); }
+};
+
+// A bound on |value| of an unclamped noise texture: improved noise stays within about 1.04 (and
+// the marble's colours within 1.5 x 0.6).
+float noise_texture_bound(const NoiseTexture& t);
+float noise_pattern_bound(const NoiseTexture& t);  // the same before the gain
+
+using Texture = std::variant<ConstantTexture, ImageTexture, CheckerboardTexture, BilerpTexture, DotsTexture, Checkerboard3DTexture,
+                             NoiseTexture>;
 
 // The texture's mean over the unit square of (u, v): the texels' mean for images.
 Rgb texture_mean(const Texture& t);
 // The mean of eval_texture_alpha over the texture (an image's alpha channel when it has one).
 float texture_alpha_mean(const Texture& t);
 
-inline Rgb eval_texture(const Texture& t, Vec2 uv) { return std::visit([&](const auto& x) { return x.eval(uv); }, t); }
+// Solid textures read the point, the others the surface coordinates.
+inline Rgb eval_texture(const Texture& t, const TexturePoint& q) {
+  return std::visit(
+      [&](const auto& x) {
+        if constexpr (requires { x.eval(q); })
+          return x.eval(q);
+        else
+          return x.eval(q.uv);
+      },
+      t);
+}
 // A texture as a cut-out mask: an image's alpha channel, or else the average of its colour
 // (grey masks, pbrt's float textures).
-inline float eval_texture_alpha(const Texture& t, Vec2 uv) {
-  return std::visit([&](const auto& x) { return x.eval_alpha(uv); }, t);
+inline float eval_texture_alpha(const Texture& t, const TexturePoint& q) {
+  return std::visit(
+      [&](const auto& x) {
+        if constexpr (requires { x.eval_alpha(q); })
+          return x.eval_alpha(q);
+        else
+          return x.eval_alpha(q.uv);
+      },
+      t);
+}
+// Whether the texture varies in space rather than over the surface's (u, v).
+inline bool is_solid_texture(const Texture& t) {
+  return std::holds_alternative<Checkerboard3DTexture>(t) || std::holds_alternative<NoiseTexture>(t);
 }
 
 }  // namespace tray

@@ -171,6 +171,11 @@ TEST(NanoVdb, DamagedFilesAreErrorsNamingTheFile) {
   EXPECT_TRUE(has(error_of(write_bytes(dir / "twice.nvdb", twice)), "the same tile twice"));
   const int32_t huge = 1 << 24;
   EXPECT_TRUE(has(error_of(patched("huge.nvdb", root_at + 12, &huge, 4)), "at most 2^20 are read"));
+  // 2^28 voxels from a grid of a few hundred kilobytes: more than 16 a byte.
+  int32_t wide_box[3];
+  std::memcpy(wide_box, &good[root_at], 12);
+  wide_box[0] += 1023, wide_box[1] += 511, wide_box[2] += 511;
+  EXPECT_TRUE(has(error_of(patched("wide.nvdb", root_at + 12, wide_box, 12)), "more than tray makes dense from a grid of"));
   const uint32_t table = 1u << 30;
   EXPECT_TRUE(has(error_of(patched("table.nvdb", root_at + 24, &table, 4)), "runs past the grid's bytes"));
   const uint64_t claim = uint64_t(1) << 33;  // a ZIP grid claiming 8 GiB from a few kilobytes

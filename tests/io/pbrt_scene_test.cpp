@@ -9,6 +9,7 @@
 #include "io/image_io.h"
 #include "io/pbrt_spectrum.h"
 #include "io/pbrt_test_util.h"
+#include "textures/noise.h"
 #include "materials/fresnel.h"
 
 namespace tray {
@@ -757,6 +758,59 @@ Shape "sphere"
   EXPECT_TRUE(l.scene.materials[l.scene.shapes[2].material].textured());
   EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
   EXPECT_NE(error("WorldBegin\nMaterial \"diffuse\" \"texture reflectance\" \"none\"").find("no texture named \"none\""), std::string::npos);
+}
+
+// Noise textures and 3D checkerboards are solid patterns of the space where they are defined;
+// dots are polka dots in (u, v). A noise texture is a clamped reflectance where a colour is
+// bound and unclamped heights where it displaces.
+TEST_F(PbrtScene, ProceduralTexturesAreTraysSolidAndDotTextures) {
+  PbrtLoad l = load(R"(WorldBegin
+AttributeBegin
+  Translate 5 0 0
+  Texture "n" "float" "fbm" "integer octaves" 4 "float roughness" 0.6
+  Texture "w" "float" "wrinkled"
+  Texture "m" "spectrum" "marble" "float scale" 2 "float variation" 0.5
+  Texture "c" "spectrum" "checkerboard" "integer dimension" 3 "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
+  Texture "v" "float" "windy"
+AttributeEnd
+Texture "d" "spectrum" "dots" "rgb inside" [1 1 0] "rgb outside" [0 0 0] "float uscale" 4 "float vscale" 4
+Material "diffuse" "texture reflectance" "c"
+Shape "sphere"
+Material "diffuse" "texture reflectance" "m" "texture displacement" "n"
+Shape "sphere"
+Material "diffuse" "texture reflectance" "d"
+Shape "sphere"
+Material "conductor" "texture roughness" "w"
+Shape "sphere"
+Material "diffuse" "texture displacement" "v"
+Shape "sphere"
+)");
+  EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
+  auto mat = [&](size_t i) -> const Material& { return l.scene.materials[l.scene.shapes[i].material]; };
+  auto albedo = [&](size_t i, Vec3 p) {
+    return std::get<Lambertian>(mat(i).at(TexturePoint{Vec2(0.3f, 0.3f), p}, l.scene.textures).component(0).brdf).albedo;
+  };
+  EXPECT_EQ(albedo(0, Vec3(5.5f, 0.5f, 0.5f)), Rgb(1, 0, 0));  // texture space is world space minus (5, 0, 0)
+  EXPECT_EQ(albedo(0, Vec3(6.5f, 0.5f, 0.5f)), Rgb(0, 0, 1));
+  EXPECT_EQ(albedo(0, Vec3(0.5f, 0.5f, 0.5f)), Rgb(0, 0, 1));
+  NoiseTexture marble;
+  marble.pattern = NoiseTexture::Pattern::kMarble;
+  marble.to_texture = Transform::translate(Vec3(-5, 0, 0));
+  marble.scale = 2, marble.variation = 0.5f;
+  const Vec3 p(1.3f, 2.1f, -0.7f);
+  EXPECT_EQ(albedo(1, p), marble.eval(TexturePoint{Vec2(0, 0), p}));
+  ASSERT_GE(mat(1).bump_map(), 0);
+  const float h = eval_texture(l.scene.textures[size_t(mat(1).bump_map())], TexturePoint{Vec2(0, 0), p}).r;
+  EXPECT_FLOAT_EQ(h, fbm(p - Vec3(5, 0, 0), 0.6f, 4));
+  // Dots: yellow or black, by (u, v) alone.
+  const Rgb dot = albedo(2, Vec3(0.0f));
+  EXPECT_TRUE(dot == Rgb(1, 1, 0) || dot == Rgb(0.0f));
+  EXPECT_EQ(albedo(2, Vec3(7, 8, 9)), dot);
+  // A roughness texture of turbulence, per point.
+  EXPECT_TRUE(mat(3).textured());
+  ASSERT_GE(mat(4).bump_map(), 0);
+  EXPECT_NE(error("WorldBegin\nTexture \"x\" \"float\" \"fbm\" \"integer octaves\" 0\n").find("octaves must lie in 1..32"), std::string::npos);
+  EXPECT_NE(error("WorldBegin\nTexture \"x\" \"float\" \"checkerboard\" \"integer dimension\" 4\n").find("dimension 4"), std::string::npos);
 }
 
 TEST_F(PbrtScene, RoughnessTextures) {

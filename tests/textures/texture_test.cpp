@@ -5,7 +5,9 @@
 #include "core/error.h"
 #include "io/image_io.h"
 #include "test_util.h"
+#include "textures/noise.h"
 #include "textures/texture.h"
+#include "core/rng.h"
 
 namespace tray {
 namespace {
@@ -275,6 +277,42 @@ TEST(Texture, BilerpInterpolatesItsCorners) {
   EXPECT_EQ(eval_texture(scene.textures.at(0), Vec2(0.5f, 0)), Rgb(1, 0, 0));
 }
 
+// JSON solid textures: placed by their transform; noise read unclamped as a bump map.
+TEST(Texture, JsonSolidTexturesArePlacedByTheirTransform) {
+  Scene scene = parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "textures": [{"name": "cubes", "type": "solid_checkerboard", "colors": [[1, 0, 0], 0], "transform": {"scale": 2}},
+                 {"name": "stone", "type": "noise", "pattern": "marble", "variation": 0.7, "octaves": 5, "transform": {"translate": [1, 0, 0]}},
+                 {"name": "spots", "type": "dots", "colors": [1, 0], "scale": 10}],
+    "materials": [{"name": "m", "type": "lambertian", "albedo": {"texture": "cubes"}},
+                  {"name": "s", "type": "lambertian", "albedo": {"texture": "stone"},
+                   "bump_map": {"type": "noise", "transform": {"scale": 0.1}}, "bump_scale": 0.01}]})", "t.json");
+  const Texture& cubes = scene.textures.at(0);
+  EXPECT_EQ(eval_texture(cubes, TexturePoint{Vec2(0, 0), Vec3(1.5f, 0.5f, 0.5f)}), Rgb(1, 0, 0));  // cubes of 2 units
+  EXPECT_EQ(eval_texture(cubes, TexturePoint{Vec2(0, 0), Vec3(2.5f, 0.5f, 0.5f)}), Rgb(0.0f));
+  const auto& stone = std::get<NoiseTexture>(scene.textures.at(1));
+  EXPECT_EQ(stone.pattern, NoiseTexture::Pattern::kMarble);
+  EXPECT_EQ(stone.octaves, 5);
+  EXPECT_FLOAT_EQ(stone.variation, 0.7f);
+  EXPECT_EQ(stone.to_texture.point(Vec3(1, 2, 3)), Vec3(0, 2, 3));
+  EXPECT_TRUE(std::holds_alternative<DotsTexture>(scene.textures.at(2)));
+  const Material& s = scene.materials.at(1);
+  ASSERT_GE(s.bump_map(), 0);
+  const auto& bump = std::get<NoiseTexture>(scene.textures.at(size_t(s.bump_map())));
+  EXPECT_FALSE(bump.clamp);
+  const Vec3 p(0.37f, 0.81f, -0.2f);
+  EXPECT_NEAR(bump.eval(TexturePoint{Vec2(0, 0), p}).r, fbm(p * 10.0f, 0.5f, 8), 1e-5f);  // heights below 0 kept
+  auto error = [](const std::string& texture) {
+    return test::input_error_of([&] {
+      parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}}, "textures": [)" + texture + "]}", "t.json");
+    });
+  };
+  EXPECT_NE(error(R"({"name": "n", "type": "noise", "scale": 2})").find("textures[0].scale: a solid texture takes a \"transform\""),
+            std::string::npos);
+  EXPECT_NE(error(R"({"name": "n", "type": "noise", "pattern": "plaid"})").find("unknown pattern \"plaid\""), std::string::npos);
+  EXPECT_NE(error(R"({"name": "n", "type": "checkerboard", "transform": {"scale": 2}})").find("textures[0].transform: unknown key"),
+            std::string::npos);
+}
+
 TEST(Texture, ConductorReflectanceIsTexturable) {
   Scene scene = parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
     "textures": [{"name": "r", "type": "checkerboard", "colors": [[0.9, 0.6, 0.2], 0.3]}],
@@ -351,6 +389,65 @@ TEST(Texture, ConstantEmissionTexturesGiveTheBitsOfTheirProduct) {
     }
     EXPECT_GT(lit, 0);
   }
+}
+
+// Solid textures read the world point through the transform into texture space.
+TEST(Texture, SolidCheckerboardsAlternateInUnitCubesOfTextureSpace) {
+  Checkerboard3DTexture c{Rgb(1.0f), Rgb(0.0f), Transform::translate(Vec3(-10, 0, 0))};
+  EXPECT_EQ(eval_texture(Texture(c), TexturePoint{Vec2(0, 0), Vec3(10.5f, 0.5f, 0.5f)}).r, 1.0f);
+  EXPECT_EQ(eval_texture(Texture(c), TexturePoint{Vec2(0, 0), Vec3(11.5f, 0.5f, 0.5f)}).r, 0.0f);
+  EXPECT_EQ(eval_texture(Texture(c), TexturePoint{Vec2(0, 0), Vec3(11.5f, -0.5f, 0.5f)}).r, 1.0f);
+  EXPECT_EQ(eval_texture(Texture(c), TexturePoint{Vec2(0, 0), Vec3(10.5f, 0.5f, -2.5f)}).r, 0.0f);
+  EXPECT_EQ(eval_texture(Texture(c), TexturePoint{Vec2(0, 0), Vec3(1e30f, 0.5f, 0.5f)}).r, 1.0f);  // huge: even
+  EXPECT_TRUE(is_solid_texture(Texture(c)));
+  EXPECT_FALSE(is_solid_texture(Texture(ConstantTexture{Rgb(1.0f)})));
+}
+
+TEST(Texture, NoisePatternsAreClampedReflectancesOrRawHeights) {
+  NoiseTexture n;
+  n.to_texture = Transform::scale(Vec3(3.0f));
+  Pcg32 rng(9, 1);
+  int below = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(rng.next_float(), rng.next_float(), rng.next_float());
+    const Rgb clamped = n.eval(TexturePoint{Vec2(0, 0), p});
+    NoiseTexture raw = n;
+    raw.clamp = false;
+    const float h = raw.eval(TexturePoint{Vec2(0, 0), p}).r;
+    EXPECT_FLOAT_EQ(h, fbm(p * 3.0f, 0.5f, 8));
+    EXPECT_EQ(clamped.r, std::clamp(h, 0.0f, 1.0f));
+    EXPECT_LE(std::fabs(h), noise_texture_bound(raw));
+    below += h < 0;
+  }
+  EXPECT_GT(below, 400);  // heights are negative about half the time
+  // Marble: pbrt's greys and blues, never beyond 1.5 times the spline's 0.6.
+  n.pattern = NoiseTexture::Pattern::kMarble;
+  n.clamp = false;
+  for (int i = 0; i < 2000; ++i) {
+    const Rgb c = n.eval(TexturePoint{Vec2(0, 0), Vec3(rng.next_float(), rng.next_float(), rng.next_float()) * 10.0f});
+    EXPECT_GE(std::min({c.r, c.g, c.b}), 0.2f * 1.5f - 1e-5f);
+    EXPECT_LE(c.max(), 0.9f + 1e-5f);
+    EXPECT_GE(c.b, c.r - 0.03f - 1e-5f);  // blue-grey: never warmer than 1.5 times its one warm grey (0.6, 0.59, 0.58)
+  }
+  // The mean of a pattern is sampled over space: wrinkled turbulence is positive.
+  n.pattern = NoiseTexture::Pattern::kWrinkled;
+  EXPECT_GT(texture_mean(Texture(n)).r, 0.2f);
+}
+
+TEST(Texture, DotsAreEitherColourAndCoverAFractionOfTheSquares) {
+  DotsTexture d{Rgb(1, 0, 0), Rgb(0, 0, 1), UvTransform{Vec2(8, 8), Vec2(0, 0)}};
+  int inside = 0;
+  const int n = 256;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Rgb c = d.eval(Vec2((float(i) + 0.5f) / n, (float(j) + 0.5f) / n));
+      EXPECT_TRUE(c == Rgb(1, 0, 0) || c == Rgb(0, 0, 1));
+      inside += c.r > 0;
+    }
+  // A dot of radius 0.35 (area 0.385) in the squares whose noise is positive, about half.
+  const double fraction = double(inside) / (n * n);
+  EXPECT_GT(fraction, 0.05);
+  EXPECT_LT(fraction, 0.39);
 }
 
 }  // namespace

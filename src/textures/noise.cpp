@@ -1,0 +1,77 @@
+#include "textures/noise.h"
+
+#include <cmath>
+#include <cstdint>
+
+namespace tray {
+namespace {
+
+// Perlin's permutation of 0..255 (the table of his reference implementation), repeated so
+// that a lattice coordinate plus one plus an earlier hash stays inside.
+constexpr uint8_t kPerm[256] = {
+    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,  103, 30,  69,  142,
+    8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,  0,   26,  197, 62,  94,  252, 219, 203,
+    117, 35,  11,  32,  57,  177, 33,  88,  237, 149, 56,  87,  174, 20,  125, 136, 171, 168, 68,  175, 74,  165,
+    71,  134, 139, 48,  27,  166, 77,  146, 158, 231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,
+    55,  46,  245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187, 208, 89,
+    18,  169, 200, 196, 135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186, 3,   64,  52,  217, 226, 250,
+    124, 123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212, 207, 206, 59,  227, 47,  16,  58,  17,  182, 189,
+    28,  42,  223, 183, 170, 213, 119, 248, 152, 2,   44,  154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,
+    129, 22,  39,  253, 19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,  228, 251, 34,
+    242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,  145, 235, 249, 14,  239, 107, 49,  192, 214, 31,
+    181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,  222, 114,
+    67,  29,  24,  72,  243, 141, 128, 195, 78,  66,  215, 61,  156, 180};
+
+int perm(int i) { return kPerm[i & 255]; }
+
+// The gradient at lattice point (x, y, z), one of 12 edge directions of a cube (4 twice),
+// dotted with the offset (dx, dy, dz) from that point.
+float grad(int x, int y, int z, float dx, float dy, float dz) {
+  const int h = perm(perm(perm(x) + y) + z) & 15;
+  const float u = h < 8 || h == 12 || h == 13 ? dx : dy;
+  const float v = h < 4 || h == 12 || h == 13 ? dy : dz;
+  return ((h & 1) ? -u : u) + ((h & 2) ? -v : v);
+}
+
+float weight(float t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+float lerp(float t, float a, float b) { return a + t * (b - a); }
+
+}  // namespace
+
+float perlin_noise(Vec3 p) {
+  // A coordinate beyond float's exact integers (or not finite) has no fraction left: 0.
+  const double fx = std::floor(double(p.x)), fy = std::floor(double(p.y)), fz = std::floor(double(p.z));
+  if (!(std::fabs(fx) < 1e7 && std::fabs(fy) < 1e7 && std::fabs(fz) < 1e7)) return 0;
+  const float dx = float(double(p.x) - fx), dy = float(double(p.y) - fy), dz = float(double(p.z) - fz);
+  const int ix = int(fx) & 255, iy = int(fy) & 255, iz = int(fz) & 255;
+  const float w000 = grad(ix, iy, iz, dx, dy, dz), w100 = grad(ix + 1, iy, iz, dx - 1, dy, dz);
+  const float w010 = grad(ix, iy + 1, iz, dx, dy - 1, dz), w110 = grad(ix + 1, iy + 1, iz, dx - 1, dy - 1, dz);
+  const float w001 = grad(ix, iy, iz + 1, dx, dy, dz - 1), w101 = grad(ix + 1, iy, iz + 1, dx - 1, dy, dz - 1);
+  const float w011 = grad(ix, iy + 1, iz + 1, dx, dy - 1, dz - 1), w111 = grad(ix + 1, iy + 1, iz + 1, dx - 1, dy - 1, dz - 1);
+  const float wx = weight(dx), wy = weight(dy), wz = weight(dz);
+  const float y0 = lerp(wy, lerp(wx, w000, w100), lerp(wx, w010, w110));
+  const float y1 = lerp(wy, lerp(wx, w001, w101), lerp(wx, w011, w111));
+  return lerp(wz, y0, y1);
+}
+
+float fbm(Vec3 p, float omega, int octaves) {
+  float sum = 0, lambda = 1, o = 1;
+  for (int i = 0; i < octaves; ++i) {
+    sum += o * perlin_noise(p * lambda);
+    lambda *= 1.99f;
+    o *= omega;
+  }
+  return sum;
+}
+
+float turbulence(Vec3 p, float omega, int octaves) {
+  float sum = 0, lambda = 1, o = 1;
+  for (int i = 0; i < octaves; ++i) {
+    sum += o * std::fabs(perlin_noise(p * lambda));
+    lambda *= 1.99f;
+    o *= omega;
+  }
+  return sum + o * 0.2f;
+}
+
+}  // namespace tray

@@ -1,0 +1,69 @@
+// Perlin noise and its octave sums: zero on the lattice, bounded, smooth, of mean zero and
+// period 256; fbm and turbulence as sums of it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rng.h"
+#include "textures/noise.h"
+
+namespace tray {
+namespace {
+
+TEST(PerlinNoise, IsZeroOnTheLatticeAndBoundedBetween) {
+  for (int x = -300; x <= 300; x += 7)
+    for (int y = -5; y <= 5; ++y)
+      for (int z = -3; z <= 3; ++z) EXPECT_EQ(perlin_noise(Vec3(float(x), float(y), float(z))), 0.0f);
+  Pcg32 rng(1, 1);
+  float lo = 0, hi = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const float v = perlin_noise(Vec3(rng.next_float(), rng.next_float(), rng.next_float()) * 200.0f - Vec3(100.0f));
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  // Improved noise reaches about +-1 (each gradient has two unit components).
+  EXPECT_GT(hi, 0.6f);
+  EXPECT_LT(lo, -0.6f);
+  EXPECT_LE(hi, 1.1f);
+  EXPECT_GE(lo, -1.1f);
+}
+
+// Mean zero: the gradients' signs are symmetric. Points far apart are nearly independent, so
+// the sample mean's standard error comes from the sample variance.
+TEST(PerlinNoise, AveragesZero) {
+  Pcg32 rng(2, 1);
+  const int n = 200000;
+  double sum = 0, sum2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double v = perlin_noise(Vec3(rng.next_float(), rng.next_float(), rng.next_float()) * 256.0f);
+    sum += v, sum2 += v * v;
+  }
+  const double mean = sum / n, var = sum2 / n - mean * mean;
+  EXPECT_GT(var, 0.01);
+  EXPECT_LT(std::fabs(mean), 4 * std::sqrt(var / n));
+}
+
+TEST(PerlinNoise, IsSmoothAndRepeatsEvery256) {
+  Pcg32 rng(3, 1);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p = Vec3(rng.next_float(), rng.next_float(), rng.next_float()) * 50.0f;
+    // Its gradient is at most a few units: a step of 1e-3 moves it by less than 1e-2.
+    EXPECT_LT(std::fabs(perlin_noise(p + Vec3(1e-3f, 0, 0)) - perlin_noise(p)), 1e-2f);
+    EXPECT_NEAR(perlin_noise(p + Vec3(256, -512, 256)), perlin_noise(p), 1e-4f);
+  }
+  // Far beyond float's integers, and not finite: no fraction is left, 0.
+  EXPECT_EQ(perlin_noise(Vec3(1e30f, 0.5f, 0.5f)), 0.0f);
+  EXPECT_EQ(perlin_noise(Vec3(std::nanf(""), 0.5f, 0.5f)), 0.0f);
+}
+
+TEST(PerlinNoise, FbmAndTurbulenceSumOctaves) {
+  Pcg32 rng(4, 1);
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 p = Vec3(rng.next_float(), rng.next_float(), rng.next_float()) * 20.0f;
+    EXPECT_EQ(fbm(p, 0.5f, 1), perlin_noise(p));
+    EXPECT_FLOAT_EQ(fbm(p, 0.3f, 2), perlin_noise(p) + 0.3f * perlin_noise(p * 1.99f));
+    EXPECT_FLOAT_EQ(turbulence(p, 0.3f, 2), std::fabs(perlin_noise(p)) + 0.3f * std::fabs(perlin_noise(p * 1.99f)) + 0.09f * 0.2f);
+  }
+}
+
+}  // namespace
+}  // namespace tray
