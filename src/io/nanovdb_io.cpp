@@ -37,6 +37,24 @@ using RootTile = RootData::Tile;
 using UpperData = nanovdb::NanoUpper<float>::DataType;
 using LowerData = nanovdb::NanoLower<float>::DataType;
 using LeafData = nanovdb::NanoLeaf<float>::DataType;
+// Quantised grids differ from float grids in their leaves only (their internal nodes and
+// root hold float tiles): codes of 4, 8, 16 bits, or a width of each leaf's own (FpN), times
+// the leaf's quantum, plus its minimum.
+using LeafFp4 = nanovdb::NanoLeaf<nanovdb::Fp4>::DataType;
+using LeafFp8 = nanovdb::NanoLeaf<nanovdb::Fp8>::DataType;
+using LeafFp16 = nanovdb::NanoLeaf<nanovdb::Fp16>::DataType;
+using LeafFpN = nanovdb::NanoLeaf<nanovdb::FpN>::DataType;
+static_assert(sizeof(nanovdb::NanoUpper<nanovdb::Fp16>::DataType) == sizeof(UpperData) &&
+                  sizeof(nanovdb::NanoLower<nanovdb::FpN>::DataType) == sizeof(LowerData) &&
+                  sizeof(nanovdb::NanoRoot<nanovdb::Fp8>::DataType) == sizeof(RootData),
+              "quantised grids share the float grids' internal nodes");
+
+bool readable_type(uint32_t t) {
+  using nanovdb::GridType;
+  return t == uint32_t(GridType::Float) || t == uint32_t(GridType::Fp4) || t == uint32_t(GridType::Fp8) ||
+         t == uint32_t(GridType::Fp16) || t == uint32_t(GridType::FpN);
+}
+constexpr const char* kReadableTypes = "32-bit floats (\"float\") or their quantised forms (\"Float4\", \"Float8\", \"Float16\", \"FloatN\")";
 
 uint16_t u16_at(const unsigned char* p) { return uint16_t(p[0] | p[1] << 8); }
 uint32_t u32_at(const unsigned char* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
@@ -83,6 +101,7 @@ struct Dense {
 class TreeReader {
  public:
   TreeReader(const std::string& path, const std::string& grid, const AlignedBuffer& buf) : m_path(path), m_grid(grid), m_buf(buf) {}
+  nanovdb::GridType type = nanovdb::GridType::Float;
 
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(fmt::format("{}: error: grid \"{}\": {}", m_path, m_grid, what));
@@ -121,14 +140,39 @@ class TreeReader {
         }
   }
 
-  void leaf(const LeafData* leaf, const int64_t o[3], const Dense& d) const {
+  // The leaf at base + rel, of origin o: its values at the points of the dense box.
+  void leaf(int64_t base, int64_t rel, const int64_t o[3], const Dense& d) const {
     int64_t a[3], b[3];
     if (!d.clip(o, 8, a, b)) return;
-    for (int64_t x = a[0]; x <= b[0]; ++x)
-      for (int64_t y = a[1]; y <= b[1]; ++y)
-        for (int64_t z = a[2]; z <= b[2]; ++z)
-          (*d.values)[size_t(((z - d.lo[2]) * d.n[1] + (y - d.lo[1])) * d.n[0] + (x - d.lo[0]))] =
-              leaf->mValues[((x - o[0]) << 6) | ((y - o[1]) << 3) | (z - o[2])];
+    auto copy = [&](auto&& value) {
+      for (int64_t x = a[0]; x <= b[0]; ++x)
+        for (int64_t y = a[1]; y <= b[1]; ++y)
+          for (int64_t z = a[2]; z <= b[2]; ++z)
+            (*d.values)[size_t(((z - d.lo[2]) * d.n[1] + (y - d.lo[1])) * d.n[0] + (x - d.lo[0]))] =
+                value(uint32_t(((x - o[0]) << 6) | ((y - o[1]) << 3) | (z - o[2])));
+    };
+    using nanovdb::GridType;
+    if (type == GridType::Float) {
+      const LeafData* l = node_at<LeafData>(base, rel, "leaf");
+      copy([&](uint32_t i) { return l->mValues[i]; });
+    } else if (type == GridType::Fp4) {
+      const LeafFp4* l = node_at<LeafFp4>(base, rel, "leaf");
+      copy([&](uint32_t i) { return l->getValue(i); });
+    } else if (type == GridType::Fp8) {
+      const LeafFp8* l = node_at<LeafFp8>(base, rel, "leaf");
+      copy([&](uint32_t i) { return l->getValue(i); });
+    } else if (type == GridType::Fp16) {
+      const LeafFp16* l = node_at<LeafFp16>(base, rel, "leaf");
+      copy([&](uint32_t i) { return l->getValue(i); });
+    } else {
+      // FpN: the leaf's header, then 512 codes of 1, 2, 4, 8 or 16 bits (its flags' top bits).
+      const LeafFpN* l = node_at<LeafFpN>(base, rel, "leaf");
+      const int width_log2 = l->mFlags >> 5;
+      if (width_log2 > 4) fail(fmt::format("a leaf of codes {} bits wide; FloatN leaves have 1 to 16", 1 << width_log2));
+      const uint64_t end = uint64_t(offset_of(l)) + sizeof(LeafFpN) + (uint64_t(1) << width_log2) * 64;
+      if (end > m_buf.size) fail("a leaf's codes run past the grid's bytes");
+      copy([&](uint32_t i) { return l->getValue(i); });
+    }
   }
 
   void fill(const Dense& d, const RootData* root, const RootTile* tiles, uint32_t count) const {
@@ -146,7 +190,7 @@ class TreeReader {
       internal<UpperData, 5, 128>(upper, o, d, [&](int64_t base, int64_t rel, const int64_t* co) {
         const LowerData* lower = node_at<LowerData>(base, rel, "node of 16^3 children");
         internal<LowerData, 4, 8>(lower, co, d, [&](int64_t base2, int64_t rel2, const int64_t* co2) {
-          leaf(node_at<LeafData>(base2, rel2, "leaf"), co2, d);
+          leaf(base2, rel2, co2, d);
         });
       });
     }
@@ -167,8 +211,9 @@ NanoVdbGrid dense_grid(const std::string& path, const std::string& name, const A
   if (grid->mMagic != NANOVDB_MAGIC_NUMBER) r.fail("the grid's bytes do not begin with NanoVDB's magic number");
   if (grid->mVersion.getMajor() != NANOVDB_MAJOR_VERSION_NUMBER)
     r.fail(fmt::format("NanoVDB version {}; tray reads version {}.x", version_text(grid->mVersion.id()), NANOVDB_MAJOR_VERSION_NUMBER));
-  if (grid->mGridType != nanovdb::GridType::Float)
-    r.fail(fmt::format("a grid of {} values; tray reads grids of 32-bit floats (\"float\")", type_name(uint32_t(grid->mGridType))));
+  if (!readable_type(uint32_t(grid->mGridType)))
+    r.fail(fmt::format("a grid of {} values; tray reads grids of {}", type_name(uint32_t(grid->mGridType)), kReadableTypes));
+  r.type = grid->mGridType;
   if (grid->mGridSize > buf.size) r.fail(fmt::format("the grid claims {} bytes but has {}", grid->mGridSize, buf.size));
 
   // The map: index space to world space, from the double-precision matrix and translation.
@@ -295,8 +340,7 @@ std::optional<NanoVdbGrid> read_nanovdb_grid(const std::string& path, const std:
         pos += e.file_bytes;
         continue;
       }
-      if (e.type != uint32_t(nanovdb::GridType::Float))
-        fail(fmt::format("grid \"{}\" holds {} values; tray reads grids of 32-bit floats (\"float\")", e.name, type_name(e.type)));
+      if (!readable_type(e.type)) fail(fmt::format("grid \"{}\" holds {} values; tray reads grids of {}", e.name, type_name(e.type), kReadableTypes));
       AlignedBuffer buf;
       buf.size = e.grid_bytes;
       if (codec == kCodecNone && e.file_bytes != e.grid_bytes)

@@ -29,8 +29,9 @@ struct NanoVdbGrid {
   Transform index_to_world;  // the grid's affine map from index space to its world space
 };
 
-// Reads the first float grid named `name` of a NanoVDB file (uncompressed or ZIP, NanoVDB
-// format version 32); nullopt when the file holds no grid of that name. Throws InputError naming
+// Reads the first grid named `name` of a NanoVDB file (uncompressed or ZIP, NanoVDB format
+// version 32): of floats, or quantised (Fp4, Fp8, Fp16, FpN: each leaf's codes times its quantum
+// plus its minimum); nullopt when the file holds no grid of that name. Throws InputError naming
 // the file and what is wrong.
 std::optional<NanoVdbGrid> read_nanovdb_grid(const std::string& path, const std::string& name);
 

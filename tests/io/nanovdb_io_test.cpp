@@ -72,6 +72,39 @@ TEST(NanoVdb, TheDenseGridHoldsTheTreesValuesAtEveryLatticePoint) {
   std::filesystem::remove_all(dir);
 }
 
+// Quantised grids: each leaf's codes decoded as NanoVDB decodes them.
+template <typename BuildT>
+void expect_quantised_grid_read_exactly(const std::filesystem::path& dir) {
+  auto h = make_nanovdb_grid<BuildT>("density", true);
+  std::optional<NanoVdbGrid> g = read_nanovdb_grid(write_nanovdb(dir / "q.nvdb", h), "density");
+  ASSERT_TRUE(g);
+  const auto* grid = h.template grid<BuildT>();
+  ASSERT_TRUE(grid);
+  auto acc = grid->getAccessor();
+  size_t mismatches = 0;
+  double worst = 0;  // against the float density: the quantisation's error
+  for (int z = 0; z < g->values.nz; ++z)
+    for (int y = 0; y < g->values.ny; ++y)
+      for (int x = 0; x < g->values.nx; ++x) {
+        const nanovdb::Coord c(g->lo[0] + x, g->lo[1] + y, g->lo[2] + z);
+        const float v = g->values.sample(x, y, z).r;
+        if (v != acc.getValue(c)) ++mismatches;
+        if (x + 1 < g->values.nx && y + 1 < g->values.ny && z + 1 < g->values.nz)
+          worst = std::max(worst, double(std::fabs(v - test::nanovdb_density_at(c[0], c[1], c[2]))));
+      }
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_LT(worst, 0.06);  // 4-bit codes over a leaf's range of about 0.5
+}
+
+TEST(NanoVdb, QuantisedGridsAreDecodedLeafByLeaf) {
+  const auto dir = test::temp_dir("nvdb-fp");
+  expect_quantised_grid_read_exactly<nanovdb::Fp4>(dir);
+  expect_quantised_grid_read_exactly<nanovdb::Fp8>(dir);
+  expect_quantised_grid_read_exactly<nanovdb::Fp16>(dir);
+  expect_quantised_grid_read_exactly<nanovdb::FpN>(dir);
+  std::filesystem::remove_all(dir);
+}
+
 // The medium's density at a point is what NanoVDB's trilinear sampler gives at the point's index
 // coordinates, everywhere in pbrt-v4's bounds of the grid but the half voxel below the lower faces.
 TEST(NanoVdb, AMediumsDensityIsNanoVdbsTrilinearSample) {
@@ -190,11 +223,13 @@ TEST(NanoVdb, DamagedFilesAreErrorsNamingTheFile) {
 // InputError, and never reads outside the file's grid (the sanitizer builds check that).
 TEST(NanoVdb, FlippedBytesAreRefusedOrReadSafely) {
   const auto dir = test::temp_dir("nvdb-flip");
-  const std::vector<char> good = bytes_of(write_nanovdb(dir / "ok.nvdb", make_nanovdb_grid("density", true)));
+  // A float grid, and a quantised one of leaves of their own widths.
+  const std::vector<char> good[2] = {bytes_of(write_nanovdb(dir / "ok.nvdb", make_nanovdb_grid("density", true))),
+                                     bytes_of(write_nanovdb(dir / "fpn.nvdb", make_nanovdb_grid<nanovdb::FpN>("density", true)))};
   Pcg32 rng(11, 1);
   int refused = 0;
-  for (int n = 0; n < 300; ++n) {
-    std::vector<char> b = good;
+  for (int n = 0; n < 400; ++n) {
+    std::vector<char> b = good[n % 2];
     for (int f = 0; f < 4; ++f) {
       // Mostly the header, the record and the grid's top structures, where offsets live.
       const size_t span = rng.next_float() < 0.7f ? std::min<size_t>(b.size(), 4096) : b.size();

@@ -17,16 +17,18 @@ inline float nanovdb_density_at(int i, int j, int k) {
   return 0.5f + 0.25f * std::sin(0.3f * float(i)) * std::cos(0.2f * float(j)) + 0.01f * float(k % 7);
 }
 
-// That density (plus `offset`) as a float grid named `name`, voxels of size `voxel` from `origin`.
+// That density (plus `offset`) as a float grid named `name`, voxels of size `voxel` from `origin`;
+// BuildT Fp4, Fp8, Fp16 or FpN for NanoVDB's quantised grids of it.
+template <typename BuildT = float>
 inline nanovdb::GridHandle<> make_nanovdb_grid(const std::string& name, bool wide, double voxel = 0.5,
                                                nanovdb::Vec3d origin = {1, -2, 3}, float offset = 0) {
-  nanovdb::GridBuilder<float> builder(0.0f, nanovdb::GridClass::FogVolume);
+  nanovdb::GridBuilder<float, BuildT> builder(0.0f, nanovdb::GridClass::FogVolume);
   auto acc = builder.getAccessor();
   const int x0 = wide ? 4090 : -5, x1 = wide ? 4100 : 10;
   for (int i = x0; i <= x1; ++i)
     for (int j = 3; j <= 20; ++j)
       for (int k = -9; k <= 12; ++k) acc.setValue(nanovdb::Coord(i, j, k), nanovdb_density_at(i, j, k) + offset);
-  return builder.getHandle<>(voxel, origin, name);
+  return builder.template getHandle<>(voxel, origin, name);
 }
 
 inline std::string write_nanovdb(const std::filesystem::path& path, const nanovdb::GridHandle<>& h,
