@@ -262,6 +262,7 @@ class PbrtBuilder : public PbrtTarget {
   void homogeneous_medium(Directive& d, Medium& m, const std::string& what);
   void grid_medium(Directive& d, Medium& m, const std::string& what, bool rgb);
   void nanovdb_medium(Directive& d, Medium& m, const std::string& what);
+  void cloud_medium(Directive& d, Medium& m, const std::string& what);
   void finish_grid_medium(Directive& d, Medium& m, std::shared_ptr<MediumGrid> mg, const std::string& what);
   static std::shared_ptr<const VoxelGrid> blackbody_grid(const VoxelGrid& temperature, float offset, float scale, const VoxelGrid* le_scale);
   void medium_interface(Directive& d);

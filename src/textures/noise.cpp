@@ -33,7 +33,19 @@ float grad(int x, int y, int z, float dx, float dy, float dz) {
   return ((h & 1) ? -u : u) + ((h & 2) ? -v : v);
 }
 
+// The corner's gradient itself (the derivative of grad with respect to the offset).
+Vec3 grad_vector(int x, int y, int z) {
+  const int h = perm(perm(perm(x) + y) + z) & 15;
+  const int u = h < 8 || h == 12 || h == 13 ? 0 : 1;
+  const int v = h < 4 || h == 12 || h == 13 ? 1 : 2;
+  float c[3] = {0, 0, 0};
+  c[u] += (h & 1) ? -1.0f : 1.0f;
+  c[v] += (h & 2) ? -1.0f : 1.0f;
+  return Vec3(c[0], c[1], c[2]);
+}
+
 float weight(float t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+float weight_derivative(float t) { return 30 * t * t * (t * (t - 2) + 1); }
 float lerp(float t, float a, float b) { return a + t * (b - a); }
 
 }  // namespace
@@ -52,6 +64,27 @@ float perlin_noise(Vec3 p) {
   const float y0 = lerp(wy, lerp(wx, w000, w100), lerp(wx, w010, w110));
   const float y1 = lerp(wy, lerp(wx, w001, w101), lerp(wx, w011, w111));
   return lerp(wz, y0, y1);
+}
+
+Vec3 perlin_noise_gradient(Vec3 p) {
+  const double fx = std::floor(double(p.x)), fy = std::floor(double(p.y)), fz = std::floor(double(p.z));
+  if (!(std::fabs(fx) < 1e7 && std::fabs(fy) < 1e7 && std::fabs(fz) < 1e7)) return Vec3(0.0f);
+  const float d[3] = {float(double(p.x) - fx), float(double(p.y) - fy), float(double(p.z) - fz)};
+  const int i[3] = {int(fx) & 255, int(fy) & 255, int(fz) & 255};
+  const float w[3] = {weight(d[0]), weight(d[1]), weight(d[2])};
+  const float dw[3] = {weight_derivative(d[0]), weight_derivative(d[1]), weight_derivative(d[2])};
+  Vec3 g(0.0f);
+  for (int c = 0; c < 8; ++c) {
+    const int b[3] = {c & 1, c >> 1 & 1, c >> 2};
+    const float o[3] = {d[0] - float(b[0]), d[1] - float(b[1]), d[2] - float(b[2])};
+    const float value = grad(i[0] + b[0], i[1] + b[1], i[2] + b[2], o[0], o[1], o[2]);
+    const Vec3 gv = grad_vector(i[0] + b[0], i[1] + b[1], i[2] + b[2]);
+    float s[3], ds[3];  // the corner's blend weight along each axis and its derivative
+    for (int k = 0; k < 3; ++k) s[k] = b[k] ? w[k] : 1 - w[k], ds[k] = b[k] ? dw[k] : -dw[k];
+    const float weight_c = s[0] * s[1] * s[2];
+    g += Vec3(ds[0] * s[1] * s[2], s[0] * ds[1] * s[2], s[0] * s[1] * ds[2]) * value + gv * weight_c;
+  }
+  return g;
 }
 
 float fbm(Vec3 p, float omega, int octaves) {

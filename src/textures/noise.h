@@ -13,6 +13,9 @@
 namespace tray {
 
 float perlin_noise(Vec3 p);
+// The gradient of perlin_noise at p (pbrt's DNoise), analytic: the blend weights' derivatives
+// times the corners' values plus the weights times the corners' gradients.
+Vec3 perlin_noise_gradient(Vec3 p);
 
 // Fractional Brownian motion: sum over i < octaves of omega^i noise(1.99^i p) (pbrt's FBm
 // without filtering: every octave is kept, and pixel sampling averages the finest).

@@ -3,6 +3,7 @@
 #include <nanovdb/util/SampleFromVoxels.h>
 
 #include "core/rng.h"
+#include "media/cloud.h"
 #include "io/nanovdb_test_util.h"
 #include "io/pbrt_spectrum.h"
 #include "io/pbrt_test_util.h"
@@ -70,19 +71,52 @@ MakeNamedMedium "smoke" "string type" "homogeneous" "rgb sigma_s" [0.5 0.5 0.5] 
   EXPECT_FLOAT_EQ(l.scene.media[size_t(l.scene.shapes[0].media.inside)].sigma_s.g, 0.5f);
 }
 
-TEST_F(Media, UnsupportedMediaAreVacuumAndNeutralInterfacesLeftOut) {
+TEST_F(Media, NeutralInterfacesAreLeftOut) {
   auto l = load(std::string(kCamera) + R"(WorldBegin
-MakeNamedMedium "cloud" "string type" "cloud"
-MediumInterface "cloud" ""
+MakeNamedMedium "fog" "string type" "homogeneous"
+MediumInterface "fog" ""
 Material "interface"
 Shape "sphere"
 MediumInterface "" ""
 Shape "sphere"
 )");
-  EXPECT_NE(warning(l, "\"cloud\" are not supported").find("scene.pbrt:4"), std::string::npos);
   EXPECT_NE(warning(l, "changes nothing").find("scene.pbrt:9"), std::string::npos);
   ASSERT_EQ(l.scene.shapes.size(), 1u);
-  EXPECT_TRUE(l.scene.media[size_t(l.scene.shapes[0].media.inside)].sigma_t().is_black());
+}
+
+// pbrt's procedural cloud: a grid of its density sampled at the voxels' centres (in the
+// medium's space), times sigma and scale, with a warning that says so.
+TEST_F(Media, CloudMediaAreGridsOfTheirDensity) {
+  auto l = load(std::string(kCamera) + R"(WorldBegin
+AttributeBegin
+  Translate 0 -1 0
+  MakeNamedMedium "cloud" "string type" "cloud" "float frequency" 1.5 "float density" 2 "float wispiness" 0.5
+    "point3 p0" [-1 0 -1] "point3 p1" [1 1 1] "rgb sigma_s" [3 3 3] "rgb sigma_a" [0.5 0.5 0.5] "float scale" 2
+AttributeEnd
+MediumInterface "cloud" ""
+Material "interface"
+Shape "sphere" "float radius" 10
+)");
+  ASSERT_EQ(l.scene.shapes.size(), 1u);
+  const Medium& m = l.scene.media[size_t(l.scene.shapes[0].media.inside)];
+  ASSERT_FALSE(m.homogeneous());
+  const VoxelGrid& g = *m.grid->s;
+  // Two voxels per period of the finest octave: 2 x 1.5 x 1.99^4 = 47.05 a unit.
+  EXPECT_EQ(g.nx, 95);
+  EXPECT_EQ(g.ny, 48);
+  EXPECT_NE(warning(l, "sampled on 95x48x95 voxels").find("scene.pbrt:6"), std::string::npos);
+  CloudDensity cloud{2, 0.5f, 1.5f};
+  for (int x : {3, 40, 77})
+    for (int y : {0, 10, 30, 47}) {
+      const Vec3 medium_space(-1 + 2 * (float(x) + 0.5f) / 95, (float(y) + 0.5f) / 48, -1 + 2 * (50.5f / 95));
+      const float d = cloud(medium_space);
+      const MediumPoint mp = m.at(medium_space - Vec3(0, 1, 0));
+      EXPECT_NEAR(mp.sigma_s.r, 6 * d, 1e-4f);
+      EXPECT_NEAR(mp.sigma_a.g, d, 1e-5f);
+    }
+  // The dense base and the thin top.
+  EXPECT_GT(m.at(Vec3(0, -0.99f, 0)).sigma_s.r, 5.0f);
+  EXPECT_LT(g.sample(47, 47, 47).r, g.sample(47, 0, 47).r);
 }
 
 TEST_F(Media, BadMediaAreErrorsWithTheirLine) {

@@ -55,6 +55,23 @@ TEST(PerlinNoise, IsSmoothAndRepeatsEvery256) {
   EXPECT_EQ(perlin_noise(Vec3(std::nanf(""), 0.5f, 0.5f)), 0.0f);
 }
 
+// The analytic gradient against central differences (double-sided steps of 1e-3).
+TEST(PerlinNoise, ItsGradientIsTheDerivative) {
+  Pcg32 rng(5, 1);
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 p = Vec3(rng.next_float(), rng.next_float(), rng.next_float()) * 30.0f - Vec3(15.0f);
+    const Vec3 g = perlin_noise_gradient(p);
+    const float h = 1e-3f;
+    for (int k = 0; k < 3; ++k) {
+      Vec3 e(0.0f);
+      e[k] = h;
+      const float fd = (perlin_noise(p + e) - perlin_noise(p - e)) / (2 * h);
+      EXPECT_NEAR(g[k], fd, 2e-2f) << k;
+    }
+  }
+  EXPECT_EQ(perlin_noise_gradient(Vec3(1e30f, 0, 0)), Vec3(0.0f));
+}
+
 TEST(PerlinNoise, FbmAndTurbulenceSumOctaves) {
   Pcg32 rng(4, 1);
   for (int i = 0; i < 200; ++i) {
