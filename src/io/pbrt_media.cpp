@@ -1,9 +1,7 @@
 // pbrt-v4's participating media: MakeNamedMedium and MediumInterface (pbrt-v4 file format,
 // "Media"). Homogeneous (with pbrt's measured presets), "uniformgrid", "rgbgrid" and "nanovdb"
-// media become tray's, and the procedural "cloud" a grid of its density.
+// media become tray's, and so does the procedural "cloud".
 #include <fmt/core.h>
-
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -185,15 +183,14 @@ void PbrtBuilder::finish_grid_medium(Directive& d, Medium& m, std::shared_ptr<Me
 
 // "cloud": pbrt-v4's procedural cloud (media/cloud.h) of `density` (1), `wispiness` (1) and
 // `frequency` (5) over the box p0-p1 (the unit cube), scaling sigma_a and sigma_s (1 each)
-// times scale. Sampled on a grid of two voxels per period of its finest octave (at most 256
-// along an axis), trilinear between them.
+// times scale, evaluated at every point as pbrt does.
 void PbrtBuilder::cloud_medium(Directive& d, Medium& m, const std::string& what) {
   const ParamList& p = d.params;
-  CloudDensity cloud;
-  cloud.density = float(p.get_float("density", 1));
-  cloud.wispiness = float(p.get_float("wispiness", 1));
-  cloud.frequency = float(p.get_float("frequency", 5));
-  for (float v : {cloud.density, cloud.wispiness, cloud.frequency})
+  auto cloud = std::make_shared<CloudDensity>();
+  cloud->density = float(p.get_float("density", 1));
+  cloud->wispiness = float(p.get_float("wispiness", 1));
+  cloud->frequency = float(p.get_float("frequency", 5));
+  for (float v : {cloud->density, cloud->wispiness, cloud->frequency})
     if (!(std::fabs(v) <= 1e6f)) pbrt_error(d.loc, fmt::format("{}: density, wispiness and frequency must lie in [-1e6, 1e6]", what));
   const float scale = float(p.get_float("scale", 1));
   if (!(scale >= 0) || !std::isfinite(scale)) pbrt_error(d.loc, fmt::format("{}: scale must be a non-negative number", what));
@@ -202,21 +199,9 @@ void PbrtBuilder::cloud_medium(Directive& d, Medium& m, const std::string& what)
   const Vec3 p0 = p.get_vec3("p0").value_or(Vec3(0.0f)), p1 = p.get_vec3("p1").value_or(Vec3(1.0f));
   if (!(p1.x > p0.x && p1.y > p0.y && p1.z > p0.z) || !is_finite(p1 - p0))
     pbrt_error(d.loc, fmt::format("{}: p1 must exceed p0 on every axis", what));
-  // The finest octave's period is 1 / (frequency 1.99^4); wisps are as fine.
-  const double per_unit = 2 * std::fabs(double(cloud.frequency)) * std::pow(1.99, 4);
-  int n[3];
-  for (int k = 0; k < 3; ++k) n[k] = int(std::clamp(std::ceil(double(p1[k] - p0[k]) * per_unit), 8.0, 256.0));
+  cloud->p0 = p0, cloud->p1 = p1;
   auto mg = std::make_shared<MediumGrid>();
-  auto grid = std::make_shared<VoxelGrid>(VoxelGrid::zeros(n[0], n[1], n[2], 1));
-  tbb::parallel_for(0, n[2], [&](int z) {
-    for (int y = 0; y < n[1]; ++y)
-      for (int x = 0; x < n[0]; ++x) {
-        const Vec3 c((float(x) + 0.5f) / float(n[0]), (float(y) + 0.5f) / float(n[1]), (float(z) + 0.5f) / float(n[2]));
-        grid->data[(size_t(z) * size_t(n[1]) + size_t(y)) * size_t(n[0]) + size_t(x)] = cloud(p0 + (p1 - p0) * c);
-      }
-  });
-  m_diag.warn(d.loc, fmt::format("{}: the cloud's density is sampled on {}x{}x{} voxels and interpolated between them", what, n[0], n[1], n[2]));
-  mg->a = mg->s = grid;
+  mg->cloud = cloud;
   mg->to_unit = Transform::scale(Vec3(1 / (p1.x - p0.x), 1 / (p1.y - p0.y), 1 / (p1.z - p0.z))) * Transform::translate(-p0) *
                 m_gs.ctm.inverse();
   finish_grid_medium(d, m, std::move(mg), what);

@@ -11,7 +11,10 @@ namespace tray {
 
 struct CloudDensity {
   float density = 1, wispiness = 1, frequency = 5;
+  Vec3 p0{0.0f}, p1{1.0f};  // the box it fills, in the medium's space
   float operator()(Vec3 p) const;
+  // At the point u of the box's unit cube.
+  float at_unit(Vec3 u) const { return (*this)(p0 + (p1 - p0) * u); }
 };
 
 }  // namespace tray

@@ -124,6 +124,11 @@ MajorantWalk Medium::walk(Vec3 o, Vec3 d, float t_max) const {
 MediumPoint Medium::at(Vec3 p) const {
   const Vec3 u = grid->to_unit.point(p);
   MediumPoint mp{sigma_a, sigma_s, emission};
+  if (grid->cloud) {
+    const float d = grid->cloud->at_unit(u);
+    mp.sigma_a *= d;
+    mp.sigma_s *= d;
+  }
   if (grid->a) {
     const Rgb da = grid->a->lookup(u);
     mp.sigma_a *= da;

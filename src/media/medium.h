@@ -19,6 +19,7 @@
 #include "core/math.h"
 #include "core/transform.h"
 #include "core/vec.h"
+#include "media/cloud.h"
 
 namespace tray {
 
@@ -105,6 +106,9 @@ struct MediumGrid {
   Transform to_unit;                      // world space to the grid's unit cube
   std::shared_ptr<const VoxelGrid> a, s;  // scale sigma_a and sigma_s (may be the same grid)
   std::shared_ptr<const VoxelGrid> le;    // scales the emission
+  // Instead of grids: pbrt's procedural cloud (media/cloud.h), evaluated at every point, its
+  // density in [0, 1] scaling both coefficients (the majorants are the coefficients').
+  std::shared_ptr<const CloudDensity> cloud;
 };
 
 // Bounds of a grid medium's sigma_t over the cells of a coarse grid over its box, so that

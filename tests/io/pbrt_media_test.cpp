@@ -84,9 +84,9 @@ Shape "sphere"
   ASSERT_EQ(l.scene.shapes.size(), 1u);
 }
 
-// pbrt's procedural cloud: a grid of its density sampled at the voxels' centres (in the
-// medium's space), times sigma and scale, with a warning that says so.
-TEST_F(Media, CloudMediaAreGridsOfTheirDensity) {
+// pbrt's procedural cloud, evaluated at every point of its box (in the medium's space), times
+// sigma and scale; vacuum beyond the box.
+TEST_F(Media, CloudMediaAreTheirProceduralDensity) {
   auto l = load(std::string(kCamera) + R"(WorldBegin
 AttributeBegin
   Translate 0 -1 0
@@ -98,25 +98,25 @@ Material "interface"
 Shape "sphere" "float radius" 10
 )");
   ASSERT_EQ(l.scene.shapes.size(), 1u);
+  EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
   const Medium& m = l.scene.media[size_t(l.scene.shapes[0].media.inside)];
   ASSERT_FALSE(m.homogeneous());
-  const VoxelGrid& g = *m.grid->s;
-  // Two voxels per period of the finest octave: 2 x 1.5 x 1.99^4 = 47.05 a unit.
-  EXPECT_EQ(g.nx, 95);
-  EXPECT_EQ(g.ny, 48);
-  EXPECT_NE(warning(l, "sampled on 95x48x95 voxels").find("scene.pbrt:6"), std::string::npos);
+  EXPECT_EQ(m.majorant, Rgb(7.0f));  // the density is at most 1
   CloudDensity cloud{2, 0.5f, 1.5f};
-  for (int x : {3, 40, 77})
-    for (int y : {0, 10, 30, 47}) {
-      const Vec3 medium_space(-1 + 2 * (float(x) + 0.5f) / 95, (float(y) + 0.5f) / 48, -1 + 2 * (50.5f / 95));
-      const float d = cloud(medium_space);
-      const MediumPoint mp = m.at(medium_space - Vec3(0, 1, 0));
-      EXPECT_NEAR(mp.sigma_s.r, 6 * d, 1e-4f);
-      EXPECT_NEAR(mp.sigma_a.g, d, 1e-5f);
-    }
-  // The dense base and the thin top.
-  EXPECT_GT(m.at(Vec3(0, -0.99f, 0)).sigma_s.r, 5.0f);
-  EXPECT_LT(g.sample(47, 47, 47).r, g.sample(47, 0, 47).r);
+  Pcg32 rng(8, 1);
+  int dense = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 medium_space(-1 + 2 * rng.next_float(), rng.next_float(), -1 + 2 * rng.next_float());
+    const float d = cloud(medium_space);
+    const MediumPoint mp = m.at(medium_space - Vec3(0, 1, 0));
+    EXPECT_NEAR(mp.sigma_s.r, 6 * d, 2e-3f);  // the point's round trip through the box's unit cube
+    EXPECT_NEAR(mp.sigma_a.g, d, 4e-4f);
+    dense += d > 0.5f;
+  }
+  EXPECT_GT(dense, 30);
+  EXPECT_GT(m.at(Vec3(0, -0.99f, 0)).sigma_s.r, 5.0f);  // the dense base
+  float t0, t1;
+  EXPECT_FALSE(m.clip(Vec3(0, 0.5f, 0), Vec3(0, 1, 0), 10, t0, t1));  // above the box
 }
 
 TEST_F(Media, BadMediaAreErrorsWithTheirLine) {
