@@ -218,16 +218,35 @@ void PbrtBuilder::texture(Directive& d) {
     if (is_float) return {Rgb(float_value(p, param, what).value_or(def))};
     return {spectrum_or(p, param, Rgb(def), SpectrumUse::kUnbounded, what)};
   };
-  // pbrt's (u, v) mapping: s = su u + du, t = sv v + dv.
+  // pbrt's 2D mappings: "uv", s = su u + du, t = sv v + dv; or "spherical", "cylindrical" and
+  // "planar" (v1, v2, udelta, vdelta) of the point in the space where the texture is defined,
+  // kept in `point_mapping`.
+  std::shared_ptr<const PointMapping> point_mapping;
   auto uv_mapping = [&](UvTransform& uv) {
     std::string mapping = p.get_string("mapping", "uv");
-    uv.scale = Vec2(float(p.get_float("uscale", 1)), float(p.get_float("vscale", 1)));
-    uv.offset = Vec2(float(p.get_float("udelta", 0)), float(p.get_float("vdelta", 0)));
-    for (const char* q : {"v1", "v2"}) p.find(q);
-    if (mapping != "uv") {
+    if (mapping == "uv") {
+      uv.scale = Vec2(float(p.get_float("uscale", 1)), float(p.get_float("vscale", 1)));
+      uv.offset = Vec2(float(p.get_float("udelta", 0)), float(p.get_float("vdelta", 0)));
+      return true;
+    }
+    auto pm = std::make_shared<PointMapping>();
+    pm->to_texture = m_gs.ctm.inverse();
+    if (mapping == "spherical") {
+      pm->kind = PointMapping::Kind::kSpherical;
+    } else if (mapping == "cylindrical") {
+      pm->kind = PointMapping::Kind::kCylindrical;
+    } else if (mapping == "planar") {
+      pm->kind = PointMapping::Kind::kPlanar;
+      pm->vs = p.get_vec3("v1").value_or(Vec3(1, 0, 0));
+      pm->vt = p.get_vec3("v2").value_or(Vec3(0, 1, 0));
+      pm->delta = Vec2(float(p.get_float("udelta", 0)), float(p.get_float("vdelta", 0)));
+      if (!is_finite(pm->vs) || !is_finite(pm->vt) || !std::isfinite(pm->delta.x) || !std::isfinite(pm->delta.y))
+        pbrt_error(d.loc, fmt::format("{}: v1, v2, udelta and vdelta must be finite", what));
+    } else {
       m_diag.warn(d.loc, fmt::format("{}: the \"{}\" mapping is not supported; the texture is replaced by its average", what, mapping));
       return false;
     }
+    point_mapping = pm;
     return true;
   };
   auto averaged = [&](const char* how) {
@@ -290,7 +309,7 @@ void PbrtBuilder::texture(Directive& d) {
       bool mapped = uv_mapping(uv);
       if (mapped && a.constant && b.constant) {
         out.scene_texture = int(m_scene.textures.size());
-        m_scene.textures.push_back(CheckerboardTexture{a.average, b.average, uv});
+        m_scene.textures.push_back(CheckerboardTexture{a.average, b.average, uv, point_mapping});
       } else if (mapped) {
         averaged("the average of its two colours (tray's checkerboards are of two colours)");
       }
@@ -337,6 +356,7 @@ void PbrtBuilder::texture(Directive& d) {
       out.scene_texture = int(m_scene.textures.size());
       ImageTexture tex{img.width, img.height, texels, uv};
       tex.wrap = tw;
+      tex.mapping = point_mapping;
       m_scene.textures.push_back(std::move(tex));
     }
   } else if (cls == "directionmix") {
@@ -352,7 +372,7 @@ void PbrtBuilder::texture(Directive& d) {
     const bool mapped = uv_mapping(uv);
     if (mapped && v00.constant && v01.constant && v10.constant && v11.constant) {
       out.scene_texture = int(m_scene.textures.size());
-      m_scene.textures.push_back(BilerpTexture{v00.average, v10.average, v01.average, v11.average, uv});
+      m_scene.textures.push_back(BilerpTexture{v00.average, v10.average, v01.average, v11.average, uv, point_mapping});
       out.average = texture_mean(m_scene.textures.back());
     } else if (mapped) {
       averaged("the average of its corners (tray interpolates constant corners only)");
@@ -365,7 +385,7 @@ void PbrtBuilder::texture(Directive& d) {
     const bool mapped = uv_mapping(uv);
     if (mapped && in.constant && outside.constant) {
       out.scene_texture = int(m_scene.textures.size());
-      m_scene.textures.push_back(DotsTexture{in.average, outside.average, uv});
+      m_scene.textures.push_back(DotsTexture{in.average, outside.average, uv, point_mapping});
       out.average = texture_mean(m_scene.textures.back());
     } else if (mapped) {
       averaged("the average of its two colours (tray's dots are of two colours)");

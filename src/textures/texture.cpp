@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/math.h"
 #include "core/rng.h"
 #include "textures/noise.h"
 
@@ -59,6 +60,25 @@ float ImageTexture::eval_alpha(Vec2 st) const {
   if (opaque) return 1;
   if (!alpha) return eval(st).average();
   return bilinear<float>(st, [&](size_t i) { return (*alpha)[i]; });
+}
+
+Vec2 PointMapping::map(Vec3 p) const {
+  const Vec3 t = to_texture.point(p);
+  switch (kind) {
+    case Kind::kSpherical: {
+      const float len = std::sqrt(dot(t, t));
+      if (!(len > 0) || !std::isfinite(len)) return Vec2(0, 0);
+      const Vec3 d = t / len;
+      float phi = std::atan2(d.y, d.x);
+      if (phi < 0) phi += 2 * kPi;
+      return Vec2(std::acos(std::clamp(d.z, -1.0f, 1.0f)) / kPi, phi / (2 * kPi));
+    }
+    case Kind::kCylindrical:
+      return Vec2((kPi + std::atan2(t.y, t.x)) / (2 * kPi), t.z);
+    case Kind::kPlanar:
+      return Vec2(delta.x + dot(t, vs), delta.y + dot(t, vt));
+  }
+  return Vec2(0, 0);
 }
 
 Rgb DotsTexture::eval(Vec2 st) const {

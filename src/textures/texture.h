@@ -30,6 +30,24 @@ struct UvTransform {
   Vec2 apply(Vec2 uv) const { return {uv.x * scale.x + offset.x, uv.y * scale.y + offset.y}; }
 };
 
+// pbrt-v4's other 2D mappings: (s, t) from the point in texture space (`to_texture` maps world
+// space there) instead of the surface's (u, v). Spherical: (theta / pi, phi / 2 pi) of the
+// direction from the origin; cylindrical: ((pi + atan2(y, x)) / 2 pi, z); planar: the point's
+// dot products with vs and vt, plus `delta`.
+struct PointMapping {
+  enum class Kind : uint8_t { kSpherical, kCylindrical, kPlanar };
+  Kind kind = Kind::kSpherical;
+  Transform to_texture;
+  Vec3 vs{1, 0, 0}, vt{0, 1, 0};
+  Vec2 delta{0, 0};
+  Vec2 map(Vec3 p) const;
+};
+
+// A surface texture's coordinates at q: its point mapping's, or the surface's (u, v).
+inline Vec2 surface_coordinates(const std::shared_ptr<const PointMapping>& m, const TexturePoint& q) {
+  return m ? m->map(q.p) : q.uv;
+}
+
 struct ConstantTexture {
   Rgb value;
   Rgb eval(Vec2) const { return value; }
@@ -49,8 +67,11 @@ struct ImageTexture {
   std::shared_ptr<const std::vector<float>> alpha{};
   bool opaque{false};
   TextureWrap wrap{TextureWrap::kRepeat};
+  std::shared_ptr<const PointMapping> mapping{};  // null: the surface's (u, v)
 
   Rgb texel(int x, int y) const;
+  Rgb eval(const TexturePoint& q) const { return eval(surface_coordinates(mapping, q)); }
+  float eval_alpha(const TexturePoint& q) const { return eval_alpha(surface_coordinates(mapping, q)); }
   // Bilinear interpolation between texel centres, wrapped as `wrap` says.
   Rgb eval(Vec2 st) const;
   // The alpha channel at st, bilinear as eval; the average of the colour for images without one.
@@ -65,6 +86,9 @@ struct ImageTexture {
 struct CheckerboardTexture {
   Rgb a{0.8f}, b{0.2f};
   UvTransform uv;  // the checks are the unit squares of the transformed coordinates
+  std::shared_ptr<const PointMapping> mapping{};
+  Rgb eval(const TexturePoint& q) const { return eval(surface_coordinates(mapping, q)); }
+  float eval_alpha(const TexturePoint& q) const { return eval(q).average(); }
   Rgb eval(Vec2 st) const {
     Vec2 p = uv.apply(st);
     // The parity of floor(x) + floor(y), from each floor's remainder by 2: converting a floor
@@ -83,6 +107,9 @@ struct CheckerboardTexture {
 struct BilerpTexture {
   Rgb v00{0.0f}, v10{1.0f}, v01{0.0f}, v11{1.0f};
   UvTransform uv;
+  std::shared_ptr<const PointMapping> mapping{};
+  Rgb eval(const TexturePoint& q) const { return eval(surface_coordinates(mapping, q)); }
+  float eval_alpha(const TexturePoint& q) const { return eval(q).average(); }
   Rgb eval(Vec2 st) const {
     const Vec2 p = uv.apply(st);
     const float s = p.x >= 0 ? std::min(p.x, 1.0f) : 0.0f, t = p.y >= 0 ? std::min(p.y, 1.0f) : 0.0f;  // NaN: 0
@@ -96,6 +123,9 @@ struct BilerpTexture {
 struct DotsTexture {
   Rgb inside{1.0f}, outside{0.0f};
   UvTransform uv;
+  std::shared_ptr<const PointMapping> mapping{};
+  Rgb eval(const TexturePoint& q) const { return eval(surface_coordinates(mapping, q)); }
+  float eval_alpha(const TexturePoint& q) const { return eval(q).average(); }
   Rgb eval(Vec2 st) const;
   float eval_alpha(Vec2 st) const { return eval(st).average(); }
 };
@@ -166,7 +196,15 @@ inline float eval_texture_alpha(const Texture& t, const TexturePoint& q) {
 }
 // Whether the texture varies in space rather than over the surface's (u, v).
 inline bool is_solid_texture(const Texture& t) {
-  return std::holds_alternative<Checkerboard3DTexture>(t) || std::holds_alternative<NoiseTexture>(t);
+  if (std::holds_alternative<Checkerboard3DTexture>(t) || std::holds_alternative<NoiseTexture>(t)) return true;
+  return std::visit(
+      [](const auto& x) {
+        if constexpr (requires { x.mapping; })
+          return bool(x.mapping);
+        else
+          return false;
+      },
+      t);
 }
 
 }  // namespace tray

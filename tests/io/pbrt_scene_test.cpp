@@ -813,6 +813,44 @@ Shape "sphere"
   EXPECT_NE(error("WorldBegin\nTexture \"x\" \"float\" \"checkerboard\" \"integer dimension\" 4\n").find("dimension 4"), std::string::npos);
 }
 
+// Spherical, cylindrical and planar mappings take (s, t) from the point in the space where the
+// texture is defined (here moved by (2, 0, 0)).
+TEST_F(PbrtScene, PointMappingsGiveSurfaceTexturesTheirCoordinates) {
+  PbrtLoad l = load(R"(WorldBegin
+AttributeBegin
+  Translate 2 0 0
+  Texture "sph" "spectrum" "bilerp" "string mapping" "spherical" "rgb v00" [0 0 0] "rgb v10" [1 0 0] "rgb v01" [0 1 0]
+    "rgb v11" [0 0 1]
+  Texture "cyl" "spectrum" "checkerboard" "string mapping" "cylindrical" "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
+  Texture "pla" "spectrum" "checkerboard" "string mapping" "planar" "vector3 v1" [1 0 0] "vector3 v2" [0 0 1]
+    "float udelta" 0.5 "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
+AttributeEnd
+Material "diffuse" "texture reflectance" "sph"
+Shape "sphere"
+Material "diffuse" "texture reflectance" "cyl"
+Shape "sphere"
+Material "diffuse" "texture reflectance" "pla"
+Shape "sphere"
+)");
+  EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
+  auto albedo = [&](size_t i, Vec3 p) {
+    const Material& m = l.scene.materials[l.scene.shapes[i].material];
+    return std::get<Lambertian>(m.at(TexturePoint{Vec2(0.75f, 0.25f), p}, l.scene.textures).component(0).brdf).albedo;
+  };
+  const Rgb red(1, 0, 0), blue(0, 0, 1);
+  // Spherical: s = theta / pi, t = phi / 2 pi of the direction (0, 0.1, -1) from the origin.
+  const float st = std::acos(-1 / std::sqrt(1.01f)) / kPi, tt = 0.25f;
+  const Rgb sph = albedo(0, Vec3(2, 0.1f, -1));
+  EXPECT_NEAR(sph.r, st * (1 - tt), 1e-5f);
+  EXPECT_NEAR(sph.g, (1 - st) * tt, 1e-5f);
+  EXPECT_NEAR(sph.b, st * tt, 1e-5f);
+  EXPECT_EQ(albedo(1, Vec3(3, 0, 0.5f)), red);    // s = 1/2, t = z = 1/2
+  EXPECT_EQ(albedo(1, Vec3(3, 0, 1.5f)), blue);   // t = 3/2
+  EXPECT_EQ(albedo(2, Vec3(2.2f, 5, 0.7f)), red);   // s = 0.5 + 0.2, t = 0.7
+  EXPECT_EQ(albedo(2, Vec3(2.6f, 5, 0.7f)), blue);  // s = 1.1
+  EXPECT_TRUE(is_solid_texture(l.scene.textures[0]));
+}
+
 TEST_F(PbrtScene, RoughnessTextures) {
   PbrtLoad l = load(R"(WorldBegin
 Texture "r" "float" "checkerboard" "float tex1" 0.04 "float tex2" 0.25
