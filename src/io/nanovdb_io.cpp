@@ -334,6 +334,8 @@ std::optional<NanoVdbGrid> read_nanovdb_grid(const std::string& path, const std:
       data_bytes += e.file_bytes;
       entries.push_back(std::move(e));
     }
+    // The grids' bytes follow all the records: together they must fit what is left.
+    if (data_bytes > size - pos) fail(fmt::format("the grids of a segment claim {} bytes of the file, more than it holds", data_bytes));
     for (const Entry& e : entries) {
       if (e.name != name) {
         f.seekg(std::streamoff(e.file_bytes), std::ios::cur);

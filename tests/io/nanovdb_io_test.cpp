@@ -175,8 +175,6 @@ TEST(NanoVdb, DamagedFilesAreErrorsNamingTheFile) {
     std::memcpy(&b[at], value, n);
     return write_bytes(dir / file, b);
   };
-  const auto* grid = reinterpret_cast<const nanovdb::GridData*>(&good[g0]);
-  (void)grid;
   const auto* tree = reinterpret_cast<const nanovdb::TreeData<3>*>(&good[g0 + sizeof(nanovdb::GridData)]);
   const size_t root_at = g0 + sizeof(nanovdb::GridData) + tree->mNodeOffset[3];
   using RootData = nanovdb::NanoRoot<float>::DataType;
