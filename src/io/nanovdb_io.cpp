@@ -98,6 +98,7 @@ struct Dense {
   }
 };
 
+// Walks a grid's tree into a Dense box, checking each node before it reads it.
 class TreeReader {
  public:
   TreeReader(const std::string& path, const std::string& grid, const AlignedBuffer& buf) : m_path(path), m_grid(grid), m_buf(buf) {}
@@ -107,7 +108,8 @@ class TreeReader {
     throw InputError(fmt::format("{}: error: grid \"{}\": {}", m_path, m_grid, what));
   }
 
-  // The node of type T at byte `offset` of the buffer, once it is known to lie wholly inside.
+  // The node of type T `rel` bytes from the node at byte `base` of the buffer, once it is known
+  // to lie wholly inside the buffer and to be aligned.
   template <typename T>
   const T* node_at(int64_t base, int64_t rel, const char* what) const {
     // base is a checked offset; |rel| beyond the buffer is refused before adding.

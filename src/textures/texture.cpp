@@ -147,8 +147,9 @@ Rgb NoiseTexture::eval(const TexturePoint& q) const {
   return v;
 }
 
-float noise_texture_bound(const NoiseTexture& t) { return std::fabs(t.gain) * noise_pattern_bound(t); }
+namespace {
 
+// The bound before the gain.
 float noise_pattern_bound(const NoiseTexture& t) {
   if (t.pattern == NoiseTexture::Pattern::kMarble) return 0.9f;
   auto sum = [](float omega, int octaves) {
@@ -159,6 +160,10 @@ float noise_pattern_bound(const NoiseTexture& t) {
   if (t.pattern == NoiseTexture::Pattern::kWindy) return 1.05f * sum(0.5f, 3) * 1.05f * sum(0.5f, 6);
   return 1.05f * sum(t.omega, t.octaves);
 }
+
+}  // namespace
+
+float noise_texture_bound(const NoiseTexture& t) { return std::fabs(t.gain) * noise_pattern_bound(t); }
 
 Rgb texture_mean(const Texture& t) {
   if (const auto* c = std::get_if<ConstantTexture>(&t)) return c->value;

@@ -143,8 +143,9 @@ struct Checkerboard3DTexture {
 // Patterns of Perlin noise (textures/noise.h), as pbrt-v4 defines them (section 10.6):
 // fbm(p); wrinkled, turbulence(p); windy, |fbm(p / 10, 3 octaves)| fbm(p, 6 octaves); marble,
 // veins of sin(y + variation fbm(p)) coloured by pbrt's spline of nine greys and blues, p
-// scaled by `scale`; all times `gain`. Values are grey but marble's; `clamp` keeps them in [0, 1] (reflectances
-// and weights), off for heights of bump maps, which noise makes negative half the time.
+// scaled by `scale`; all times `gain`. Values are grey but marble's; `clamp` keeps them in
+// [0, 1] (reflectances and weights), off for heights of bump maps, which noise makes negative
+// half the time.
 struct NoiseTexture {
   enum class Pattern : uint8_t { kFbm, kWrinkled, kWindy, kMarble };
   Pattern pattern = Pattern::kFbm;
@@ -161,7 +162,6 @@ struct NoiseTexture {
 // A bound on |value| of an unclamped noise texture: improved noise stays within about 1.04 (and
 // the marble's colours within 1.5 x 0.6).
 float noise_texture_bound(const NoiseTexture& t);
-float noise_pattern_bound(const NoiseTexture& t);  // the same before the gain
 
 using Texture = std::variant<ConstantTexture, ImageTexture, CheckerboardTexture, BilerpTexture, DotsTexture, Checkerboard3DTexture,
                              NoiseTexture>;
