@@ -216,6 +216,7 @@ NanoVdbGrid dense_grid(const std::string& path, const std::string& name, const A
   if (!readable_type(uint32_t(grid->mGridType)))
     r.fail(fmt::format("a grid of {} values; tray reads grids of {}", type_name(uint32_t(grid->mGridType)), kReadableTypes));
   r.type = grid->mGridType;
+  const bool level_set = grid->mGridClass == nanovdb::GridClass::LevelSet;
   if (grid->mGridSize > buf.size) r.fail(fmt::format("the grid claims {} bytes but has {}", grid->mGridSize, buf.size));
 
   // The map: index space to world space, from the double-precision matrix and translation.
@@ -229,6 +230,7 @@ NanoVdbGrid dense_grid(const std::string& path, const std::string& name, const A
       if (!std::isfinite(m.m[row][col]) || std::fabs(m.m[row][col]) > 1e30) r.fail("its index-to-world map holds a number that is not finite");
   NanoVdbGrid out;
   out.name = name;
+  out.level_set = level_set;
   try {
     out.index_to_world = Transform(m);
   } catch (const std::domain_error&) {
@@ -382,6 +384,10 @@ void require_non_negative(const NanoVdbGrid& g, const std::string& path) {
   const VoxelGrid& v = g.values;
   for (size_t i = 0; i < v.data.size(); ++i)
     if (v.data[i] < 0) {
+      if (g.level_set)
+        throw InputError(fmt::format("{}: error: grid \"{}\" is a level set (signed distances to a surface), not densities; "
+                                     "convert it to a fog volume",
+                                     path, g.name));
       const size_t x = i % size_t(v.nx), y = i / size_t(v.nx) % size_t(v.ny), z = i / (size_t(v.nx) * size_t(v.ny));
       throw InputError(fmt::format("{}: error: grid \"{}\": the value {} at ({}, {}, {}) is negative; a density must be at least 0", path,
                                    g.name, v.data[i], g.lo[0] + int64_t(x), g.lo[1] + int64_t(y), g.lo[2] + int64_t(z)));

@@ -27,6 +27,7 @@ struct NanoVdbGrid {
   VoxelGrid values;      // one channel; values.sample(i, j, k) is the point lo + (i, j, k)
   float background = 0;  // the value everywhere beyond the tree
   Transform index_to_world;  // the grid's affine map from index space to its world space
+  bool level_set = false;    // the file's class for the grid: signed distances to a surface
 };
 
 // Reads the first grid named `name` of a NanoVDB file (uncompressed or ZIP, NanoVDB format

@@ -217,6 +217,25 @@ TEST(NanoVdb, DamagedFilesAreErrorsNamingTheFile) {
   std::filesystem::remove_all(dir);
 }
 
+// A density must not be negative; a level set (signed distances) says what it is instead.
+TEST(NanoVdb, NegativeDensitiesAndLevelSetsAreRefused) {
+  const auto dir = test::temp_dir("nvdb-sdf");
+  for (auto cls : {nanovdb::GridClass::FogVolume, nanovdb::GridClass::LevelSet}) {
+    nanovdb::GridBuilder<float> builder(0.5f, cls);
+    auto acc = builder.getAccessor();
+    for (int i = -3; i <= 3; ++i) acc.setValue(nanovdb::Coord(i, 0, 0), float(i) * 0.1f);
+    const std::string path = write_nanovdb(dir / "g.nvdb", builder.getHandle<>(1.0, nanovdb::Vec3d(0), "density"));
+    std::optional<NanoVdbGrid> g = read_nanovdb_grid(path, "density");
+    ASSERT_TRUE(g);
+    const std::string e = test::input_error_of([&] { require_non_negative(*g, path); });
+    if (cls == nanovdb::GridClass::LevelSet)
+      EXPECT_TRUE(has(e, "g.nvdb: error: grid \"density\" is a level set (signed distances to a surface), not densities")) << e;
+    else
+      EXPECT_TRUE(has(e, "the value -0.3 at (-3, 0, 0) is negative")) << e;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // Bytes flipped anywhere in a file (a fixed seed): each read either succeeds or is an
 // InputError, and never reads outside the file's grid (the sanitizer builds check that).
 TEST(NanoVdb, FlippedBytesAreRefusedOrReadSafely) {
