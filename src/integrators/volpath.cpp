@@ -82,10 +82,13 @@ Rgb shadow_transmittance(const Scene& scene, Ray r, int32_t medium, bool infinit
   return Rgb(0.0f);
 }
 
-// Point and spot lights: delta lights at a place.
-bool is_positional(const Light& l) { return std::holds_alternative<PointLight>(l) || std::holds_alternative<SpotLight>(l); }
+// Point, spot and image lights: delta lights at a place.
+bool is_positional(const Light& l) {
+  return std::holds_alternative<PointLight>(l) || std::holds_alternative<SpotLight>(l) || std::holds_alternative<ImagePointLight>(l);
+}
 Vec3 position_of(const Light& l) {
   if (const auto* p = std::get_if<PointLight>(&l)) return p->p;
+  if (const auto* i = std::get_if<ImagePointLight>(&l)) return i->p;
   return std::get<SpotLight>(l).p;
 }
 

@@ -153,6 +153,7 @@ class PbrtBuilder : public PbrtTarget {
 
   // Lights (pbrt_lights.cpp).
   void light_source(Directive& d);
+  void image_point_light(Directive& d, bool goniometric, float scale, const std::string& what);
   void area_light_source(Directive& d);
 
   // Shapes (pbrt_shapes.cpp).

@@ -142,13 +142,60 @@ void PbrtBuilder::light_source(Directive& d) {
       m_scene.lights.push_back(std::move(env));
     }
   } else if (type == "goniometric" || type == "projection") {
-    for (const Param& q : p.params) q.used = true;
-    m_diag.warn(d.loc, fmt::format("{}: this light is not supported and was left out", what));
+    image_point_light(d, type == "goniometric", scale, what);
   } else {
     pbrt_error(d.loc, fmt::format("unknown light \"{}\"", type));
   }
   p.report_unused(m_diag, what);
   report_unbound_textures(what);
+}
+
+// "goniometric": a point light at the origin of the current transformation, of intensity I
+// (default 1) times the grey value of the square equal-area image `filename` toward each
+// direction (the light's y and z swapped, as pbrt does); "projection": the image `filename`
+// projected along +z through a window `fov` degrees (default 90) across its shorter side.
+// "power" sets the emitted power (for an RGB image, of its luminance).
+void PbrtBuilder::image_point_light(Directive& d, bool goniometric, float scale, const std::string& what) {
+  const ParamList& p = d.params;
+  const Transform& t = m_gs.ctm;
+  ImagePointLight l;
+  l.kind = goniometric ? ImagePointLight::Kind::kGoniometric : ImagePointLight::Kind::kProjection;
+  l.p = t.point(Vec3(0.0f));
+  const std::string file = p.get_string("filename", "");
+  if (file.empty()) pbrt_error(d.loc, fmt::format("{}: \"string filename\" is required", what));
+  Image img = read_pbrt_image(file, p.find("filename")->loc, "linear");
+  auto texels = std::make_shared<std::vector<Rgb>>(size_t(img.width) * size_t(img.height));
+  for (size_t i = 0; i < texels->size(); ++i) {
+    Rgb v(std::max(img.rgb[3 * i], 0.0f), std::max(img.rgb[3 * i + 1], 0.0f), std::max(img.rgb[3 * i + 2], 0.0f));
+    (*texels)[i] = goniometric ? Rgb(v.average()) : v;  // pbrt keeps a goniometric image's mean channel
+  }
+  l.width = img.width, l.height = img.height;
+  l.texels = texels;
+  if (goniometric) {
+    if (img.width != img.height)
+      pbrt_error(p.find("filename")->loc, fmt::format("{}: the image must be square (an equal-area map of the sphere), not {}x{}", what,
+                                                      img.width, img.height));
+    l.scale = spectrum_or(p, "I", Rgb(1.0f), SpectrumUse::kIlluminant, what) * scale;
+    const Transform swap_yz(Matrix4{{{{1, 0, 0, 0}, {0, 0, 1, 0}, {0, 1, 0, 0}, {0, 0, 0, 1}}}});
+    l.to_light = swap_yz * t.inverse();
+  } else {
+    const float fov = float(p.get_float("fov", 90));
+    if (!(fov > 0 && fov < 180)) pbrt_error(d.loc, fmt::format("{}: fov must lie strictly between 0 and 180 degrees", what));
+    const float aspect = float(img.width) / float(img.height), tan_half = std::tan(radians(fov) / 2);
+    l.window_x = aspect > 1 ? aspect * tan_half : tan_half;
+    l.window_y = aspect > 1 ? tan_half : tan_half / aspect;
+    l.scale = Rgb(scale);
+    l.to_light = t.inverse();
+  }
+  const float power = float(p.get_float("power", -1));
+  if (power > 0) {
+    ImagePointLight unit = l;  // the image's own power, without I or scale
+    unit.scale = Rgb(1.0f);
+    const double k = unit.power();
+    if (k > 0) l.scale = l.scale * float(double(power) / k);
+  }
+  check_emission(l.max_intensity(), d.loc, what);
+  m_scene.lights.push_back(std::move(l));
 }
 
 void PbrtBuilder::area_light_source(Directive& d) {

@@ -5,6 +5,7 @@
 
 #include "lights/area_light.h"
 #include "lights/environment_light.h"
+#include "lights/image_point_light.h"
 #include "lights/infinite_light.h"
 #include "lights/mesh_light.h"
 #include "lights/point_light.h"
@@ -13,7 +14,7 @@
 namespace tray {
 
 using Light = std::variant<PointLight, SpotLight, DirectionalLight, AreaLight, MeshLight, ConstantInfiniteLight,
-                           EnvironmentLight>;
+                           EnvironmentLight, ImagePointLight>;
 
 // Radiance leaving an emitting surface point (of triangle `tri` for mesh lights, with surface
 // coordinates uv) toward w.

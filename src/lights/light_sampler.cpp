@@ -40,6 +40,11 @@ void light_bounds(const Light& light, uint32_t index, size_t max_triangle_entrie
     b.box = point(pl->p);
     b.phi = double(pl->intensity.max());
     out.push_back({index, -1, b});
+  } else if (auto* il = std::get_if<ImagePointLight>(&light)) {
+    LightBounds b;  // bounded as an isotropic point light of its largest intensity
+    b.box = point(il->p);
+    b.phi = double(il->max_intensity().max());
+    out.push_back({index, -1, b});
   } else if (auto* sl = std::get_if<SpotLight>(&light)) {
     LightBounds b;
     b.box = point(sl->p);

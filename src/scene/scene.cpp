@@ -108,19 +108,23 @@ void Scene::prepare() {
   infinite_lights.clear();
   positional_lights.clear();
   for (uint32_t i = 0; i < lights.size(); ++i) {
-    if (std::holds_alternative<PointLight>(lights[i]) || std::holds_alternative<SpotLight>(lights[i])) positional_lights.push_back(i);
+    if (std::holds_alternative<PointLight>(lights[i]) || std::holds_alternative<SpotLight>(lights[i]) ||
+        std::holds_alternative<ImagePointLight>(lights[i]))
+      positional_lights.push_back(i);
     if (auto* inf = std::get_if<ConstantInfiniteLight>(&lights[i])) inf->scene_radius = radius;
     if (auto* env = std::get_if<EnvironmentLight>(&lights[i])) env->scene_radius = radius;
     if (auto* dir = std::get_if<DirectionalLight>(&lights[i])) dir->scene_radius = radius;
     if (std::holds_alternative<ConstantInfiniteLight>(lights[i]) || std::holds_alternative<EnvironmentLight>(lights[i]))
       infinite_lights.push_back(i);
   }
-  // The power of each point and spot light (a spot light's over its cone, taking the falloff
-  // as halfway), uniform when none has any.
+  // The power of each point, spot and image light (a spot light's over its cone, taking the
+  // falloff as halfway), uniform when none has any.
   std::vector<float> power;
   for (uint32_t i : positional_lights) {
     if (const auto* pl = std::get_if<PointLight>(&lights[i])) {
       power.push_back(4 * kPi * pl->intensity.average());
+    } else if (const auto* il = std::get_if<ImagePointLight>(&lights[i])) {
+      power.push_back(float(il->power()));
     } else {
       const SpotLight& sl = std::get<SpotLight>(lights[i]);
       power.push_back(2 * kPi * sl.intensity.average() * (1 - 0.5f * (sl.cos_falloff_start + sl.cos_total_width)));

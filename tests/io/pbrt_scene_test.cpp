@@ -1149,6 +1149,52 @@ TEST_F(PbrtScene, ImportKeepsItsStateToItself) {
   EXPECT_NE(l.text.find("Translate 5 0 0"), std::string::npos);
 }
 
+// Goniometric and projection lights: at the origin of their transformation, an equal-area map
+// of intensities (its y and z swapped) and a slide projected along +z; "power" sets their power.
+TEST_F(PbrtScene, GoniometricAndProjectionLights) {
+  Image g;
+  g.width = g.height = 4;
+  g.rgb.assign(4 * 4 * 3, 1.0f);
+  for (int y = 1; y <= 2; ++y)
+    for (int x = 1; x <= 2; ++x)
+      for (int c = 0; c < 3; ++c) g.rgb[3 * size_t(y * 4 + x) + size_t(c)] = 6.0f;  // the map's centre: the axis
+  write_image(path("g.exr"), g, true);
+  Image slide;
+  slide.width = 2, slide.height = 1;
+  slide.rgb = {1, 0, 0, 0, 0, 1};
+  write_image(path("p.exr"), slide, true);
+  PbrtLoad l = load(R"(WorldBegin
+AttributeBegin
+  Translate 0 5 0
+  LightSource "goniometric" "string filename" "g.exr" "rgb I" [2 2 2] "float scale" 0.5
+AttributeEnd
+AttributeBegin
+  Translate 1 0 0
+  LightSource "projection" "string filename" "p.exr" "float fov" 60 "float power" 100
+AttributeEnd
+)");
+  EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
+  ASSERT_EQ(l.scene.lights.size(), 2u);
+  const auto& gon = std::get<ImagePointLight>(l.scene.lights[0]);
+  EXPECT_EQ(gon.p, Vec3(0, 5, 0));
+  // Toward the world's +y (the light frame's +z after the swap): the map's centre, times I times scale.
+  EXPECT_EQ(gon.intensity_toward(normalize(gon.to_light.vector(Vec3(0, 1, 0)))), Rgb(6.0f));
+  EXPECT_EQ(gon.intensity_toward(normalize(gon.to_light.vector(Vec3(0, -1, 0)))), Rgb(1.0f));
+  const auto& proj = std::get<ImagePointLight>(l.scene.lights[1]);
+  EXPECT_EQ(proj.p, Vec3(1, 0, 0));
+  EXPECT_NEAR(proj.power(), 100.0, 1e-3);
+  EXPECT_NEAR(proj.window_y, std::tan(radians(30.0f)), 1e-6f);  // 60 degrees across the shorter side
+  EXPECT_NEAR(proj.window_x, 2 * std::tan(radians(30.0f)), 1e-6f);
+  // Left of the window's centre red, right of it blue.
+  EXPECT_GT(proj.intensity_toward(normalize(Vec3(-0.3f, 0, 1))).r, 0.0f);
+  EXPECT_GT(proj.intensity_toward(normalize(Vec3(0.3f, 0, 1))).b, 0.0f);
+  const std::string world = "WorldBegin\n";
+  EXPECT_NE(error(world + "LightSource \"projection\"\n").find("\"string filename\" is required"), std::string::npos);
+  EXPECT_NE(error(world + "LightSource \"goniometric\" \"string filename\" \"p.exr\"\n").find("must be square"), std::string::npos);
+  EXPECT_NE(error(world + "LightSource \"projection\" \"string filename\" \"p.exr\" \"float fov\" 200\n").find("fov must lie"),
+            std::string::npos);
+}
+
 TEST_F(PbrtScene, DistantLightAndPower) {
   PbrtLoad l = load(R"(WorldBegin
 Rotate 90 1 0 0
