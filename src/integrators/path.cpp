@@ -122,6 +122,10 @@ void draw_vertex_numbers(S& sampler, const std::vector<uint8_t>& widths, size_t 
 
 }  // namespace
 
+const Material& textured_material(const Scene& scene, const Material& stored, const SurfacePoint& sp, unsigned char* storage) {
+  return *new (storage) Material(stored.at(TexturePoint{sp.uv, sp.p}, scene.textures));
+}
+
 Vec3 mapped_normal(const Scene& scene, const Material& mat, const Hit& hit, const SurfacePoint& sp) {
   Vec3 ns = sp.ns;
   if (mat.normal_map() >= 0)

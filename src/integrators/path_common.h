@@ -66,13 +66,18 @@ inline void surface_emission(const Scene& scene, int32_t light, uint32_t tri, co
 // first). Out of line: most materials have neither, and the paths' loops stay small.
 [[gnu::noinline]] Vec3 mapped_normal(const Scene& scene, const Material& mat, const Hit& hit, const SurfacePoint& sp);
 
+// A textured material's values at a surface point, constructed in `storage`. Out of line, as
+// mapped_normal: the textures' dispatch would otherwise swell every path's loop.
+[[gnu::noinline]] const Material& textured_material(const Scene& scene, const Material& stored, const SurfacePoint& sp,
+                                                    unsigned char* storage);
+
 // The material at a surface point: `stored` itself, or, when it has textures, its values at the
 // point, constructed in `storage` (a Material is large, and neither zeroed nor destroyed here).
 // At the path's first vertex it also sets the albedo guide.
 inline const Material& material_at(const Scene& scene, const Material& stored, const SurfacePoint& sp, bool first,
                                    PathAovs* aovs, unsigned char* storage) {
   static_assert(std::is_trivially_destructible_v<Material>);
-  const Material& mat = stored.textured() ? *new (storage) Material(stored.at(TexturePoint{sp.uv, sp.p}, scene.textures)) : stored;
+  const Material& mat = stored.textured() ? textured_material(scene, stored, sp, storage) : stored;
   if (aovs && first) aovs->albedo = mat.albedo_estimate();
   return mat;
 }

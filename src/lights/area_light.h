@@ -30,9 +30,11 @@ struct AreaLight {
   float mean_opacity = 1;  // the cut-out's opacity averaged over its texture
 
   // Emitted radiance leaving a point (its coordinates and position q) with normal n in direction w.
+  // The emission texture's value at q; out of line, to keep the light's sampling small.
+  [[gnu::noinline]] Rgb textured_emission(const TexturePoint& q) const;
   Rgb emitted(Vec3 n, Vec3 w, const TexturePoint& q) const {
     if (!faces(n, w)) return Rgb(0.0f);
-    return emission ? Le * eval_texture(*emission, q) : Le;
+    return emission ? Le * textured_emission(q) : Le;
   }
   bool faces(Vec3 n, Vec3 w) const { return two_sided || dot(n, w) > 0; }
   // The radiance averaged over the surface (of a cut-out, times its mean opacity), which
@@ -105,7 +107,7 @@ struct AreaLight {
     Rgb L = Le;
     if (emission || cut_out) {
       const TexturePoint q{s.param(p), p};
-      if (emission) L *= eval_texture(*emission, q);
+      if (emission) L *= textured_emission(q);
       if (cut_out) L *= opacity(*cut_out, textures, q);
       if (L.is_black()) return std::nullopt;
     }

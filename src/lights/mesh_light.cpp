@@ -6,6 +6,8 @@
 
 namespace tray {
 
+Rgb MeshLight::textured_radiance(size_t s, const TexturePoint& q) const { return eval_texture((*textures)[size_t(texture[s])], q); }
+
 void MeshLight::finish(const Mesh& m) {
   geometry = &m;
   cdf.resize(triangles.size());

@@ -45,8 +45,10 @@ struct MeshLight {
   }
   Rgb radiance_at(size_t s, const TexturePoint& q) const {
     if (texture.empty() || texture[s] < 0) return radiance[s];
-    return radiance[s] * eval_texture((*textures)[size_t(texture[s])], q);
+    return radiance[s] * textured_radiance(s, q);
   }
+  // Entry s's texture at q; out of line, to keep the light's sampling small.
+  [[gnu::noinline]] Rgb textured_radiance(size_t s, const TexturePoint& q) const;
   // Entry s's radiance averaged over the surface (with its texture's mean, and of a cut-out
   // its mean opacity), which weighs its choice.
   Rgb mean_radiance(size_t s) const {

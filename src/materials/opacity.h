@@ -10,10 +10,7 @@
 
 namespace tray {
 
-inline float opacity(const Material& m, std::span<const Texture> textures, const TexturePoint& q) {
-  float a = m.alpha();
-  if (m.alpha_texture() >= 0) a *= eval_texture_alpha(textures[size_t(m.alpha_texture())], q);
-  return a;
-}
+// Out of line: cut-outs are rare, and their textures' dispatch would swell the callers.
+[[gnu::noinline]] float opacity(const Material& m, std::span<const Texture> textures, const TexturePoint& q);
 
 }  // namespace tray
