@@ -253,6 +253,17 @@ void PbrtBuilder::texture(Directive& d) {
     m_diag.warn(d.loc, fmt::format("{}: this texture is not supported; it is replaced by {}", what, how));
   };
   NamedTexture out;
+  // A noise texture: clamped for colours and weights, and a copy of unclamped heights for
+  // displacement; its average is the clamped one's.
+  auto add_noise = [&](NoiseTexture n) {
+    n.clamp = true;
+    out.scene_texture = int(m_scene.textures.size());
+    m_scene.textures.push_back(n);
+    out.average = texture_mean(m_scene.textures.back());
+    n.clamp = false;
+    out.height_texture = int(m_scene.textures.size());
+    m_scene.textures.push_back(n);
+  };
   if (cls == "constant") {
     out.average = value("value", 1).average;
   } else if (cls == "scale") {
@@ -265,15 +276,10 @@ void PbrtBuilder::texture(Directive& d) {
     float k = (t.constant ? t : s).average.average();
     if (img.texture >= 0 && (t.constant || s.constant)) {
       if (const auto* n = std::get_if<NoiseTexture>(&m_scene.textures[size_t(img.texture)])) {
-        // Noise times a constant: the same pattern with a gain (and its unclamped heights).
+        // Noise times a constant: the same pattern with a gain.
         NoiseTexture scaled = *n;
         scaled.gain *= k;
-        out.scene_texture = int(m_scene.textures.size());
-        m_scene.textures.push_back(scaled);
-        scaled.clamp = false;
-        out.height_texture = int(m_scene.textures.size());
-        m_scene.textures.push_back(scaled);
-        out.average = texture_mean(m_scene.textures[size_t(out.scene_texture)]);
+        add_noise(scaled);
       } else if (auto* it = std::get_if<ImageTexture>(&m_scene.textures[size_t(img.texture)])) {
         ImageTexture scaled = *it;
         auto texels = std::make_shared<std::vector<Rgb>>(*it->texels);
@@ -410,12 +416,7 @@ void PbrtBuilder::texture(Directive& d) {
       if (!std::isfinite(n.scale) || !std::isfinite(n.variation)) pbrt_error(d.loc, fmt::format("{}: scale and variation must be finite", what));
     }
     out.constant = false;
-    out.scene_texture = int(m_scene.textures.size());
-    m_scene.textures.push_back(n);
-    out.average = texture_mean(m_scene.textures.back());
-    n.clamp = false;  // heights for displacement go below 0
-    out.height_texture = int(m_scene.textures.size());
-    m_scene.textures.push_back(n);
+    add_noise(n);
   } else if (cls == "ptex") {
     for (const Param& q : p.params) q.used = true;
     out.average = Rgb(0.5f);

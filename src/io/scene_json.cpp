@@ -293,6 +293,15 @@ struct Loader {
       auto v = read_numbers(*of, o.at("offset"), 2);
       uv.offset = Vec2(float(v[0]), float(v[1]));
     }
+    // "colors": [a, b], two colours in [0, 1].
+    auto two_colours = [&](Rgb& a, Rgb& b) {
+      if (const Json* cs = o.optional("colors")) {
+        JsonPath cp = o.at("colors");
+        if (!cs->is_array() || cs->size() != 2) cp.fail("expected 2 colours");
+        a = read_rgb((*cs)[0], cp.index(0), 0, 1);
+        b = read_rgb((*cs)[1], cp.index(1), 0, 1);
+      }
+    };
     Texture t;
     if (type == "image") {
       std::string path = resolve_path(o.string("file"));
@@ -305,12 +314,7 @@ struct Loader {
       t = std::move(img);
     } else if (type == "checkerboard") {
       CheckerboardTexture c;
-      if (const Json* cs = o.optional("colors")) {
-        JsonPath cp = o.at("colors");
-        if (!cs->is_array() || cs->size() != 2) cp.fail("expected 2 colours");
-        c.a = read_rgb((*cs)[0], cp.index(0), 0, 1);
-        c.b = read_rgb((*cs)[1], cp.index(1), 0, 1);
-      }
+      two_colours(c.a, c.b);
       c.uv = uv;
       t = c;
     } else if (type == "bilerp") {
@@ -327,17 +331,13 @@ struct Loader {
     } else if (type == "constant") {
       t = ConstantTexture{o.rgb("value", 0, 1)};
     } else if (type == "dots" || type == "solid_checkerboard") {
-      // Two colours: inside and outside the dots, or of the two kinds of cube.
-      Rgb c[2] = {Rgb(1.0f), Rgb(0.0f)};
-      if (const Json* cs = o.optional("colors")) {
-        JsonPath cp = o.at("colors");
-        if (!cs->is_array() || cs->size() != 2) cp.fail("expected 2 colours");
-        for (int i = 0; i < 2; ++i) c[i] = read_rgb((*cs)[size_t(i)], cp.index(size_t(i)), 0, 1);
-      }
+      // Inside and outside the dots, or the two kinds of cube.
+      Rgb a(1.0f), b(0.0f);
+      two_colours(a, b);
       if (type == "dots")
-        t = DotsTexture{c[0], c[1], uv};
+        t = DotsTexture{a, b, uv};
       else
-        t = Checkerboard3DTexture{c[0], c[1], to_texture};
+        t = Checkerboard3DTexture{a, b, to_texture};
     } else if (type == "noise") {
       NoiseTexture n;
       const std::string pattern = o.string("pattern", "fbm");
@@ -393,22 +393,19 @@ struct Loader {
 
   // The largest value of each channel anywhere on the texture.
   static Rgb texture_max(const Texture& t) {
+    auto larger = [](Rgb a, Rgb b) { return Rgb(std::max(a.r, b.r), std::max(a.g, b.g), std::max(a.b, b.b)); };
     return std::visit(
-        [](const auto& x) {
+        [&](const auto& x) {
           using T = std::decay_t<decltype(x)>;
           if constexpr (std::is_same_v<T, ConstantTexture>) return x.value;
-          if constexpr (std::is_same_v<T, CheckerboardTexture>) return Rgb(std::max(x.a.r, x.b.r), std::max(x.a.g, x.b.g), std::max(x.a.b, x.b.b));
-          if constexpr (std::is_same_v<T, BilerpTexture>)
-            return Rgb(std::max({x.v00.r, x.v10.r, x.v01.r, x.v11.r}), std::max({x.v00.g, x.v10.g, x.v01.g, x.v11.g}),
-                       std::max({x.v00.b, x.v10.b, x.v01.b, x.v11.b}));
+          if constexpr (std::is_same_v<T, CheckerboardTexture> || std::is_same_v<T, Checkerboard3DTexture>) return larger(x.a, x.b);
+          if constexpr (std::is_same_v<T, BilerpTexture>) return larger(larger(x.v00, x.v10), larger(x.v01, x.v11));
           if constexpr (std::is_same_v<T, ImageTexture>) {
             Rgb m(0.0f);
-            for (Rgb v : *x.texels) m = Rgb(std::max(m.r, v.r), std::max(m.g, v.g), std::max(m.b, v.b));
+            for (Rgb v : *x.texels) m = larger(m, v);
             return m;
           }
-          if constexpr (std::is_same_v<T, DotsTexture>)
-            return Rgb(std::max(x.inside.r, x.outside.r), std::max(x.inside.g, x.outside.g), std::max(x.inside.b, x.outside.b));
-          if constexpr (std::is_same_v<T, Checkerboard3DTexture>) return Rgb(std::max(x.a.r, x.b.r), std::max(x.a.g, x.b.g), std::max(x.a.b, x.b.b));
+          if constexpr (std::is_same_v<T, DotsTexture>) return larger(x.inside, x.outside);
           if constexpr (std::is_same_v<T, NoiseTexture>) return Rgb(x.clamp ? 1.0f : noise_texture_bound(x));
         },
         t);

@@ -194,17 +194,5 @@ inline float eval_texture_alpha(const Texture& t, const TexturePoint& q) {
       },
       t);
 }
-// Whether the texture varies in space rather than over the surface's (u, v).
-inline bool is_solid_texture(const Texture& t) {
-  if (std::holds_alternative<Checkerboard3DTexture>(t) || std::holds_alternative<NoiseTexture>(t)) return true;
-  return std::visit(
-      [](const auto& x) {
-        if constexpr (requires { x.mapping; })
-          return bool(x.mapping);
-        else
-          return false;
-      },
-      t);
-}
 
 }  // namespace tray

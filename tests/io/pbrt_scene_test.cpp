@@ -848,7 +848,6 @@ Shape "sphere"
   EXPECT_EQ(albedo(1, Vec3(3, 0, 1.5f)), blue);   // t = 3/2
   EXPECT_EQ(albedo(2, Vec3(2.2f, 5, 0.7f)), red);   // s = 0.5 + 0.2, t = 0.7
   EXPECT_EQ(albedo(2, Vec3(2.6f, 5, 0.7f)), blue);  // s = 1.1
-  EXPECT_TRUE(is_solid_texture(l.scene.textures[0]));
 }
 
 TEST_F(PbrtScene, RoughnessTextures) {

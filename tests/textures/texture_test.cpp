@@ -399,8 +399,6 @@ TEST(Texture, SolidCheckerboardsAlternateInUnitCubesOfTextureSpace) {
   EXPECT_EQ(eval_texture(Texture(c), TexturePoint{Vec2(0, 0), Vec3(11.5f, -0.5f, 0.5f)}).r, 1.0f);
   EXPECT_EQ(eval_texture(Texture(c), TexturePoint{Vec2(0, 0), Vec3(10.5f, 0.5f, -2.5f)}).r, 0.0f);
   EXPECT_EQ(eval_texture(Texture(c), TexturePoint{Vec2(0, 0), Vec3(1e30f, 0.5f, 0.5f)}).r, 1.0f);  // huge: even
-  EXPECT_TRUE(is_solid_texture(Texture(c)));
-  EXPECT_FALSE(is_solid_texture(Texture(ConstantTexture{Rgb(1.0f)})));
 }
 
 TEST(Texture, NoisePatternsAreClampedReflectancesOrRawHeights) {
