@@ -9,12 +9,11 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <vector>
 
 #include "core/error.h"
+#include "io/volume_io.h"
 
 namespace tray {
 namespace {
@@ -286,13 +285,8 @@ NanoVdbGrid dense_grid(const std::string& path, const std::string& name, const A
 
 std::optional<NanoVdbGrid> read_nanovdb_grid(const std::string& path, const std::string& name) {
   auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}: error: {}", path, what)); };
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) fail("cannot open the file");
-  if (!std::filesystem::is_regular_file(path, ec)) fail("not a regular file");
-  const uint64_t size = std::filesystem::file_size(path, ec);
-  if (ec) fail("cannot read the file's size");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) fail("cannot open the file");
+  uint64_t size = 0;
+  std::ifstream f = open_volume_file(path, size);
   uint64_t pos = 0;  // where f is
   auto read = [&](void* dst, uint64_t n, const char* what) {
     if (n > size - pos || !f.read(static_cast<char*>(dst), std::streamsize(n))) fail(fmt::format("the file ends inside {}", what));

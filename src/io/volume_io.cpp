@@ -30,16 +30,22 @@ float f32_at(const unsigned char* p) {
 
 }  // namespace
 
-VoxelGrid read_mitsuba_vol(const std::string& path, Bounds3& box) {
+std::ifstream open_volume_file(const std::string& path, uint64_t& size) {
   auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}: error: {}", path, what)); };
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) fail("cannot open the file");
-  // A device or a FIFO would block or never end: only regular files are read.
   if (!std::filesystem::is_regular_file(path, ec)) fail("not a regular file");
-  const uint64_t size = std::filesystem::file_size(path, ec);
+  size = std::filesystem::file_size(path, ec);
   if (ec) fail("cannot read the file's size");
   std::ifstream f(path, std::ios::binary);
   if (!f) fail("cannot open the file");
+  return f;
+}
+
+VoxelGrid read_mitsuba_vol(const std::string& path, Bounds3& box) {
+  auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}: error: {}", path, what)); };
+  uint64_t size = 0;
+  std::ifstream f = open_volume_file(path, size);
   unsigned char h[kHeaderBytes];
   if (size < kHeaderBytes || !f.read(reinterpret_cast<char*>(h), kHeaderBytes)) fail("not a grid volume (.vol): shorter than its 48-byte header");
   if (std::memcmp(h, "VOL", 3) != 0) fail("not a grid volume (.vol): it does not begin with \"VOL\"");
