@@ -200,22 +200,26 @@ void PbrtBuilder::texture(Directive& d) {
   if (type != "float" && type != "spectrum")
     pbrt_error(d.loc, fmt::format("{}: the texture type must be \"float\" or \"spectrum\", not \"{}\"", what, type));
   bool is_float = type == "float";
-  // The value of a parameter that may itself be a texture: its average, and its scene
-  // texture when it is an image or a checkerboard.
+  // The value of a parameter that may itself be a texture: its average, its scene texture (and
+  // a noise's heights) when tray has one. Float parameters (`amount`, `scale`) take float
+  // textures whatever the texture's type.
   struct Value {
     Rgb average;
     int texture = -1;
     bool constant = true;
+    int height = -1;
   };
-  auto value = [&](std::string_view param, float def) -> Value {
+  auto value = [&](std::string_view param, float def, bool float_param = false) -> Value {
+    const bool as_float = is_float || float_param;
     const Param* q = p.find(param);
     if (q && q->type == ParamType::kTexture) {
-      auto& table = is_float ? m_float_textures : m_spectrum_textures;
+      auto& table = as_float ? m_float_textures : m_spectrum_textures;
       auto it = table.find(q->strings.at(0));
-      if (it == table.end()) pbrt_error(q->loc, fmt::format("{}: no {} texture named \"{}\"", what, type, q->strings.at(0)));
-      return {it->second.average, it->second.scene_texture, it->second.constant};
+      if (it == table.end())
+        pbrt_error(q->loc, fmt::format("{}: no {} texture named \"{}\"", what, as_float ? "float" : "spectrum", q->strings.at(0)));
+      return {it->second.average, it->second.scene_texture, it->second.constant, it->second.height_texture};
     }
-    if (is_float) return {Rgb(float_value(p, param, what).value_or(def))};
+    if (as_float) return {Rgb(float_value(p, param, what).value_or(def))};
     return {spectrum_or(p, param, Rgb(def), SpectrumUse::kUnbounded, what)};
   };
   // pbrt's 2D mappings: "uv", s = su u + du, t = sv v + dv; or "spherical", "cylindrical" and
@@ -264,38 +268,66 @@ void PbrtBuilder::texture(Directive& d) {
     out.height_texture = int(m_scene.textures.size());
     m_scene.textures.push_back(n);
   };
+  // What a composite takes for a value: its scene texture (or heights), else a constant of its
+  // average (constants, and textures that tray replaced by their averages).
+  auto as_texture = [&](const Value& v, bool heights) -> Texture {
+    const int i = heights && v.height >= 0 ? v.height : v.texture;
+    if (i >= 0) return m_scene.textures[size_t(i)];
+    return ConstantTexture{v.average};
+  };
+  // A texture of textures (textures/texture.h), and a copy of unclamped heights when one of
+  // a and b has them; the amount of a mix is a weight, always clamped. Past
+  // kMaxCompositeCost textures in one lookup, the average of what it combines instead.
+  auto add_composite = [&](CompositeTexture::Op op, const Value& a, const Value& b, const std::optional<Texture>& amount) {
+    if (a.texture < 0 && b.texture < 0 && (!amount || std::holds_alternative<ConstantTexture>(*amount))) return;  // averages alone
+    auto make = [&](bool heights) { return make_composite(op, as_texture(a, heights), as_texture(b, heights), amount, !heights); };
+    auto c = make(false);
+    if (!c) {
+      m_diag.warn(d.loc, fmt::format("{}: a lookup would evaluate more than {} textures; it is replaced by its average", what, kMaxCompositeCost));
+      return;
+    }
+    out.scene_texture = int(m_scene.textures.size());
+    m_scene.textures.push_back(std::move(*c));
+    out.average = texture_mean(m_scene.textures.back());
+    if (a.height >= 0 || b.height >= 0)
+      if (auto h = make(true)) {
+        out.height_texture = int(m_scene.textures.size());
+        m_scene.textures.push_back(std::move(*h));
+      }
+  };
+  // A pattern of 0 and 1 (a checkerboard, dots) choosing between two textured values.
+  auto add_choice = [&](const Value& zero, const Value& one, Texture pattern) { add_composite(CompositeTexture::Op::kMix, zero, one, pattern); };
   if (cls == "constant") {
     out.average = value("value", 1).average;
   } else if (cls == "scale") {
-    Value t = value("tex", 1), s = value("scale", 1);
-    if (!t.constant && !s.constant) averaged("the product of its textures' averages");
+    Value t = value("tex", 1), s = value("scale", 1, true);
     out.average = t.average * s.average;
     out.constant = t.constant && s.constant;
-    // An image scaled by a constant stays an image.
+    // An image or a noise scaled by a constant stays one; other products are composites.
     const Value& img = t.constant ? s : t;
     float k = (t.constant ? t : s).average.average();
-    if (img.texture >= 0 && (t.constant || s.constant)) {
-      if (const auto* n = std::get_if<NoiseTexture>(&m_scene.textures[size_t(img.texture)])) {
-        // Noise times a constant: the same pattern with a gain.
-        NoiseTexture scaled = *n;
-        scaled.gain *= k;
-        add_noise(scaled);
-      } else if (auto* it = std::get_if<ImageTexture>(&m_scene.textures[size_t(img.texture)])) {
-        ImageTexture scaled = *it;
-        auto texels = std::make_shared<std::vector<Rgb>>(*it->texels);
-        for (Rgb& v : *texels) v = v * k;
-        scaled.texels = texels;
-        out.scene_texture = int(m_scene.textures.size());
-        m_scene.textures.push_back(scaled);
-      }
+    const Texture* scaled_texture = img.texture >= 0 && (t.constant || s.constant) ? &m_scene.textures[size_t(img.texture)] : nullptr;
+    if (const auto* n = scaled_texture ? std::get_if<NoiseTexture>(scaled_texture) : nullptr) {
+      // Noise times a constant: the same pattern with a gain.
+      NoiseTexture scaled = *n;
+      scaled.gain *= k;
+      add_noise(scaled);
+    } else if (const auto* it = scaled_texture ? std::get_if<ImageTexture>(scaled_texture) : nullptr) {
+      ImageTexture scaled = *it;
+      auto texels = std::make_shared<std::vector<Rgb>>(*it->texels);
+      for (Rgb& v : *texels) v = v * k;
+      scaled.texels = texels;
+      out.scene_texture = int(m_scene.textures.size());
+      m_scene.textures.push_back(scaled);
+    } else if (!out.constant) {
+      add_composite(CompositeTexture::Op::kScale, t, s, std::nullopt);
     }
-    if (!out.constant && out.scene_texture < 0 && (t.constant || s.constant)) averaged("its average");
   } else if (cls == "mix") {
-    Value a = value("tex1", 0), b = value("tex2", 1);
-    float amount = float_value(p, "amount", what).value_or(0.5f);
-    out.average = a.average * (1 - amount) + b.average * amount;
-    out.constant = a.constant && b.constant;
-    if (!out.constant) averaged("the mix of its textures' averages");
+    Value a = value("tex1", 0), b = value("tex2", 1), amount = value("amount", 0.5f, true);
+    const float k = amount.average.average();
+    out.average = a.average * (1 - k) + b.average * k;
+    out.constant = a.constant && b.constant && amount.constant;
+    if (!out.constant) add_composite(CompositeTexture::Op::kMix, a, b, as_texture(amount, false));
   } else if (cls == "checkerboard") {
     Value a = value("tex1", 1), b = value("tex2", 0);
     int dim = p.get_int("dimension", 2);
@@ -308,7 +340,7 @@ void PbrtBuilder::texture(Directive& d) {
         out.scene_texture = int(m_scene.textures.size());
         m_scene.textures.push_back(Checkerboard3DTexture{a.average, b.average, m_gs.ctm.inverse()});
       } else {
-        averaged("the average of its two colours (tray's checkerboards are of two colours)");
+        add_choice(a, b, Checkerboard3DTexture{Rgb(0.0f), Rgb(1.0f), m_gs.ctm.inverse()});
       }
     } else {
       UvTransform uv;
@@ -317,7 +349,7 @@ void PbrtBuilder::texture(Directive& d) {
         out.scene_texture = int(m_scene.textures.size());
         m_scene.textures.push_back(CheckerboardTexture{a.average, b.average, uv, point_mapping});
       } else if (mapped) {
-        averaged("the average of its two colours (tray's checkerboards are of two colours)");
+        add_choice(a, b, CheckerboardTexture{Rgb(0.0f), Rgb(1.0f), uv, point_mapping});
       }
     }
   } else if (cls == "imagemap") {
@@ -381,7 +413,20 @@ void PbrtBuilder::texture(Directive& d) {
       m_scene.textures.push_back(BilerpTexture{v00.average, v10.average, v01.average, v11.average, uv, point_mapping});
       out.average = texture_mean(m_scene.textures.back());
     } else if (mapped) {
-      averaged("the average of its corners (tray interpolates constant corners only)");
+      // Between textured corners: a mix along s of each edge of constant t, then along t.
+      const Texture s_of = BilerpTexture{Rgb(0.0f), Rgb(1.0f), Rgb(0.0f), Rgb(1.0f), uv, point_mapping};
+      const Texture t_of = BilerpTexture{Rgb(0.0f), Rgb(0.0f), Rgb(1.0f), Rgb(1.0f), uv, point_mapping};
+      auto bottom = make_composite(CompositeTexture::Op::kMix, as_texture(v00, false), as_texture(v10, false), s_of);
+      auto top = make_composite(CompositeTexture::Op::kMix, as_texture(v01, false), as_texture(v11, false), s_of);
+      std::optional<CompositeTexture> both;
+      if (bottom && top) both = make_composite(CompositeTexture::Op::kMix, *bottom, *top, t_of);
+      if (both) {
+        out.scene_texture = int(m_scene.textures.size());
+        m_scene.textures.push_back(std::move(*both));
+        out.average = texture_mean(m_scene.textures.back());
+      } else {
+        m_diag.warn(d.loc, fmt::format("{}: a lookup would evaluate more than {} textures; it is replaced by its average", what, kMaxCompositeCost));
+      }
     }
   } else if (cls == "dots") {
     Value in = value("inside", 1), outside = value("outside", 0);
@@ -394,7 +439,7 @@ void PbrtBuilder::texture(Directive& d) {
       m_scene.textures.push_back(DotsTexture{in.average, outside.average, uv, point_mapping});
       out.average = texture_mean(m_scene.textures.back());
     } else if (mapped) {
-      averaged("the average of its two colours (tray's dots are of two colours)");
+      add_choice(outside, in, DotsTexture{Rgb(1.0f), Rgb(0.0f), uv, point_mapping});
     }
   } else if (cls == "fbm" || cls == "wrinkled" || cls == "windy" || cls == "marble") {
     // Noise in the space where the texture is defined (pbrt's 3D mapping).

@@ -351,8 +351,29 @@ struct Loader {
       n.omega = float(o.number("roughness", 0.5, 0, 1));
       n.variation = float(o.number("variation", 0.2, 0, 1e6));
       t = n;
+    } else if (type == "scale" || type == "mix") {
+      // Textures of textures: two operands, each a texture field or a constant colour.
+      auto operand = [&](const Json& v, const JsonPath& p) -> Texture {
+        if (v.is_object()) return scene.textures[texture_field(v, p, srgb_default)];
+        return ConstantTexture{read_rgb(v, p, 0, std::numeric_limits<float>::max())};
+      };
+      const JsonPath tp = o.at("textures");
+      const Json& ts = o.required("textures");
+      if (!ts.is_array() || ts.size() != 2) tp.fail("expected 2 textures or colours");
+      Texture a = operand(ts[0], tp.index(0)), b = operand(ts[1], tp.index(1));
+      std::optional<Texture> amount;
+      if (type == "mix") {
+        const Json* am = o.optional("amount");
+        if (am && am->is_object())
+          amount = scene.textures[texture_field(*am, o.at("amount"), false)];
+        else
+          amount = ConstantTexture{Rgb(float(o.number("amount", 0.5, 0, 1)))};
+      }
+      auto c = make_composite(type == "scale" ? CompositeTexture::Op::kScale : CompositeTexture::Op::kMix, std::move(a), std::move(b), std::move(amount));
+      if (!c) at.fail(fmt::format("a lookup of this texture would evaluate more than {} textures", kMaxCompositeCost));
+      t = std::move(*c);
     } else {
-      o.at("type").fail(fmt::format("unknown texture type \"{}\" (expected image, checkerboard, bilerp, constant, dots, solid_checkerboard or noise)", type));
+      o.at("type").fail(fmt::format("unknown texture type \"{}\" (expected image, checkerboard, bilerp, constant, dots, solid_checkerboard, noise, scale or mix)", type));
     }
     o.finish();
     scene.textures.push_back(std::move(t));
@@ -407,6 +428,11 @@ struct Loader {
           }
           if constexpr (std::is_same_v<T, DotsTexture>) return larger(x.inside, x.outside);
           if constexpr (std::is_same_v<T, NoiseTexture>) return Rgb(x.clamp ? 1.0f : noise_texture_bound(x));
+          if constexpr (std::is_same_v<T, CompositeTexture>) {
+            const Rgb a = texture_max(x.a->texture), b = texture_max(x.b->texture);
+            Rgb m = x.op == CompositeTexture::Op::kScale ? a * b : larger(a, b);  // mixes by amounts in [0, 1]
+            return x.clamp ? Rgb(std::min(m.r, 1.0f), std::min(m.g, 1.0f), std::min(m.b, 1.0f)) : m;
+          }
         },
         t);
   }

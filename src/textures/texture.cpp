@@ -165,8 +165,56 @@ float noise_pattern_bound(const NoiseTexture& t) {
 
 float noise_texture_bound(const NoiseTexture& t) { return std::fabs(t.gain) * noise_pattern_bound(t); }
 
+namespace {
+
+Rgb clamp01(Rgb v) { return Rgb(std::clamp(v.r, 0.0f, 1.0f), std::clamp(v.g, 0.0f, 1.0f), std::clamp(v.b, 0.0f, 1.0f)); }
+
+}  // namespace
+
+std::optional<CompositeTexture> make_composite(CompositeTexture::Op op, Texture a, Texture b, std::optional<Texture> amount, bool clamp) {
+  const uint64_t cost = 1 + uint64_t(texture_cost(a)) + texture_cost(b) + (amount ? texture_cost(*amount) : 0);
+  if (cost > kMaxCompositeCost) return std::nullopt;
+  CompositeTexture c;
+  c.op = op;
+  c.a = std::make_shared<const TextureNode>(TextureNode{std::move(a)});
+  c.b = std::make_shared<const TextureNode>(TextureNode{std::move(b)});
+  if (op == CompositeTexture::Op::kMix)
+    c.amount = std::make_shared<const TextureNode>(TextureNode{amount ? std::move(*amount) : Texture(ConstantTexture{Rgb(0.5f)})});
+  c.clamp = clamp;
+  c.cost = uint32_t(cost);
+  return c;
+}
+
+Rgb CompositeTexture::eval(const TexturePoint& q) const {
+  Rgb v;
+  if (op == Op::kScale) {
+    v = eval_texture(a->texture, q) * eval_texture(b->texture, q);
+  } else {
+    // The amount first: where it is 0 or 1 (a checkerboard's squares) one texture is enough.
+    const float t = eval_texture(amount->texture, q).average();
+    if (t == 0)
+      v = eval_texture(a->texture, q);
+    else if (t == 1)
+      v = eval_texture(b->texture, q);
+    else
+      v = eval_texture(a->texture, q) * (1 - t) + eval_texture(b->texture, q) * t;
+  }
+  return clamp ? clamp01(v) : v;
+}
+
 Rgb texture_mean(const Texture& t) {
   if (const auto* c = std::get_if<ConstantTexture>(&t)) return c->value;
+  if (const auto* c = std::get_if<CompositeTexture>(&t)) {
+    // From the means of its textures: exact where they vary independently of each other.
+    Rgb v;
+    if (c->op == CompositeTexture::Op::kScale) {
+      v = texture_mean(c->a->texture) * texture_mean(c->b->texture);
+    } else {
+      const float k = texture_mean(c->amount->texture).average();
+      v = texture_mean(c->a->texture) * (1 - k) + texture_mean(c->b->texture) * k;
+    }
+    return c->clamp ? clamp01(v) : v;
+  }
   if (const auto* k = std::get_if<CheckerboardTexture>(&t)) return (k->a + k->b) * 0.5f;
   if (const auto* k = std::get_if<Checkerboard3DTexture>(&t)) return (k->a + k->b) * 0.5f;
   if (std::holds_alternative<NoiseTexture>(t) || std::holds_alternative<DotsTexture>(t)) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <variant>
 #include <vector>
 
@@ -163,8 +164,42 @@ struct NoiseTexture {
 // the marble's colours within 1.5 x 0.6).
 float noise_texture_bound(const NoiseTexture& t);
 
+struct TextureNode;  // a texture that a composite texture combines (defined below)
+
+// Textures of textures, as pbrt-v4's texture graphs: the product of two textures (pbrt's
+// "scale"), or a mix of two by the value of a third, (1 - t) a + t b with t the amount's
+// channels' mean (pbrt's "mix"; checkerboards, dots and bilinear corners of textures are mixes
+// by a pattern of 0 and 1). `clamp` keeps the value in [0, 1], as pbrt clamps reflectances;
+// off for heights of bump maps. `cost` counts the textures one lookup evaluates, which a
+// scene's reader bounds (kMaxCompositeCost), so that a chain of composites that names one
+// texture twice at every step cannot make a lookup take exponential time or a deep recursion.
+struct CompositeTexture {
+  enum class Op : uint8_t { kScale, kMix };
+  Op op = Op::kScale;
+  std::shared_ptr<const TextureNode> a, b, amount;  // amount: kMix only
+  bool clamp = true;
+  uint32_t cost = 1;
+  Rgb eval(const TexturePoint& q) const;
+  float eval_alpha(const TexturePoint& q) const { return eval(q).average(); }
+};
+constexpr uint32_t kMaxCompositeCost = 64;
+
 using Texture = std::variant<ConstantTexture, ImageTexture, CheckerboardTexture, BilerpTexture, DotsTexture, Checkerboard3DTexture,
-                             NoiseTexture>;
+                             NoiseTexture, CompositeTexture>;
+
+struct TextureNode {
+  Texture texture;
+};
+
+// A composite of op over a, b (and amount), its cost set: null when the cost would exceed
+// kMaxCompositeCost.
+std::optional<CompositeTexture> make_composite(CompositeTexture::Op op, Texture a, Texture b, std::optional<Texture> amount = std::nullopt,
+                                               bool clamp = true);
+// The number of textures a lookup of t evaluates (1 for every texture but composites).
+inline uint32_t texture_cost(const Texture& t) {
+  const auto* c = std::get_if<CompositeTexture>(&t);
+  return c ? c->cost : 1;
+}
 
 // The texture's mean over the unit square of (u, v): the texels' mean for images.
 Rgb texture_mean(const Texture& t);

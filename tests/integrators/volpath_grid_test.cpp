@@ -103,7 +103,6 @@ TEST(VolpathGrid, AbsorbingGridFollowsBeerLambert) {
 // each pixel is the mean over its rays of the integral of sigma_a(t) Le(t) exp(-tau(t)) along
 // the chord, tau(t) the optical depth up to t.
 TEST(VolpathGrid, EmittingGridGlowsByItsIntegral) {
-  const double sigma[3] = {0.3, 0.6, 1.2}, le[3] = {3, 2, 1};
   const std::string json = fmt::format(R"({{
     "render": {{"resolution": [16, 16], "spp": 64, "seed": 22}},
     "media": [{{"name": "glow", "sigma_a": [0.3, 0.6, 1.2], "emission": [3, 2, 1], "grid": {}}}],
@@ -129,7 +128,6 @@ TEST(VolpathGrid, EmittingGridGlowsByItsIntegral) {
     }
     return sum;
   };
-  ASSERT_GT(le[0], 0);
   expect_film_matches(
       film,
       [&](int x, int y, int c) {

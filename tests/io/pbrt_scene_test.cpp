@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "core/rng.h"
 #include "io/image_io.h"
 #include "io/pbrt_spectrum.h"
 #include "io/pbrt_test_util.h"
@@ -917,7 +918,86 @@ Shape "sphere"
   // The float bilerp's defaults are 0 at v = 0 and 1 at v = 1: the roughness varies along v.
   const Material rough = l.scene.materials[l.scene.shapes[1].material].at(Vec2(0.3f, 1), l.scene.textures);
   EXPECT_GT(std::get<Conductor>(rough.component(0).brdf).distribution.alpha_x, 0.9f);
-  EXPECT_NE(warning(l, "the average of its corners"), "");
+  // A textured corner (a checkerboard, 1 at (0.25, 0.25)) is interpolated with the others.
+  EXPECT_NEAR(colour(2, Vec2(0.25f, 0.25f)).g, 0.8125f, 1e-6f);  // 0.75² · 1 + 0.25 · 0.75 · 1 + 0.25² · 1
+  EXPECT_NEAR(colour(2, Vec2(0.75f, 0.25f)).g, 0.25f * 0.75f + 0.25f, 1e-6f);  // the check is 0 there
+  EXPECT_EQ(warning(l, "average"), "");
+}
+
+// pbrt-v4's texture graphs: products, mixes by textured amounts, and checkerboards and dots of
+// textures, evaluated at every hit.
+TEST_F(PbrtScene, TexturesOfTexturesAreEvaluatedAtEveryHit) {
+  PbrtLoad l = load(R"(WorldBegin
+Texture "c1" "spectrum" "checkerboard" "float uscale" 2 "float vscale" 2 "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
+Texture "c2" "float" "checkerboard" "float tex1" 0.25 "float tex2" 0.75
+Texture "prod" "spectrum" "scale" "texture tex" "c1" "texture scale" "c2"
+Material "diffuse" "texture reflectance" "prod"
+Shape "sphere"
+Texture "m" "spectrum" "mix" "texture tex1" "c1" "rgb tex2" [0 1 0] "texture amount" "c2"
+Material "diffuse" "texture reflectance" "m"
+Shape "sphere"
+Texture "k" "spectrum" "checkerboard" "texture tex1" "c1" "rgb tex2" [0 1 0] "float uscale" 4
+Material "diffuse" "texture reflectance" "k"
+Shape "sphere"
+Texture "d" "spectrum" "dots" "texture inside" "c1" "rgb outside" [0 1 0] "float uscale" 8 "float vscale" 8
+Material "diffuse" "texture reflectance" "d"
+Shape "sphere"
+Texture "r" "float" "scale" "texture tex" "c2" "float scale" 2
+Material "conductor" "texture roughness" "r" "bool remaproughness" false
+Shape "sphere"
+)");
+  auto colour = [&](size_t shape, Vec2 uv) {
+    const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
+    return std::get<Lambertian>(m.component(0).brdf).albedo;
+  };
+  const Rgb red(1, 0, 0), green(0, 1, 0), blue(0, 0, 1);
+  // c1 is red at (0.1, 0.1) and (1.2, 0.1), blue at (0.6, 0.1); c2 is 0.25 up to u = 1, then 0.75.
+  EXPECT_EQ(colour(0, Vec2(0.1f, 0.1f)), red * 0.25f);
+  EXPECT_EQ(colour(0, Vec2(0.6f, 0.1f)), blue * 0.25f);
+  EXPECT_EQ(colour(0, Vec2(1.2f, 0.1f)), red * 0.75f);
+  EXPECT_EQ(colour(1, Vec2(0.1f, 0.1f)), red * 0.75f + green * 0.25f);
+  EXPECT_EQ(colour(1, Vec2(1.2f, 0.1f)), red * 0.25f + green * 0.75f);
+  // Checks of 1/4: the even ones show c1 at the same point, the odd ones green.
+  EXPECT_EQ(colour(2, Vec2(0.1f, 0.1f)), red);
+  EXPECT_EQ(colour(2, Vec2(0.3f, 0.1f)), green);
+  EXPECT_EQ(colour(2, Vec2(0.6f, 0.1f)), blue);
+  // Dots show c1 inside and green outside, in some of the squares.
+  int inside = 0, outside = 0;
+  Pcg32 rng(5, 1);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec2 uv(rng.next_float(), rng.next_float());
+    const Rgb c = colour(3, uv);
+    if (c == green) {
+      ++outside;
+    } else {
+      EXPECT_EQ(c, colour(0, uv) * (1 / (uv.x < 1 ? 0.25f : 0.75f)));  // c1 there
+      ++inside;
+    }
+  }
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(outside, 100);
+  // A float product: the roughness of each check, clamped to 1.
+  auto alpha = [&](Vec2 uv) {
+    const Material m = l.scene.materials[l.scene.shapes[4].material].at(uv, l.scene.textures);
+    return std::get<Conductor>(m.component(0).brdf).distribution.alpha_x;
+  };
+  EXPECT_FLOAT_EQ(alpha(Vec2(0.1f, 0.1f)), 0.5f);
+  EXPECT_FLOAT_EQ(alpha(Vec2(1.1f, 0.1f)), 1.0f);
+  EXPECT_EQ(warning(l, "average"), "");
+}
+
+// A chain of mixes that names the texture before it twice at every step would double a
+// lookup's work at each: past kMaxCompositeCost textures it becomes its average.
+TEST_F(PbrtScene, TextureGraphsThatGrowExponentiallyBecomeAverages) {
+  std::string text = "WorldBegin\nTexture \"t0\" \"spectrum\" \"checkerboard\"\n";
+  for (int i = 1; i <= 40; ++i)
+    text += fmt::format("Texture \"t{}\" \"spectrum\" \"mix\" \"texture tex1\" \"t{}\" \"texture tex2\" \"t{}\" \"float amount\" 0.3\n", i, i - 1, i - 1);
+  text += "Material \"diffuse\" \"texture reflectance\" \"t40\"\nShape \"sphere\"\n";
+  PbrtLoad l = load(text);
+  EXPECT_NE(warning(l, "Texture \"t5\" (\"mix\"): a lookup would evaluate more than 64 textures"), "");
+  for (const Texture& t : l.scene.textures) EXPECT_LE(texture_cost(t), kMaxCompositeCost);
+  const Material m = l.scene.materials[l.scene.shapes[0].material].at(Vec2(0.2f, 0.2f), l.scene.textures);
+  EXPECT_NEAR(std::get<Lambertian>(m.component(0).brdf).albedo.r, 0.5f, 1e-5f);  // the checks' average
 }
 
 TEST_F(PbrtScene, ImageWrapModes) {

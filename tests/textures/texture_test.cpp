@@ -313,6 +313,40 @@ TEST(Texture, JsonSolidTexturesArePlacedByTheirTransform) {
             std::string::npos);
 }
 
+TEST(Texture, JsonScaleAndMixCombineTextures) {
+  Scene scene = parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
+    "textures": [{"name": "checks", "type": "checkerboard", "colors": [[1, 0, 0], [0, 0, 1]], "scale": 2},
+                 {"name": "dim", "type": "scale", "textures": [{"texture": "checks"}, 0.5]},
+                 {"name": "m", "type": "mix", "textures": [{"texture": "checks"}, [0, 1, 0]],
+                  "amount": {"type": "checkerboard", "colors": [0, 1]}}],
+    "materials": [{"name": "a", "type": "lambertian", "albedo": {"texture": "dim"}},
+                  {"name": "b", "type": "lambertian", "albedo": {"type": "mix", "textures": [[1, 1, 1], [0, 0, 0]], "amount": 0.25}}]})",
+                                 "t.json");
+  const Texture& dim = scene.textures.at(1);
+  EXPECT_EQ(eval_texture(dim, Vec2(0.1f, 0.1f)), Rgb(0.5f, 0, 0));
+  EXPECT_EQ(eval_texture(dim, Vec2(0.6f, 0.1f)), Rgb(0, 0, 0.5f));
+  const Texture& m = scene.textures.at(3);  // after its inline amount: 0 on even unit squares, 1 on odd ones
+  EXPECT_EQ(eval_texture(m, Vec2(0.6f, 0.1f)), Rgb(0, 0, 1));
+  EXPECT_EQ(eval_texture(m, Vec2(1.2f, 0.1f)), Rgb(0, 1, 0));
+  const Material b = scene.materials.at(1).at(Vec2(0.5f, 0.5f), scene.textures);
+  EXPECT_EQ(std::get<Lambertian>(b.component(0).brdf).albedo, Rgb(0.75f));
+  auto error = [](const std::string& texture) {
+    return test::input_error_of([&] {
+      parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}}, "textures": [)" + texture + "]}", "t.json");
+    });
+  };
+  EXPECT_NE(error(R"({"name": "s", "type": "scale", "textures": [0.5]})").find("textures[0].textures: expected 2 textures or colours"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"name": "s", "type": "mix", "textures": [0, 1], "amount": 2})").find("textures[0].amount: 2 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"name": "s", "type": "scale", "textures": [{"texture": "nope"}, 1]})").find("textures[0].textures[0]: no texture named"),
+            std::string::npos);
+  // Each texture naming the one before it twice: the sixth would take 94 textures a lookup.
+  std::string chain = R"({"name": "t0", "type": "checkerboard"})";
+  for (int i = 1; i <= 5; ++i) chain += fmt::format(R"(, {{"name": "t{}", "type": "mix", "textures": [{{"texture": "t{}"}}, {{"texture": "t{}"}}]}})", i, i - 1, i - 1);
+  EXPECT_NE(error(chain).find("textures[5]: a lookup of this texture would evaluate more than 64 textures"), std::string::npos);
+}
+
 TEST(Texture, ConductorReflectanceIsTexturable) {
   Scene scene = parse_scene_json(R"({"camera": {"look_at": {"eye": [0,0,5], "target": [0,0,0]}},
     "textures": [{"name": "r", "type": "checkerboard", "colors": [[0.9, 0.6, 0.2], 0.3]}],
@@ -446,6 +480,59 @@ TEST(Texture, DotsAreEitherColourAndCoverAFractionOfTheSquares) {
   const double fraction = double(inside) / (n * n);
   EXPECT_GT(fraction, 0.05);
   EXPECT_LT(fraction, 0.39);
+}
+
+// Composite textures evaluate their textures at the same point: a product, and a mix by the
+// amount's value, taking one texture alone where the amount is 0 or 1.
+TEST(Texture, CompositesAreProductsAndMixesOfTheirTexturesAtEachPoint) {
+  const CheckerboardTexture checks{Rgb(1, 0.5f, 0), Rgb(0, 0.25f, 1), UvTransform{Vec2(3, 5), Vec2(0.1f, 0)}};
+  const BilerpTexture ramp{Rgb(0.0f), Rgb(1.0f), Rgb(0.0f), Rgb(1.0f)};  // the value is u
+  const ConstantTexture grey{Rgb(0.5f)};
+  const auto product = make_composite(CompositeTexture::Op::kScale, checks, grey);
+  const auto mix = make_composite(CompositeTexture::Op::kMix, checks, grey, Texture(ramp));
+  ASSERT_TRUE(product && mix);
+  EXPECT_EQ(product->cost, 3u);
+  EXPECT_EQ(mix->cost, 4u);
+  Pcg32 rng(7, 3);
+  for (int i = 0; i < 200; ++i) {
+    const Vec2 uv(rng.next_float(), rng.next_float());
+    const Rgb c = checks.eval(uv);
+    EXPECT_EQ(product->eval(uv), c * Rgb(0.5f));
+    const float t = ramp.eval(uv).average();  // u, within rounding
+    EXPECT_NEAR(t, uv.x, 1e-6f);
+    EXPECT_EQ(mix->eval(uv), c * (1 - t) + Rgb(0.5f) * t);
+  }
+  EXPECT_EQ(mix->eval(Vec2(0, 0.3f)), checks.eval(Vec2(0, 0.3f)));  // amount 0: the first alone
+  EXPECT_EQ(mix->eval(Vec2(1, 0.3f)), Rgb(0.5f));                   // amount 1: the second alone
+  // Means from the textures' means; values clamped to [0, 1] unless asked for raw heights.
+  EXPECT_EQ(texture_mean(*product), texture_mean(checks) * Rgb(0.5f));
+  const auto bright = make_composite(CompositeTexture::Op::kScale, ConstantTexture{Rgb(2.0f)}, ConstantTexture{Rgb(0.75f, 0.25f, -1)});
+  const auto raw = make_composite(CompositeTexture::Op::kScale, ConstantTexture{Rgb(2.0f)}, ConstantTexture{Rgb(0.75f, 0.25f, -1)}, std::nullopt, false);
+  EXPECT_EQ(bright->eval(Vec2(0.5f, 0.5f)), Rgb(1, 0.5f, 0));
+  EXPECT_EQ(raw->eval(Vec2(0.5f, 0.5f)), Rgb(1.5f, 0.5f, -2));
+  EXPECT_EQ(eval_texture(Texture(*mix), Vec2(0.25f, 0.5f)), mix->eval(Vec2(0.25f, 0.5f)));
+}
+
+// A composite that names the one before it twice at every step doubles its work at each: the
+// cost that a lookup takes stops it at kMaxCompositeCost textures.
+TEST(Texture, CompositeCostsAreBounded) {
+  Texture t = CheckerboardTexture{};
+  uint32_t expected = 1;
+  int steps = 0;
+  for (;; ++steps) {
+    auto next = make_composite(CompositeTexture::Op::kMix, t, t, Texture(ConstantTexture{Rgb(0.3f)}));
+    const uint32_t cost = 2 * expected + 2;
+    if (!next) {
+      EXPECT_GT(cost, kMaxCompositeCost);
+      break;
+    }
+    EXPECT_EQ(next->cost, cost);
+    EXPECT_LE(next->cost, kMaxCompositeCost);
+    expected = cost;
+    t = *next;
+  }
+  EXPECT_EQ(steps, 4);  // costs 4, 10, 22, 46; the fifth would be 94
+  EXPECT_EQ(texture_cost(t), 46u);
 }
 
 }  // namespace
