@@ -213,11 +213,16 @@ void PbrtBuilder::texture(Directive& d) {
     const bool as_float = is_float || float_param;
     const Param* q = p.find(param);
     if (q && q->type == ParamType::kTexture) {
+      // A texture of the other type, which pbrt would refuse, is taken as it is.
       auto& table = as_float ? m_float_textures : m_spectrum_textures;
-      auto it = table.find(q->strings.at(0));
-      if (it == table.end())
-        pbrt_error(q->loc, fmt::format("{}: no {} texture named \"{}\"", what, as_float ? "float" : "spectrum", q->strings.at(0)));
-      return {it->second.average, it->second.scene_texture, it->second.constant, it->second.height_texture};
+      auto& other = as_float ? m_spectrum_textures : m_float_textures;
+      const NamedTexture* named = nullptr;
+      if (auto it = table.find(q->strings.at(0)); it != table.end())
+        named = &it->second;
+      else if (auto o = other.find(q->strings.at(0)); o != other.end())
+        named = &o->second;
+      if (!named) pbrt_error(q->loc, fmt::format("{}: no {} texture named \"{}\"", what, as_float ? "float" : "spectrum", q->strings.at(0)));
+      return {named->average, named->scene_texture, named->constant, named->height_texture};
     }
     if (as_float) return {Rgb(float_value(p, param, what).value_or(def))};
     return {spectrum_or(p, param, Rgb(def), SpectrumUse::kUnbounded, what)};

@@ -945,6 +945,9 @@ Shape "sphere"
 Texture "r" "float" "scale" "texture tex" "c2" "float scale" 2
 Material "conductor" "texture roughness" "r" "bool remaproughness" false
 Shape "sphere"
+Texture "s" "spectrum" "mix" "rgb tex1" [0 1 0] "rgb tex2" [1 1 1] "texture amount" "c1"
+Material "diffuse" "texture reflectance" "s"
+Shape "sphere"
 )");
   auto colour = [&](size_t shape, Vec2 uv) {
     const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
@@ -983,6 +986,8 @@ Shape "sphere"
   };
   EXPECT_FLOAT_EQ(alpha(Vec2(0.1f, 0.1f)), 0.5f);
   EXPECT_FLOAT_EQ(alpha(Vec2(1.1f, 0.1f)), 1.0f);
+  // A spectrum texture as the amount, which pbrt would refuse: the mean of its channels.
+  EXPECT_EQ(colour(5, Vec2(0.1f, 0.1f)), Rgb(0, 1, 0) * (1 - 1 / 3.0f) + Rgb(1.0f) * (1 / 3.0f));
   EXPECT_EQ(warning(l, "average"), "");
 }
 
