@@ -305,7 +305,9 @@ void PbrtBuilder::texture(Directive& d) {
   if (cls == "constant") {
     out.average = value("value", 1).average;
   } else if (cls == "scale") {
-    Value t = value("tex", 1), s = value("scale", 1, true);
+    // pbrt-v3 names the two tex1 and tex2, both of the texture's type.
+    const bool v3 = p.find("tex1") || p.find("tex2");
+    Value t = value(v3 ? "tex1" : "tex", 1), s = v3 ? value("tex2", 1) : value("scale", 1, true);
     out.average = t.average * s.average;
     out.constant = t.constant && s.constant;
     // An image or a noise scaled by a constant stays one; other products are composites.

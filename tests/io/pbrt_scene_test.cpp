@@ -948,6 +948,9 @@ Shape "sphere"
 Texture "s" "spectrum" "mix" "rgb tex1" [0 1 0] "rgb tex2" [1 1 1] "texture amount" "c1"
 Material "diffuse" "texture reflectance" "s"
 Shape "sphere"
+Texture "v3" "color" "scale" "texture tex1" "c1" "color tex2" [0.5 0.25 1]
+Material "diffuse" "texture reflectance" "v3"
+Shape "sphere"
 )");
   auto colour = [&](size_t shape, Vec2 uv) {
     const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
@@ -988,6 +991,9 @@ Shape "sphere"
   EXPECT_FLOAT_EQ(alpha(Vec2(1.1f, 0.1f)), 1.0f);
   // A spectrum texture as the amount, which pbrt would refuse: the mean of its channels.
   EXPECT_EQ(colour(5, Vec2(0.1f, 0.1f)), Rgb(0, 1, 0) * (1 - 1 / 3.0f) + Rgb(1.0f) * (1 / 3.0f));
+  // pbrt-v3's scale of tex1 by tex2.
+  EXPECT_EQ(colour(6, Vec2(0.6f, 0.1f)), Rgb(0, 0, 1));
+  EXPECT_EQ(colour(6, Vec2(0.1f, 0.1f)), Rgb(0.5f, 0, 0));
   EXPECT_EQ(warning(l, "average"), "");
 }
 
