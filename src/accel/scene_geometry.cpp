@@ -47,22 +47,26 @@ SceneGeometry::SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh
 bool SceneGeometry::alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv) const {
   uint32_t material;
   Vec2 st;
+  Vec3 n;
   if (prim < shape_count()) {
     const Shape& s = m_shapes[prim];
     material = s.material;
-    st = s.surface(ray, Hit{t, prim, uv}).uv;
+    const SurfacePoint sp = s.surface(ray, Hit{t, prim, uv});
+    st = sp.uv;
+    n = sp.ng;
   } else {
     auto [m, tri] = mesh_triangle(prim);
     const Mesh& mesh = m_meshes[m];
     material = mesh.material_of(tri);
-    if (mesh.geom.uvs.empty()) {
+    const uint32_t* i = &mesh.geom.indices[3 * size_t(tri)];
+    const Vec3 p0 = mesh.geom.positions[i[0]];
+    n = normalize(cross(mesh.geom.positions[i[1]] - p0, mesh.geom.positions[i[2]] - p0));  // the side does not matter to a texture
+    if (mesh.geom.uvs.empty())
       st = uv;
-    } else {
-      const uint32_t* i = &mesh.geom.indices[3 * size_t(tri)];
+    else
       st = mesh.geom.uvs[i[0]] * (1 - uv.x - uv.y) + mesh.geom.uvs[i[1]] * uv.x + mesh.geom.uvs[i[2]] * uv.y;
-    }
   }
-  const float a = opacity(m_materials[material], m_textures, TexturePoint{st, ray.o + ray.d * t});
+  const float a = opacity(m_materials[material], m_textures, TexturePoint{st, ray.o + ray.d * t, n});
   if (a >= 1) return true;
   if (!(a > 0)) return false;
   // A uniform number from the ray's origin and direction (pbrt-v4's HashFloat(r.o, r.d)).

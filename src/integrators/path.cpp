@@ -123,19 +123,19 @@ void draw_vertex_numbers(S& sampler, const std::vector<uint8_t>& widths, size_t 
 }  // namespace
 
 const Material& textured_material(const Scene& scene, const Material& stored, const SurfacePoint& sp, unsigned char* storage) {
-  return *new (storage) Material(stored.at(TexturePoint{sp.uv, sp.p}, scene.textures));
+  return *new (storage) Material(stored.at(TexturePoint{sp.uv, sp.p, sp.ng}, scene.textures));
 }
 
 Vec3 mapped_normal(const Scene& scene, const Material& mat, const Hit& hit, const SurfacePoint& sp) {
   Vec3 ns = sp.ns;
   if (mat.normal_map() >= 0)
-    ns = normal_mapped(ns, scene.tangent(hit), eval_texture(scene.textures[size_t(mat.normal_map())], TexturePoint{sp.uv, sp.p}));
+    ns = normal_mapped(ns, scene.tangent(hit), eval_texture(scene.textures[size_t(mat.normal_map())], TexturePoint{sp.uv, sp.p, sp.ng}));
   if (mat.bump_map() >= 0) {
     const Texture& bump = scene.textures[size_t(mat.bump_map())];
     // A step in u moves the point by dp/du times the step (solid textures read the point).
     const Vec3 dpdu = scene.tangent(hit), dpdv = scene.bitangent(hit);
     auto height = [&](Vec2 duv) {
-      return mat.bump_scale() * eval_texture(bump, TexturePoint{sp.uv + duv, sp.p + dpdu * duv.x + dpdv * duv.y}).average();
+      return mat.bump_scale() * eval_texture(bump, TexturePoint{sp.uv + duv, sp.p + dpdu * duv.x + dpdv * duv.y, sp.ng}).average();
     };
     ns = bump_mapped(ns, dpdu, dpdv, height(Vec2(0, 0)), height(Vec2(kBumpStep, 0)), height(Vec2(0, kBumpStep)));
   }

@@ -51,7 +51,7 @@ template <typename Emit>
 inline void surface_emission(const Scene& scene, int32_t light, uint32_t tri, const SurfacePoint& sp, Vec3 wo, bool specular,
                              float pdf_dir, Vec3 prev_p, Vec3 prev_n, Emit&& emit) {
   if (light < 0) return;
-  Rgb Le = surface_emitted(scene.lights[size_t(light)], tri, sp.ng, wo, TexturePoint{sp.uv, sp.p});
+  Rgb Le = surface_emitted(scene.lights[size_t(light)], tri, sp.ng, wo, TexturePoint{sp.uv, sp.p, sp.ng});
   if (Le.is_black()) return;
   if (specular) {
     emit(Le, 1.0f, false);

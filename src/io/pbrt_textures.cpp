@@ -283,9 +283,14 @@ void PbrtBuilder::texture(Directive& d) {
   // A texture of textures (textures/texture.h), and a copy of unclamped heights when one of
   // a and b has them; the amount of a mix is a weight, always clamped. Past
   // kMaxCompositeCost textures in one lookup, the average of what it combines instead.
-  auto add_composite = [&](CompositeTexture::Op op, const Value& a, const Value& b, const std::optional<Texture>& amount) {
-    if (a.texture < 0 && b.texture < 0 && (!amount || std::holds_alternative<ConstantTexture>(*amount))) return;  // averages alone
-    auto make = [&](bool heights) { return make_composite(op, as_texture(a, heights), as_texture(b, heights), amount, !heights); };
+  auto add_composite = [&](CompositeTexture::Op op, const Value& a, const Value& b, const std::optional<Texture>& amount, Vec3 dir = Vec3(0, 1, 0)) {
+    const bool constant_weight = op != CompositeTexture::Op::kDirectionMix && (!amount || std::holds_alternative<ConstantTexture>(*amount));
+    if (a.texture < 0 && b.texture < 0 && constant_weight) return;  // averages alone
+    auto make = [&](bool heights) {
+      auto c = make_composite(op, as_texture(a, heights), as_texture(b, heights), amount, !heights);
+      if (c) c->dir = dir;
+      return c;
+    };
     auto c = make(false);
     if (!c) {
       m_diag.warn(d.loc, fmt::format("{}: a lookup would evaluate more than {} textures; it is replaced by its average", what, kMaxCompositeCost));
@@ -405,10 +410,13 @@ void PbrtBuilder::texture(Directive& d) {
       m_scene.textures.push_back(std::move(tex));
     }
   } else if (cls == "directionmix") {
-    out.average = (value("tex1", 0).average + value("tex2", 1).average) * 0.5f;
+    Value a = value("tex1", 0), b = value("tex2", 1);
+    // dir in the space where the texture is defined, as pbrt-v4 transforms it.
+    const Vec3 dir = m_gs.ctm.vector(p.get_vec3("dir").value_or(Vec3(0, 1, 0)));
+    if (!is_finite(dir) || !(length(dir) > 0)) pbrt_error(d.loc, fmt::format("{}: \"dir\" must be a finite vector other than 0", what));
+    out.average = (a.average + b.average) * 0.5f;
     out.constant = false;
-    p.find("dir");
-    averaged("the average of its two textures");
+    add_composite(CompositeTexture::Op::kDirectionMix, a, b, std::nullopt, normalize(dir));
   } else if (cls == "bilerp") {
     Value v00 = value("v00", 0), v01 = value("v01", 1), v10 = value("v10", 0), v11 = value("v11", 1);
     out.average = (v00.average + v01.average + v10.average + v11.average) * 0.25f;

@@ -351,7 +351,7 @@ struct Loader {
       n.omega = float(o.number("roughness", 0.5, 0, 1));
       n.variation = float(o.number("variation", 0.2, 0, 1e6));
       t = n;
-    } else if (type == "scale" || type == "mix") {
+    } else if (type == "scale" || type == "mix" || type == "direction_mix") {
       // Textures of textures: two operands, each a texture field or a constant colour.
       auto operand = [&](const Json& v, const JsonPath& p) -> Texture {
         if (v.is_object()) return scene.textures[texture_field(v, p, srgb_default)];
@@ -369,11 +369,17 @@ struct Loader {
         else
           amount = ConstantTexture{Rgb(float(o.number("amount", 0.5, 0, 1)))};
       }
-      auto c = make_composite(type == "scale" ? CompositeTexture::Op::kScale : CompositeTexture::Op::kMix, std::move(a), std::move(b), std::move(amount));
+      const auto op = type == "scale" ? CompositeTexture::Op::kScale : type == "mix" ? CompositeTexture::Op::kMix : CompositeTexture::Op::kDirectionMix;
+      auto c = make_composite(op, std::move(a), std::move(b), std::move(amount));
       if (!c) at.fail(fmt::format("a lookup of this texture would evaluate more than {} textures", kMaxCompositeCost));
+      if (op == CompositeTexture::Op::kDirectionMix) {
+        const Vec3 dir = o.vec3("direction", Vec3(0, 1, 0));
+        if (!(length(dir) > 0)) o.at("direction").fail("expected a vector other than 0");
+        c->dir = normalize(dir);
+      }
       t = std::move(*c);
     } else {
-      o.at("type").fail(fmt::format("unknown texture type \"{}\" (expected image, checkerboard, bilerp, constant, dots, solid_checkerboard, noise, scale or mix)", type));
+      o.at("type").fail(fmt::format("unknown texture type \"{}\" (expected image, checkerboard, bilerp, constant, dots, solid_checkerboard, noise, scale, mix or direction_mix)", type));
     }
     o.finish();
     scene.textures.push_back(std::move(t));

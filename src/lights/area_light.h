@@ -59,8 +59,9 @@ struct AreaLight {
     Vec3 wi = d / std::sqrt(r2);
     float cos_l = std::fabs(dot(s.n, wi));
     if (cos_l == 0) return std::nullopt;
-    Rgb L = emitted(s.n, -wi, TexturePoint{s.uv, s.p});
-    if (cut_out) L *= opacity(*cut_out, textures, TexturePoint{s.uv, s.p});
+    const TexturePoint q{s.uv, s.p, s.n};
+    Rgb L = emitted(s.n, -wi, q);
+    if (cut_out) L *= opacity(*cut_out, textures, q);
     if (L.is_black()) return std::nullopt;
     return LightSample{L, wi, s.p, s.n, s.pdf_area * r2 / cos_l, false, false};
   }
@@ -106,7 +107,7 @@ struct AreaLight {
     Vec3 ns = s.flip ? -n : n;
     Rgb L = Le;
     if (emission || cut_out) {
-      const TexturePoint q{s.param(p), p};
+      const TexturePoint q{s.param(p), p, n};
       if (emission) L *= textured_emission(q);
       if (cut_out) L *= opacity(*cut_out, textures, q);
       if (L.is_black()) return std::nullopt;

@@ -38,7 +38,7 @@ void MeshLight::weigh_textures() {
     for (int k = 0; k < 16; ++k) {
       const Vec2 bc = square_to_triangle(Vec2((float(k % 4) + 0.5f) / 4, (float(k / 4) + 0.5f) / 4));
       const SurfacePoint sp = geometry->surface(triangles[i], bc);
-      sum += eval_texture(t, TexturePoint{sp.uv, sp.p});
+      sum += eval_texture(t, TexturePoint{sp.uv, sp.p, sp.ng});
     }
     const Rgb whole = tray::texture_mean(t), mean = sum * (1.0f / 16);
     texture_mean[i] = Rgb(std::max(mean.r, 0.05f * whole.r), std::max(mean.g, 0.05f * whole.g), std::max(mean.b, 0.05f * whole.b));
@@ -75,10 +75,10 @@ std::optional<LightSample> MeshLight::sample_point(size_t i, Vec3 ref, Vec2 u, f
   Vec3 wi = d / std::sqrt(r2);
   float cos_l = std::fabs(dot(n, wi));
   if (cos_l == 0) return std::nullopt;
-  Rgb L = (two_sided || dot(n, -wi) > 0) ? radiance_at(i, TexturePoint{sp.uv, sp.p}) : Rgb(0.0f);
+  Rgb L = (two_sided || dot(n, -wi) > 0) ? radiance_at(i, TexturePoint{sp.uv, sp.p, n}) : Rgb(0.0f);
   if (cut_outs) {
     const Material& m = (*cut_outs)[geometry->material_of(triangles[i])];
-    if (m.has_alpha()) L *= opacity(m, *textures, TexturePoint{sp.uv, sp.p});
+    if (m.has_alpha()) L *= opacity(m, *textures, TexturePoint{sp.uv, sp.p, n});
   }
   if (L.is_black()) return std::nullopt;
   return LightSample{L, wi, p, n, r2 / (cos_l * area_norm), false, false};

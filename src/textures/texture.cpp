@@ -189,6 +189,14 @@ Rgb CompositeTexture::eval(const TexturePoint& q) const {
   Rgb v;
   if (op == Op::kScale) {
     v = eval_texture(a->texture, q) * eval_texture(b->texture, q);
+  } else if (op == Op::kDirectionMix) {
+    const float t = std::fabs(dot(q.n, dir));
+    if (t == 0)
+      v = eval_texture(b->texture, q);
+    else if (t == 1)
+      v = eval_texture(a->texture, q);
+    else
+      v = eval_texture(a->texture, q) * t + eval_texture(b->texture, q) * (1 - t);
   } else {
     // The amount first: where it is 0 or 1 (a checkerboard's squares) one texture is enough.
     const float t = eval_texture(amount->texture, q).average();
@@ -209,6 +217,8 @@ Rgb texture_mean(const Texture& t) {
     Rgb v;
     if (c->op == CompositeTexture::Op::kScale) {
       v = texture_mean(c->a->texture) * texture_mean(c->b->texture);
+    } else if (c->op == CompositeTexture::Op::kDirectionMix) {
+      v = (texture_mean(c->a->texture) + texture_mean(c->b->texture)) * 0.5f;  // |n . dir| averages 1/2 over directions
     } else {
       const float k = texture_mean(c->amount->texture).average();
       v = texture_mean(c->a->texture) * (1 - k) + texture_mean(c->b->texture) * k;

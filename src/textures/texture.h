@@ -17,12 +17,14 @@
 
 namespace tray {
 
-// Where a texture is looked up: the surface coordinates and the point in world space. From
-// coordinates alone (for surface textures; solid ones then see the origin).
+// Where a texture is looked up: the surface coordinates, the point in world space and the
+// surface's unit geometric normal there (0 where a lookup has none). From coordinates alone
+// (for surface textures; solid ones then see the origin).
 struct TexturePoint {
   Vec2 uv;
   Vec3 p{0.0f};
-  TexturePoint(Vec2 uv_, Vec3 p_) : uv(uv_), p(p_) {}
+  Vec3 n{0.0f};
+  TexturePoint(Vec2 uv_, Vec3 p_, Vec3 n_ = Vec3(0.0f)) : uv(uv_), p(p_), n(n_) {}
   TexturePoint(Vec2 uv_) : uv(uv_) {}  // NOLINT: implicit, for surface textures
 };
 
@@ -167,16 +169,18 @@ float noise_texture_bound(const NoiseTexture& t);
 struct TextureNode;  // a texture that a composite texture combines (defined below)
 
 // Textures of textures, as pbrt-v4's texture graphs: the product of two textures (pbrt's
-// "scale"), or a mix of two by the value of a third, (1 - t) a + t b with t the amount's
+// "scale"), a mix of two by the value of a third, (1 - t) a + t b with t the amount's
 // channels' mean (pbrt's "mix"; checkerboards, dots and bilinear corners of textures are mixes
-// by a pattern of 0 and 1). `clamp` keeps the value in [0, 1], as pbrt clamps reflectances;
+// by a pattern of 0 and 1), or a mix by the surface's direction, t a + (1 - t) b with
+// t = |n . dir| (pbrt's "directionmix", n the geometric normal). `clamp` keeps the value in [0, 1], as pbrt clamps reflectances;
 // off for heights of bump maps. `cost` counts the textures one lookup evaluates, which a
 // scene's reader bounds (kMaxCompositeCost), so that a chain of composites that names one
 // texture twice at every step cannot make a lookup take exponential time or a deep recursion.
 struct CompositeTexture {
-  enum class Op : uint8_t { kScale, kMix };
+  enum class Op : uint8_t { kScale, kMix, kDirectionMix };
   Op op = Op::kScale;
   std::shared_ptr<const TextureNode> a, b, amount;  // amount: kMix only
+  Vec3 dir{0, 1, 0};                                 // kDirectionMix: a unit vector in world space
   bool clamp = true;
   uint32_t cost = 1;
   Rgb eval(const TexturePoint& q) const;

@@ -951,6 +951,12 @@ Shape "sphere"
 Texture "v3" "color" "scale" "texture tex1" "c1" "color tex2" [0.5 0.25 1]
 Material "diffuse" "texture reflectance" "v3"
 Shape "sphere"
+AttributeBegin
+Rotate 90 0 0 1
+Texture "dm" "spectrum" "directionmix" "texture tex1" "c1" "rgb tex2" [0 1 0]
+AttributeEnd
+Material "diffuse" "texture reflectance" "dm"
+Shape "sphere"
 )");
   auto colour = [&](size_t shape, Vec2 uv) {
     const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
@@ -991,6 +997,13 @@ Shape "sphere"
   EXPECT_FLOAT_EQ(alpha(Vec2(1.1f, 0.1f)), 1.0f);
   // A spectrum texture as the amount, which pbrt would refuse: the mean of its channels.
   EXPECT_EQ(colour(5, Vec2(0.1f, 0.1f)), Rgb(0, 1, 0) * (1 - 1 / 3.0f) + Rgb(1.0f) * (1 / 3.0f));
+  // A direction mix by (0, 1, 0) turned to (-1, 0, 0): c1 on faces across x, green along it.
+  auto dm = [&](Vec3 n) {
+    const Material m = l.scene.materials[l.scene.shapes[7].material].at(TexturePoint{Vec2(0.1f, 0.1f), Vec3(0.0f), n}, l.scene.textures);
+    return std::get<Lambertian>(m.component(0).brdf).albedo;
+  };
+  for (auto [n, expected] : {std::pair{Vec3(1, 0, 0), red}, std::pair{Vec3(0, 1, 0), green}})
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(dm(n)[c], expected[c], 1e-6f);  // the rotation's rounding
   // pbrt-v3's scale of tex1 by tex2.
   EXPECT_EQ(colour(6, Vec2(0.6f, 0.1f)), Rgb(0, 0, 1));
   EXPECT_EQ(colour(6, Vec2(0.1f, 0.1f)), Rgb(0.5f, 0, 0));

@@ -341,6 +341,8 @@ TEST(Texture, JsonScaleAndMixCombineTextures) {
             std::string::npos);
   EXPECT_NE(error(R"({"name": "s", "type": "scale", "textures": [{"texture": "nope"}, 1]})").find("textures[0].textures[0]: no texture named"),
             std::string::npos);
+  EXPECT_NE(error(R"({"name": "s", "type": "direction_mix", "textures": [0, 1], "direction": [0, 0, 0]})").find("textures[0].direction: expected a vector other than 0"),
+            std::string::npos);
   // Each texture naming the one before it twice: the sixth would take 94 textures a lookup.
   std::string chain = R"({"name": "t0", "type": "checkerboard"})";
   for (int i = 1; i <= 5; ++i) chain += fmt::format(R"(, {{"name": "t{}", "type": "mix", "textures": [{{"texture": "t{}"}}, {{"texture": "t{}"}}]}})", i, i - 1, i - 1);
@@ -486,7 +488,7 @@ TEST(Texture, DotsAreEitherColourAndCoverAFractionOfTheSquares) {
 // amount's value, taking one texture alone where the amount is 0 or 1.
 TEST(Texture, CompositesAreProductsAndMixesOfTheirTexturesAtEachPoint) {
   const CheckerboardTexture checks{Rgb(1, 0.5f, 0), Rgb(0, 0.25f, 1), UvTransform{Vec2(3, 5), Vec2(0.1f, 0)}};
-  const BilerpTexture ramp{Rgb(0.0f), Rgb(1.0f), Rgb(0.0f), Rgb(1.0f)};  // the value is u
+  const BilerpTexture ramp{Rgb(0.0f), Rgb(1.0f), Rgb(0.0f), Rgb(1.0f), UvTransform{}};  // the value is u
   const ConstantTexture grey{Rgb(0.5f)};
   const auto product = make_composite(CompositeTexture::Op::kScale, checks, grey);
   const auto mix = make_composite(CompositeTexture::Op::kMix, checks, grey, Texture(ramp));
@@ -511,6 +513,42 @@ TEST(Texture, CompositesAreProductsAndMixesOfTheirTexturesAtEachPoint) {
   EXPECT_EQ(bright->eval(Vec2(0.5f, 0.5f)), Rgb(1, 0.5f, 0));
   EXPECT_EQ(raw->eval(Vec2(0.5f, 0.5f)), Rgb(1.5f, 0.5f, -2));
   EXPECT_EQ(eval_texture(Texture(*mix), Vec2(0.25f, 0.5f)), mix->eval(Vec2(0.25f, 0.5f)));
+}
+
+// A direction mix weighs its first texture by |n . dir| for the surface's normal n.
+TEST(Texture, DirectionMixesFollowTheSurfaceNormal) {
+  auto m = make_composite(CompositeTexture::Op::kDirectionMix, ConstantTexture{Rgb(1, 0, 0)}, ConstantTexture{Rgb(0, 0, 1)});
+  ASSERT_TRUE(m);
+  m->dir = Vec3(0, 1, 0);
+  auto at = [&](Vec3 n) { return m->eval(TexturePoint{Vec2(0.3f, 0.3f), Vec3(0.0f), n}); };
+  EXPECT_EQ(at(Vec3(0, 1, 0)), Rgb(1, 0, 0));
+  EXPECT_EQ(at(Vec3(0, -1, 0)), Rgb(1, 0, 0));  // either side
+  EXPECT_EQ(at(Vec3(1, 0, 0)), Rgb(0, 0, 1));
+  const float c = std::cos(1.0f);
+  const Rgb tilted = at(Vec3(std::sin(1.0f), c, 0));
+  EXPECT_NEAR(tilted.r, c, 1e-6f);
+  EXPECT_NEAR(tilted.b, 1 - c, 1e-6f);
+  EXPECT_EQ(texture_mean(*m), Rgb(0.5f, 0, 0.5f));
+}
+
+// In a render: a plane under a sky of radiance 1 shows its albedo, here the direction mix of
+// 0.9 and 0.1 for a direction 45 degrees from the plane's normal.
+TEST(Texture, DirectionMixInARender) {
+  std::string json = R"({
+    "render": {"resolution": [8, 8], "spp": 64, "max_depth": 1, "seed": 3},
+    "camera": {"fov": 10, "look_at": {"eye": [0.5, 0.5, 5], "target": [0.5, 0.5, 0]}},
+    "materials": [{"name": "m", "type": "lambertian",
+                   "albedo": {"type": "direction_mix", "textures": [0.9, 0.1], "direction": [1, 0, 1]}}],
+    "shapes": [{"type": "quad", "corner": [-1, -1, 0], "edge_u": [3, 0, 0], "edge_v": [0, 3, 0], "material": "m"}],
+    "lights": [{"type": "infinite", "radiance": 1}]
+  })";
+  Film film = test::render_json(json, 0);
+  std::vector<double> values;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) values.push_back(test::pixel_mean(film, x, y, 0));
+  const auto m = test::mean_se(values);
+  const double t = std::sqrt(0.5);
+  EXPECT_NEAR(m.mean, 0.9 * t + 0.1 * (1 - t), 5 * m.se + 1e-4);
 }
 
 // A composite that names the one before it twice at every step doubles its work at each: the
