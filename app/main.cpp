@@ -11,6 +11,7 @@
 #include "render/distributed.h"
 #include "compare_command.h"
 #include "converge_command.h"
+#include "convert_command.h"
 #include "render_command.h"
 
 static int run(int argc, char** argv, const tray::Distributed& dist);
@@ -54,6 +55,8 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   render->add_option("--preview-every", ra.preview_every, "Rewrite the output images with the samples so far this often");
   render->add_option("--aovs", ra.aovs, "Also write the separate accounts (direct, indirect, albedo, normal, ...) to this multi-layer .exr (or PREFIX.LAYER.pfm files)");
   render->add_option("--denoise", ra.denoise, "Noise filter: none (default), jensen or atrous; the unfiltered image goes to OUT.noisy.EXT");
+  render->add_option("--exposure", ra.exposure, "Exposure of the .png and .jpg outputs in stops (+1 doubles the brightness; linear outputs keep the radiance)");
+  render->add_option("--tonemap", ra.tonemap, "Tone curve of the .png and .jpg outputs: clamp (default), reinhard or aces");
   render->add_flag("--exr-float", ra.exr_float32, "Write 32-bit float EXR instead of half");
   render->add_flag("-q,--quiet", ra.quiet, "No progress bar");
 
@@ -63,7 +66,17 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   merge->add_option("-o,--output", ma.outputs, "Output image(s): .exr, .hdr, .pfm, .png or .jpg")->required();
   merge->add_option("--aovs", ma.aovs, "Also write the merged separate accounts (parts rendered with --aovs) to this .exr (or PREFIX.LAYER.pfm files)");
   merge->add_option("--denoise", ma.denoise, "Noise filter of the merged image: none (default), jensen or atrous (parts rendered with --aovs)");
+  merge->add_option("--exposure", ma.exposure, "Exposure of the .png and .jpg outputs in stops, as for render");
+  merge->add_option("--tonemap", ma.tonemap, "Tone curve of the .png and .jpg outputs: clamp (default), reinhard or aces");
   merge->add_flag("--exr-float", ma.exr_float32, "Write 32-bit float EXR instead of half");
+
+  tray::ConvertArgs va;
+  auto* convert = app.add_subcommand("convert", "Write an image in other formats, the .png and .jpg ones with an exposure and a tone curve");
+  convert->add_option("image", va.input, "Image to convert (.exr, .hdr, .pfm, .png or .jpg)")->required();
+  convert->add_option("-o,--output", va.outputs, "Output image(s): .exr, .hdr, .pfm, .png or .jpg")->required();
+  convert->add_option("--exposure", va.exposure, "Exposure of the .png and .jpg outputs in stops");
+  convert->add_option("--tonemap", va.tonemap, "Tone curve of the .png and .jpg outputs: clamp (default), reinhard or aces");
+  convert->add_flag("--exr-float", va.exr_float32, "Write 32-bit float EXR instead of half");
 
   std::string compare_a, compare_b;
   std::optional<std::string> compare_error;
@@ -95,6 +108,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   }
   if (*render) return tray::run_render(ra, dist);
   if (*merge) return tray::run_merge(ma);
+  if (*convert) return tray::run_convert(va);
   if (*compare) return tray::run_compare(compare_a, compare_b, compare_error);
   if (*converge) return tray::run_converge(ca);
   return 2;

@@ -150,6 +150,8 @@ std::string settings_json(const RenderArgs& a, const Distributed& dist) {
   if (a.aovs) j["aovs"] = *a.aovs;
   if (a.denoise) j["denoise"] = *a.denoise;
   if (a.exr_float32) j["exr_float"] = true;
+  if (a.exposure) j["exposure"] = *a.exposure;
+  if (a.tonemap) j["tonemap"] = *a.tonemap;
   return j.dump();
 }
 
@@ -181,6 +183,8 @@ void apply_settings_json(const std::string& text, RenderArgs& a, const std::stri
     if (!a.aovs && j.contains("aovs")) a.aovs = j["aovs"].get<std::string>();
     if (!a.denoise && j.contains("denoise")) a.denoise = j["denoise"].get<std::string>();
     if (j.contains("exr_float")) a.exr_float32 = a.exr_float32 || j["exr_float"].get<bool>();
+    if (!a.exposure && j.contains("exposure")) a.exposure = j["exposure"].get<double>();
+    if (!a.tonemap && j.contains("tonemap")) a.tonemap = j["tonemap"].get<std::string>();
     if (j.contains("ranks")) {
       written_by.size = integer("ranks", 2, 1 << 24);
       written_by.rank = integer("rank", 0, written_by.size - 1);
@@ -213,7 +217,8 @@ Image film_image(const Film& film, std::vector<float> rgb) {
 // render's are images, filtered when a denoiser is given (the image as rendered then goes
 // beside each output), and the accounts' layers when asked for.
 void write_outputs(const std::vector<std::string>& outputs, const Film& film, const AovFilm* accounts,
-                   const FilmInfo* partial, Denoiser denoiser, const std::optional<std::string>& aovs, bool exr_float32) {
+                   const FilmInfo* partial, Denoiser denoiser, const std::optional<std::string>& aovs, bool exr_float32,
+                   const Display& display) {
   if (partial) {
     for (const auto& o : outputs) write_film(o, film, *partial, accounts);
   } else if (denoiser != Denoiser::kNone) {
@@ -221,15 +226,35 @@ void write_outputs(const std::vector<std::string>& outputs, const Film& film, co
     Image noisy = film_image(film, layers.beauty);
     Image filtered = film_image(film, denoise(denoiser, layers));
     for (const auto& o : outputs) {
-      write_image(noisy_path(o), noisy, exr_float32);
-      write_image(o, filtered, exr_float32);
+      write_image(noisy_path(o), noisy, exr_float32, display);
+      write_image(o, filtered, exr_float32, display);
     }
   } else {
     Image img = film_image(film, film.mean_rgb());
-    for (const auto& o : outputs) write_image(o, img, exr_float32);
+    for (const auto& o : outputs) write_image(o, img, exr_float32, display);
   }
   if (aovs) write_aovs(*aovs, make_aov_images(film, *accounts));
 }
+
+}  // namespace
+
+Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap) {
+  Display d;
+  if (exposure) {
+    if (!(std::fabs(*exposure) <= 64)) throw InputError(fmt::format("--exposure: {} stops is out of range [-64, 64]", *exposure));
+    d.exposure = float(*exposure);
+  }
+  if (tonemap) {
+    try {
+      d.curve = parse_tone_curve(*tonemap);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--tonemap: ") + e.what());
+    }
+  }
+  return d;
+}
+
+namespace {
 
 Denoiser denoiser_of(const std::optional<std::string>& name) {
   if (!name) return Denoiser::kNone;
@@ -409,6 +434,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
 
     check_aovs_path(args.aovs, dist.rank == 0);  // rank 0 writes every output
     const Denoiser denoiser = denoiser_of(args.denoise);
+    const Display display = display_of(args.exposure, args.tonemap);
     if (denoiser != Denoiser::kNone && partial)
       throw InputError("--denoise: a partial render (--spp-range) is filtered when its parts are merged: tray merge --denoise");
     // The separate accounts are kept when they are written or filtered, and in every film the
@@ -521,7 +547,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
         }
         if (preview_every > 0 && seconds_since(last_preview) >= preview_every && level < end) {
           // Previews are the image as rendered so far, unfiltered.
-          write_outputs(outputs, film, kept, partial ? &info : nullptr, Denoiser::kNone, std::nullopt, args.exr_float32);
+          write_outputs(outputs, film, kept, partial ? &info : nullptr, Denoiser::kNone, std::nullopt, args.exr_float32, display);
           last_preview = Clock::now();
         }
       }
@@ -554,7 +580,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
     phase = Phase::kDone;
     total.seconds = seconds_since(start);
     // The handlers stay until every file is written, so that a signal now still saves the work.
-    write_outputs(outputs, film, kept, partial ? &info : nullptr, denoiser, args.aovs, args.exr_float32);
+    write_outputs(outputs, film, kept, partial ? &info : nullptr, denoiser, args.aovs, args.exr_float32, display);
     // Under mpirun the ranks' checkpoints are written; a signal now comes after the work is done.
     const int sig = dist.active() ? 0 : interrupt_signal();
     if (!dist.active() && (args.checkpoint || sig != 0)) write_film(checkpoint, film, info, kept);
@@ -596,6 +622,7 @@ int run_merge(const MergeArgs& args) {
     for (const auto& o : outputs) image_format_for(o);
     check_aovs_path(args.aovs, true);
     const Denoiser denoiser = denoiser_of(args.denoise);
+    const Display display = display_of(args.exposure, args.tonemap);
     const bool accounts = args.aovs || denoiser != Denoiser::kNone;
     // Every part must keep the accounts that the outputs need.
     auto read_part = [&](const std::string& path, FilmInfo& info, AovFilm& a) {
@@ -695,7 +722,7 @@ int run_merge(const MergeArgs& args) {
                    holes, uint64_t(sum.width()) * uint64_t(sum.height()), window(sum));
     }
     for (const auto& o : outputs) check_writable(o);
-    write_outputs(outputs, sum, accounts ? &account_sum : nullptr, nullptr, denoiser, args.aovs, args.exr_float32);
+    write_outputs(outputs, sum, accounts ? &account_sum : nullptr, nullptr, denoiser, args.aovs, args.exr_float32, display);
     const std::string spp = fewest == most ? fmt::format("{}", most) : fmt::format("{} to {}", fewest, most);
     if (crops.size() == 1)
       fmt::print(stderr, "tray: merged {} parts ({} samples per pixel) into {}\n", parts.size(), spp, outputs[0]);

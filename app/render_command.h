@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "io/tonemap.h"
 #include "render/distributed.h"
 
 namespace tray {
@@ -30,6 +31,8 @@ struct RenderArgs {
   std::optional<double> noise;           // adaptive sampling threshold (relative error)
   std::optional<std::string> aovs;        // multi-layer EXR (or PFM prefix) of the separate accounts
   std::optional<std::string> denoise;     // none, jensen or atrous (filters/denoiser.h)
+  std::optional<double> exposure;         // stops, for the 8-bit outputs (io/tonemap.h)
+  std::optional<std::string> tonemap;     // clamp, reinhard or aces
   bool exr_float32 = false;
   bool quiet = false;
 };
@@ -45,12 +48,18 @@ struct MergeArgs {
   std::vector<std::string> outputs;  // .exr or .png
   std::optional<std::string> aovs;   // the merged accounts, as tray render --aovs writes them
   std::optional<std::string> denoise;
+  std::optional<double> exposure;
+  std::optional<std::string> tonemap;
   bool exr_float32 = false;
 };
 
 // `tray merge PART... -o OUT`: adds partial films of one scene into one image (filtered with
 // --denoise, the accounts written with --aovs: both need parts rendered with --aovs).
 int run_merge(const MergeArgs& args);
+
+// The display of the 8-bit outputs that --exposure and --tonemap ask for; throws InputError
+// for an exposure beyond 64 stops or an unknown curve.
+Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap);
 
 // "90", "90s", "1.5m", "2h" in seconds; throws InputError naming `what` otherwise.
 double parse_duration(const std::string& s, const std::string& what);

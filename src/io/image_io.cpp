@@ -547,15 +547,21 @@ ImageFormat image_format_for(const std::string& path) {
   throw InputError(fmt::format("{}: error: unsupported image format \"{}\" (expected .exr, .png, .jpg, .hdr or .pfm)", path, ext));
 }
 
-void write_image(const std::string& path, const Image& img, bool exr_float32) {
+void write_image(const std::string& path, const Image& img, bool exr_float32, const Display& display) {
   ImageFormat format = image_format_for(path);
   if (format == ImageFormat::kPfm) return write_pfm(path, img.width, img.height, 3, img.rgb);
+  // The 8-bit formats show the image through the display (the default clamps as they would).
+  auto shown = [&]() -> Image {
+    Image out = img;
+    apply_display(display, out.rgb);
+    return out;
+  };
   std::string tmp = temp_path_for(path);
   try {
     switch (format) {
       case ImageFormat::kExr: write_exr(tmp, img, exr_float32); break;
-      case ImageFormat::kPng: write_png(tmp, img); break;
-      case ImageFormat::kJpeg: write_jpeg(tmp, img); break;
+      case ImageFormat::kPng: display.identity() ? write_png(tmp, img) : write_png(tmp, shown()); break;
+      case ImageFormat::kJpeg: display.identity() ? write_jpeg(tmp, img) : write_jpeg(tmp, shown()); break;
       case ImageFormat::kHdr: write_hdr(tmp, img); break;
       case ImageFormat::kPfm: break;  // written above
     }

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "io/tonemap.h"
+
 namespace tray {
 
 struct Image {
@@ -27,10 +29,10 @@ enum class ImageFormat { kExr, kPng, kPfm, kJpeg, kHdr };
 ImageFormat image_format_for(const std::string& path);
 
 // Writes img to path in the format of its extension. EXR: half floats unless float32 is set;
-// PNG and JPEG (quality 95): sRGB-encoded, clamped to [0, 1]; .hdr: linear RGBE (8 bits of
-// mantissa shared by the three channels), negative values as 0.
-// Throws std::runtime_error naming the file when writing fails.
-void write_image(const std::string& path, const Image& img, bool exr_float32 = false);
+// PNG and JPEG (quality 95): as `display` shows them (io/tonemap.h: by default clamped to
+// [0, 1]), sRGB-encoded; .hdr: linear RGBE (8 bits of mantissa shared by the three channels),
+// negative values as 0. Throws std::runtime_error naming the file when writing fails.
+void write_image(const std::string& path, const Image& img, bool exr_float32 = false, const Display& display = {});
 
 // Reads an RGB (or Y) OpenEXR image; throws InputError naming the file when it cannot.
 Image read_exr(const std::string& path);

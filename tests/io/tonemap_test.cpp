@@ -1,0 +1,146 @@
+// The display of 8-bit outputs: exposure and tone curves, in images written and in the CLI.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <limits>
+
+#include "core/rng.h"
+#include "io/image_io.h"
+#include "io/tonemap.h"
+#include "test_util.h"
+
+namespace tray {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Tonemap, ClampIsTheDefaultAndExposureScalesByPowersOfTwo) {
+  EXPECT_TRUE(Display{}.identity());
+  Pcg32 rng(3, 7);
+  for (int i = 0; i < 1000; ++i) {
+    const Rgb c(4 * rng.next_float() - 1, 4 * rng.next_float() - 1, 4 * rng.next_float() - 1);
+    const Rgb d = displayed(c, Display{});
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(d[k], std::clamp(c[k], 0.0f, 1.0f));
+    const Rgb e = displayed(c, Display{1.5f, ToneCurve::kClamp});
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(e[k], std::clamp(c[k] * std::exp2(1.5f), 0.0f, 1.0f));
+  }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (ToneCurve t : {ToneCurve::kClamp, ToneCurve::kReinhard, ToneCurve::kAces}) {
+    EXPECT_EQ(displayed(Rgb(nan, 0.5f, -1), Display{0, t}).r, 0) << tone_curve_name(t);
+    EXPECT_EQ(displayed(Rgb(nan, 0.5f, -1), Display{0, t}).b, 0) << tone_curve_name(t);
+  }
+}
+
+// Reinhard's global operator: luminance L shows as L / (1 + L), the colour's proportions kept.
+TEST(Tonemap, ReinhardCompressesLuminanceAndKeepsHue) {
+  const Display d{0, ToneCurve::kReinhard};
+  for (float l : {0.01f, 0.18f, 1.0f, 4.0f, 100.0f, 1e6f}) {
+    const Rgb grey = displayed(Rgb(l), d);
+    EXPECT_NEAR(grey.g, l / (1 + l), 1e-6f * (1 + l));
+  }
+  const Rgb c = displayed(Rgb(0.8f, 0.4f, 0.2f), d);
+  EXPECT_NEAR(c.r / c.g, 2, 1e-5f);
+  EXPECT_NEAR(c.g / c.b, 2, 1e-5f);
+  EXPECT_EQ(displayed(Rgb(std::numeric_limits<float>::infinity()), d), Rgb(1.0f));
+  // Brighter in, brighter out.
+  float last = 0;
+  for (float x = 0.001f; x < 1000; x *= 1.1f) {
+    const float y = displayed(Rgb(x), d).r;
+    EXPECT_GT(y, last);
+    last = y;
+  }
+}
+
+// Narkowicz's fit of the ACES curve: 0 at 0, about 0.8 at 1, monotonic, white far up.
+TEST(Tonemap, AcesCurveHasItsToeAndShoulder) {
+  const Display d{0, ToneCurve::kAces};
+  EXPECT_EQ(displayed(Rgb(0.0f), d), Rgb(0.0f));
+  EXPECT_NEAR(displayed(Rgb(1.0f), d).r, 2.54 / 3.16, 1e-6);
+  EXPECT_NEAR(displayed(Rgb(0.18f), d).r, 0.18 * (2.51 * 0.18 + 0.03) / (0.18 * (2.43 * 0.18 + 0.59) + 0.14), 1e-6);
+  EXPECT_EQ(displayed(Rgb(1e4f), d), Rgb(1.0f));
+  EXPECT_EQ(displayed(Rgb(std::numeric_limits<float>::infinity()), d), Rgb(1.0f));
+  float last = -1;
+  for (float x = 0; x < 20; x += 0.01f) {
+    const float y = displayed(Rgb(x), d).r;
+    EXPECT_GE(y, last);
+    last = y;
+  }
+  // The toe: dark values darker than the identity, mid-grey lifted less than doubled.
+  EXPECT_LT(displayed(Rgb(0.01f), d).r, 0.01f);
+}
+
+TEST(Tonemap, CurvesByName) {
+  EXPECT_EQ(parse_tone_curve("clamp"), ToneCurve::kClamp);
+  EXPECT_EQ(parse_tone_curve("reinhard"), ToneCurve::kReinhard);
+  EXPECT_EQ(parse_tone_curve("aces"), ToneCurve::kAces);
+  for (ToneCurve t : {ToneCurve::kClamp, ToneCurve::kReinhard, ToneCurve::kAces}) EXPECT_EQ(parse_tone_curve(tone_curve_name(t)), t);
+  EXPECT_THROW(parse_tone_curve("filmic"), std::invalid_argument);
+}
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// A PNG written through a display holds the displayed values; an EXR the radiance as it is.
+TEST(Tonemap, OnlyEightBitOutputsGoThroughTheDisplay) {
+  const fs::path dir = test::temp_dir("tonemap");
+  const Image img{3, 1, {0.1f, 0.2f, 0.3f, 0.7f, 1.5f, 3.0f, 0.0f, 0.05f, 12.0f}};
+  const Display d{1, ToneCurve::kAces};
+  Image shown = img;
+  apply_display(d, shown.rgb);
+  write_image((dir / "a.png").string(), img, false, d);
+  write_image((dir / "b.png").string(), shown);
+  EXPECT_EQ(bytes_of(dir / "a.png"), bytes_of(dir / "b.png"));
+  write_image((dir / "a.exr").string(), img, true, d);
+  write_image((dir / "b.exr").string(), img, true);
+  EXPECT_EQ(bytes_of(dir / "a.exr"), bytes_of(dir / "b.exr"));
+  const Image back = read_image((dir / "a.png").string());
+  for (size_t i = 0; i < img.rgb.size(); ++i) EXPECT_NEAR(back.rgb[i], shown.rgb[i], 0.01f) << i;  // 8 bits, sRGB
+}
+
+TEST(Tonemap, ConvertAndRenderTakeExposureAndCurve) {
+  const fs::path dir = test::temp_dir("tonemap-cli");
+  const Image img{2, 1, {0.25f, 0.5f, 2.0f, 0.01f, 0.1f, 1.0f}};
+  write_image((dir / "in.exr").string(), img, true);
+  const std::string tray = test::tray_binary();
+  auto r = test::run(tray + " convert '" + (dir / "in.exr").string() + "' -o '" + (dir / "out.png").string() +
+                     "' -o '" + (dir / "out.exr").string() + "' --exr-float --exposure -1 --tonemap reinhard");
+  ASSERT_EQ(r.status, 0) << r.output;
+  Image expected = img;
+  apply_display(Display{-1, ToneCurve::kReinhard}, expected.rgb);
+  const Image png = read_image((dir / "out.png").string());
+  for (size_t i = 0; i < img.rgb.size(); ++i) EXPECT_NEAR(png.rgb[i], expected.rgb[i], 0.01f) << i;
+  EXPECT_EQ(read_image((dir / "out.exr").string()).rgb, img.rgb);  // linear: as it was
+  // Bad curves and exposures are bad input, and write nothing.
+  auto bad = test::run(tray + " convert '" + (dir / "in.exr").string() + "' -o '" + (dir / "bad.png").string() + "' --tonemap filmic");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--tonemap: unknown tone curve \"filmic\""), std::string::npos) << bad.output;
+  auto far = test::run(tray + " convert '" + (dir / "in.exr").string() + "' -o '" + (dir / "bad.png").string() + "' --exposure 1e9");
+  EXPECT_EQ(far.status, 2) << far.output;
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
+  auto missing = test::run(tray + " convert '" + (dir / "none.exr").string() + "' -o '" + (dir / "bad.png").string() + "'");
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  // A render's PNG is its EXR through the display.
+  std::ofstream(dir / "s.json") << R"({"render": {"resolution": [6, 4], "spp": 4},
+    "camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
+    "materials": [{"name": "m", "type": "lambertian", "albedo": 0.7}],
+    "shapes": [{"type": "sphere", "radius": 1.5, "material": "m"}],
+    "lights": [{"type": "infinite", "radiance": 3}]})";
+  auto render = test::run(tray + " render '" + (dir / "s.json").string() + "' -q --exr-float --exposure 0.5 --tonemap aces -o '" +
+                          (dir / "r.exr").string() + "' -o '" + (dir / "r.png").string() + "' --checkpoint '" + (dir / "ck.exr").string() + "'");
+  ASSERT_EQ(render.status, 0) << render.output;
+  const Image exr = read_image((dir / "r.exr").string());
+  write_image((dir / "expected.png").string(), exr, false, Display{0.5f, ToneCurve::kAces});
+  EXPECT_EQ(bytes_of(dir / "r.png"), bytes_of(dir / "expected.png"));
+  // A checkpoint keeps the display: resumed, the render writes the same PNG.
+  fs::remove(dir / "r.png");
+  auto resumed = test::run(tray + " render -q --resume '" + (dir / "ck.exr").string() + "'");
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_EQ(bytes_of(dir / "r.png"), bytes_of(dir / "expected.png"));
+}
+
+}  // namespace
+}  // namespace tray
