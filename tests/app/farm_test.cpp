@@ -47,9 +47,13 @@ TEST_F(Farm, SplitAndMergeEqualsOneRender) {
   ASSERT_EQ(test::run(tray("render " + scene + " -q --exr-float -o " + path("whole.exr"))).status, 0);
   ASSERT_EQ(test::run(tray("render " + scene + " -q --spp-range 0:16 -o " + path("a.exr"))).status, 0);
   ASSERT_EQ(test::run(tray("render " + scene + " -q --spp-range 16:40 -o " + path("b.exr"))).status, 0);
-  auto m = test::run(tray("merge " + path("b.exr") + " " + path("a.exr") + " --exr-float -o " + path("merged.exr")));
+  auto m = test::run(tray("merge " + path("b.exr") + " " + path("a.exr") + " --exr-float -o " + path("merged.exr") +
+                          " -o " + path("merged.png") + " --exposure 0.5 --tonemap reinhard"));
   ASSERT_EQ(m.status, 0) << m.output;
   EXPECT_EQ(bytes(path("whole.exr")), bytes(path("merged.exr")));
+  // The 8-bit output through the display asked for, the linear one as rendered.
+  write_image(path("expected.png"), read_image(path("whole.exr")), false, Display{0.5f, ToneCurve::kReinhard});
+  EXPECT_EQ(bytes(path("merged.png")), bytes(path("expected.png")));
   // The parts carry what produced them.
   FilmInfo info;
   Film part = read_film(path("b.exr"), info);
