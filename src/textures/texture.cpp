@@ -1,7 +1,10 @@
 #include "textures/texture.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <map>
+#include <tuple>
 
 #include "core/math.h"
 #include "core/rng.h"
@@ -233,13 +236,30 @@ Rgb texture_mean(const Texture& t) {
     Texture at_identity = t;
     if (auto* n = std::get_if<NoiseTexture>(&at_identity)) n->to_texture = Transform();
     if (auto* d = std::get_if<DotsTexture>(&at_identity)) d->uv = UvTransform{};
+    // A noise's mean takes 4096 lookups of up to 32 octaves (milliseconds), and scenes define
+    // the same pattern many times: each mean is kept, by the pattern's parameters (the
+    // placement does not change it).
+    const auto* n = std::get_if<NoiseTexture>(&at_identity);
+    using Key = std::tuple<int, int, uint32_t, uint32_t, uint32_t, uint32_t, bool>;
+    thread_local std::map<Key, Rgb> noise_means;
+    Key key;
+    if (n) {
+      key = {int(n->pattern), n->octaves, std::bit_cast<uint32_t>(n->omega), std::bit_cast<uint32_t>(n->scale),
+             std::bit_cast<uint32_t>(n->variation), std::bit_cast<uint32_t>(n->gain), n->clamp};
+      if (auto it = noise_means.find(key); it != noise_means.end()) return it->second;
+    }
     Pcg32 rng(0x5eed, 1);
     Rgb sum(0.0f);
     for (int i = 0; i < 4096; ++i) {
       const Vec3 p(64 * rng.next_float(), 64 * rng.next_float(), 64 * rng.next_float());
       sum += eval_texture(at_identity, TexturePoint{Vec2(p.x, p.y), p});
     }
-    return sum * (1.0f / 4096);
+    const Rgb mean = sum * (1.0f / 4096);
+    if (n) {
+      if (noise_means.size() >= 4096) noise_means.clear();  // bounded, whatever a scene defines
+      noise_means[key] = mean;
+    }
+    return mean;
   }
   if (const auto* b = std::get_if<BilerpTexture>(&t)) {
     // Over the unit square of (u, v), which the transform may map anywhere: a 32 x 32 grid.

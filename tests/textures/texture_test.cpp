@@ -468,6 +468,33 @@ TEST(Texture, NoisePatternsAreClampedReflectancesOrRawHeights) {
   EXPECT_GT(texture_mean(Texture(n)).r, 0.2f);
 }
 
+// Means are kept by the pattern's parameters: every parameter that changes the values changes
+// the mean, the placement does not.
+TEST(Texture, NoiseMeansFollowEveryParameterButThePlacement) {
+  NoiseTexture n;
+  n.clamp = false;
+  n.pattern = NoiseTexture::Pattern::kWrinkled;
+  const float base = texture_mean(Texture(n)).r;
+  NoiseTexture moved = n;
+  moved.to_texture = Transform::translate(Vec3(5, 1, 2));
+  EXPECT_EQ(texture_mean(Texture(moved)).r, base);
+  NoiseTexture twice = n;
+  twice.gain = 2;
+  EXPECT_NEAR(texture_mean(Texture(twice)).r, 2 * base, 1e-5f * base);
+  NoiseTexture fewer = n;
+  fewer.octaves = 1;
+  EXPECT_NE(texture_mean(Texture(fewer)).r, base);
+  NoiseTexture smoother = n;
+  smoother.omega = 0.25f;
+  EXPECT_NE(texture_mean(Texture(smoother)).r, base);
+  NoiseTexture fbm_raw = n;
+  fbm_raw.pattern = NoiseTexture::Pattern::kFbm;
+  NoiseTexture fbm_clamped = fbm_raw;
+  fbm_clamped.clamp = true;
+  EXPECT_GT(texture_mean(Texture(fbm_clamped)).r, texture_mean(Texture(fbm_raw)).r);  // the negative half becomes 0
+  EXPECT_EQ(texture_mean(Texture(n)).r, base);  // asked again
+}
+
 TEST(Texture, DotsAreEitherColourAndCoverAFractionOfTheSquares) {
   DotsTexture d{Rgb(1, 0, 0), Rgb(0, 0, 1), UvTransform{Vec2(8, 8), Vec2(0, 0)}};
   int inside = 0;
