@@ -238,8 +238,7 @@ void write_outputs(const std::vector<std::string>& outputs, const Film& film, co
 
 }  // namespace
 
-Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap) {
-  Display d;
+Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap, Display d) {
   if (exposure) {
     if (!(std::fabs(*exposure) <= 64)) throw InputError(fmt::format("--exposure: {} stops is out of range [-64, 64]", *exposure));
     d.exposure = float(*exposure);
@@ -434,7 +433,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
 
     check_aovs_path(args.aovs, dist.rank == 0);  // rank 0 writes every output
     const Denoiser denoiser = denoiser_of(args.denoise);
-    const Display display = display_of(args.exposure, args.tonemap);
+    const Display display = display_of(args.exposure, args.tonemap, s.display);
     if (denoiser != Denoiser::kNone && partial)
       throw InputError("--denoise: a partial render (--spp-range) is filtered when its parts are merged: tray merge --denoise");
     // The separate accounts are kept when they are written or filtered, and in every film the

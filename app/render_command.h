@@ -57,9 +57,10 @@ struct MergeArgs {
 // --denoise, the accounts written with --aovs: both need parts rendered with --aovs).
 int run_merge(const MergeArgs& args);
 
-// The display of the 8-bit outputs that --exposure and --tonemap ask for; throws InputError
-// for an exposure beyond 64 stops or an unknown curve.
-Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap);
+// The display of the 8-bit outputs: `base` (the scene's, or the default) with what --exposure
+// and --tonemap ask for in its place; throws InputError for an exposure beyond 64 stops or an
+// unknown curve.
+Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap, Display base = {});
 
 // "90", "90s", "1.5m", "2h" in seconds; throws InputError naming `what` otherwise.
 double parse_duration(const std::string& s, const std::string& what);

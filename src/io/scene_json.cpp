@@ -249,6 +249,14 @@ struct Loader {
         o.at("light_selection").fail(e.what());
       }
     }
+    s.display.exposure = float(o.number("exposure", 0, -64, 64));
+    if (const Json* tm = o.optional("tonemap")) {
+      try {
+        s.display.curve = parse_tone_curve(read_string(*tm, o.at("tonemap")));
+      } catch (const std::invalid_argument& e) {
+        o.at("tonemap").fail(e.what());
+      }
+    }
     if (const Json* a = o.optional("accel")) {
       std::string name = read_string(*a, o.at("accel"));
       try {

@@ -17,6 +17,7 @@
 #include "media/medium.h"
 #include "samplers/sampler.h"
 #include "scene/instance.h"
+#include "io/tonemap.h"
 #include "scene/mesh.h"
 #include "textures/texture.h"
 
@@ -52,6 +53,8 @@ struct RenderSettings {
   // The image the scene file names (pbrt's Film "filename"), written when the command line
   // names none; empty: the scene's own name with .exr.
   std::string output;
+  // How the 8-bit outputs show the radiance (io/tonemap.h); --exposure and --tonemap override it.
+  Display display;
 };
 
 // The pixels to render: the pixel bounds clipped to the image, or the crop window's, whose

@@ -142,5 +142,47 @@ TEST(Tonemap, ConvertAndRenderTakeExposureAndCurve) {
   EXPECT_EQ(bytes_of(dir / "r.png"), bytes_of(dir / "expected.png"));
 }
 
+TEST(Tonemap, ScenesSetTheirDisplayAndTheCommandLineOverridesIt) {
+  const fs::path dir = test::temp_dir("tonemap-scene");
+  const std::string tray = test::tray_binary();
+  auto scene = [&](const std::string& name, const std::string& display) {
+    std::ofstream(dir / name) << R"({"render": {"resolution": [6, 4], "spp": 4)" << display << R"(},
+      "camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
+      "materials": [{"name": "m", "type": "lambertian", "albedo": 0.7}],
+      "shapes": [{"type": "sphere", "radius": 1.5, "material": "m"}],
+      "lights": [{"type": "infinite", "radiance": 3}]})";
+    return (dir / name).string();
+  };
+  auto render = [&](const std::string& file, const std::string& out, const std::string& options = "") {
+    auto r = test::run(tray + " render '" + file + "' -q --exr-float -o '" + (dir / (out + ".exr")).string() + "' -o '" +
+                       (dir / (out + ".png")).string() + "' " + options);
+    EXPECT_EQ(r.status, 0) << r.output;
+  };
+  const std::string set = scene("set.json", R"(, "exposure": -1.5, "tonemap": "reinhard")");
+  render(set, "scene");
+  const Image exr = read_image((dir / "scene.exr").string());
+  write_image((dir / "expected.png").string(), exr, false, Display{-1.5f, ToneCurve::kReinhard});
+  EXPECT_EQ(bytes_of(dir / "scene.png"), bytes_of(dir / "expected.png"));
+  // The display changes the 8-bit image only: the same radiance as without it.
+  render(scene("plain.json", ""), "plain");
+  EXPECT_EQ(read_image((dir / "plain.exr").string()).rgb, exr.rgb);
+  // Each option replaces the scene's setting of its own and keeps the other.
+  render(set, "exposed", "--exposure 1");
+  write_image((dir / "expected.png").string(), exr, false, Display{1.0f, ToneCurve::kReinhard});
+  EXPECT_EQ(bytes_of(dir / "exposed.png"), bytes_of(dir / "expected.png"));
+  render(set, "curved", "--tonemap clamp");
+  write_image((dir / "expected.png").string(), exr, false, Display{-1.5f, ToneCurve::kClamp});
+  EXPECT_EQ(bytes_of(dir / "curved.png"), bytes_of(dir / "expected.png"));
+  // Bad values are errors with their place in the file.
+  for (auto [display, message] : {std::pair{R"(, "tonemap": "filmic")", "render.tonemap: unknown tone curve \"filmic\""},
+                                  std::pair{R"(, "exposure": 100)", "render.exposure"},
+                                  std::pair{R"(, "tonemap": 1)", "render.tonemap"}}) {
+    auto r = test::run(tray + " render '" + scene("bad.json", display) + "' -q -o '" + (dir / "bad.png").string() + "'");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad.png"));
+  }
+}
+
 }  // namespace
 }  // namespace tray
