@@ -11,13 +11,14 @@
 
 namespace tray::fuzz {
 
-// Puts t.png, e.hdr, e.exr, m.ply and m.obj in the scratch folder, beside the scene.
+// Puts t.png, e.hdr, e.exr, m.ply, m.obj and l.dat (a lens) in the scratch folder, beside the scene.
 inline void add_scene_files() {
   copy_seed("image/rgb.png", "t.png");
   copy_seed("image/flat.hdr", "e.hdr");
   copy_seed("image/half.exr", "e.exr");
   copy_seed("ply/le.ply", "m.ply");
   copy_seed("obj/plain.obj", "m.obj");
+  copy_seed("lens/singlet.dat", "l.dat");
 }
 
 // Scene::prepare (accelerator, light sampling), then one sample of at most 4x3 pixels (or the

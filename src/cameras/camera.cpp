@@ -7,12 +7,23 @@ namespace tray {
 
 Camera::Camera(const CameraDesc& desc, int width, int height)
     : m_projection(desc.projection), m_mapping(desc.mapping), m_width(width), m_height(height),
-      m_lens_radius(desc.projection == Projection::kSpherical ? 0 : desc.lens_radius), m_focus_distance(desc.focus_distance) {
+      m_lens_radius(desc.projection == Projection::kSpherical || desc.projection == Projection::kRealistic ? 0 : desc.lens_radius),
+      m_focus_distance(desc.focus_distance), m_lens(desc.lens) {
   const Transform& c2w = desc.camera_to_world;
   m_origin = c2w.point(Vec3(0, 0, 0));
   m_right = normalize(c2w.vector(Vec3(1, 0, 0)));
   m_up = normalize(c2w.vector(Vec3(0, 1, 0)));
   m_forward = normalize(c2w.vector(Vec3(0, 0, 1)));
+  if (m_projection == Projection::kRealistic) {
+    if (!m_lens) m_projection = Projection::kPerspective;
+    else {
+      // The film's physical extent: its diagonal split by the image's aspect ratio (pbrt-v4).
+      const double aspect = double(height) / double(width), d = m_lens->film_diagonal();
+      const double x = std::sqrt(d * d / (1 + aspect * aspect));
+      m_film_x = float(0.5 * x);
+      m_film_y = float(0.5 * aspect * x);
+    }
+  }
   float half = desc.projection == Projection::kOrthographic ? 0.5f * desc.view_size : std::tan(radians(desc.fov) * 0.5f);
   float aspect = float(width) / float(height);
   if (aspect >= 1) {
@@ -24,8 +35,10 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
   }
 }
 
-Ray Camera::generate_ray(float fx, float fy, Vec2 u_lens) const {
+Ray Camera::generate_ray(float fx, float fy, Vec2 u_lens, float& weight) const {
+  weight = 1;
   if (m_projection == Projection::kSpherical) return spherical_ray(fx, fy);
+  if (m_projection == Projection::kRealistic) return realistic_ray(fx, fy, u_lens, weight);
   float x = (2.0f * fx / float(m_width) - 1.0f) * m_scale_x;
   float y = (1.0f - 2.0f * fy / float(m_height)) * m_scale_y;
   // Camera-space origin and direction (not normalised): from the eye through the image plane at
@@ -42,6 +55,19 @@ Ray Camera::generate_ray(float fx, float fy, Vec2 u_lens) const {
   }
   Vec3 o = m_origin + m_right * o_cam.x + m_up * o_cam.y;
   Vec3 d = normalize(m_right * d_cam.x + m_up * d_cam.y + m_forward * d_cam.z);
+  return Ray{o, d, kInfinity};
+}
+
+Ray Camera::realistic_ray(float fx, float fy, Vec2 u_lens, float& weight) const {
+  // The image's top-left corner is the film's bottom right, seen from behind the lens: the lens
+  // turns the image over.
+  const double sx = double(fx) / m_width, sy = double(fy) / m_height;
+  const double x = m_film_x * (1 - 2 * sx), y = m_film_y * (2 * sy - 1);
+  const LensSystem::Sample s = m_lens->sample(x, y, u_lens);
+  weight = s.weight;
+  if (!(s.weight > 0)) return Ray{m_origin, m_forward, kInfinity};
+  const Vec3 o = m_origin + m_right * s.ray.o.x + m_up * s.ray.o.y + m_forward * s.ray.o.z;
+  const Vec3 d = normalize(m_right * s.ray.d.x + m_up * s.ray.d.y + m_forward * s.ray.d.z);
   return Ray{o, d, kInfinity};
 }
 

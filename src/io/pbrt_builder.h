@@ -248,8 +248,11 @@ class PbrtBuilder : public PbrtTarget {
     std::optional<std::array<float, 4>> screen_window;
     float shutter_open = 0, shutter_close = 1;
     int32_t medium = -1;  // the outside medium where the camera was declared
+    std::vector<LensInterface> lens;  // realistic: the lens file's surfaces, in metres
+    double lens_focus = 10;           // realistic: "focusdistance", metres
     FileLoc loc;
   } m_camera;
+  double m_film_diagonal = 35;  // Film "diagonal", millimetres
   float m_iso = 100;
   float m_emission_scale = 1;  // pbrt's imaging ratio: exposure time * ISO / 100
   uint32_t m_default_material = UINT32_MAX;

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/math.h"
 #include "io/image_io.h"
+#include "io/lens_file.h"
 #include "io/pbrt_builder.h"
 
 namespace tray {
@@ -69,9 +70,24 @@ void PbrtBuilder::camera(Directive& d) {
     // pbrt reads these for every camera; a spherical one has no lens and no window.
     for (const char* unused : {"lensradius", "focaldistance", "screenwindow", "frameaspectratio"}) p.find(unused);
   } else if (type == "realistic") {
-    m_diag.warn(d.loc, fmt::format("{} is not supported; it is approximated by a perspective camera with a 90 degree field of view", what));
-    for (const Param& q : p.params) q.used = true;
-    c.type = "perspective";
+    const Param* file = p.find("lensfile");
+    if (!file || p.get_string("lensfile", "").empty()) pbrt_error(d.loc, what + ": no \"lensfile\" describes the lens");
+    const double diameter = p.get_float("aperturediameter", 1.0);
+    if (!(diameter > 0)) pbrt_error(p.find("aperturediameter")->loc, fmt::format("{}: aperturediameter must be positive, not {}", what, diameter));
+    c.lens_focus = p.get_float("focusdistance", 10.0);
+    if (!(c.lens_focus > 0)) pbrt_error(p.find("focusdistance")->loc, fmt::format("{}: focusdistance must be positive, not {}", what, c.lens_focus));
+    LensFile lens;
+    try {
+      lens = read_lens_file(resolve_path(p.get_string("lensfile", ""), file->loc), diameter);
+    } catch (const InputError& e) {
+      // The lens file's own place, after the scene's: "scene.pbrt:3:8: error: ...: lens.dat:5: what".
+      pbrt_error(file->loc, fmt::format("{}: {}", what, e.what()));
+    }
+    if (lens.stop_clamped)
+      m_diag.warn(p.find("aperturediameter")->loc, fmt::format("{}: aperturediameter {} mm is wider than the lens's stop; its {} mm are used", what, diameter, lens.stop_diameter));
+    c.lens = lens.interfaces;
+    if (const Param* a = p.find("aperture"); a && !p.get_string("aperture", "").empty() && p.get_string("aperture", "") != "circular")
+      m_diag.warn(a->loc, fmt::format("{}: the aperture \"{}\" is not supported; the stop is a circle", what, p.get_string("aperture", "")));
   } else {
     pbrt_error(d.loc, fmt::format("unknown camera \"{}\" (expected perspective, orthographic, realistic or spherical)", type));
   }
@@ -108,6 +124,15 @@ void PbrtBuilder::finish_camera() {
   cd.camera_to_world = c.camera_to_world;
   cd.lens_radius = float(c.lens_radius * scale);
   cd.focus_distance = float(c.focal_distance * scale);
+  if (c.type == "realistic") {
+    cd.projection = Projection::kRealistic;
+    try {
+      cd.lens = std::make_shared<const LensSystem>(c.lens, c.lens_focus, m_film_diagonal * 0.001);
+    } catch (const std::invalid_argument& e) {
+      pbrt_error(c.loc, fmt::format("Camera \"realistic\": {}", e.what()));
+    }
+    return;
+  }
   if (c.type == "spherical") {
     cd.projection = Projection::kSpherical;
     cd.mapping = c.mapping;
@@ -149,7 +174,8 @@ void PbrtBuilder::film(Directive& d) {
     }
   }
   p.find("savefp16");
-  p.find("diagonal");  // used by the realistic camera only
+  m_film_diagonal = p.get_float("diagonal", 35);  // used by the realistic camera only
+  if (!(m_film_diagonal > 0) || !std::isfinite(m_film_diagonal)) pbrt_error(p.find("diagonal")->loc, fmt::format("{}: diagonal must be positive, not {}", what, m_film_diagonal));
   m_iso = float(p.get_float("iso", 100));
   if (m_iso <= 0) pbrt_error(p.find("iso")->loc, "iso must be positive");
   // The crop: [x0 x1 y0 y1] in fractions (clamped to [0, 1], each pair in either order) or in

@@ -17,6 +17,7 @@
 #include "core/math.h"
 #include "geometry/curve.h"
 #include "io/image_io.h"
+#include "io/lens_file.h"
 #include "io/material_json.h"
 #include "io/mtl_material.h"
 #include "io/obj.h"
@@ -93,17 +94,25 @@ struct Loader {
   void camera(const Json& j, const JsonPath& at) {
     JsonObject o(j, at);
     std::string type = o.string("type", "pinhole");
-    if (type != "pinhole" && type != "thin_lens" && type != "orthographic" && type != "spherical")
-      o.at("type").fail("expected \"pinhole\", \"thin_lens\", \"orthographic\" or \"spherical\"");
+    if (type != "pinhole" && type != "thin_lens" && type != "orthographic" && type != "spherical" && type != "realistic")
+      o.at("type").fail("expected \"pinhole\", \"thin_lens\", \"orthographic\", \"spherical\" or \"realistic\"");
     CameraDesc& c = scene.camera_desc;
     const bool perspective = type == "pinhole" || type == "thin_lens", lens = type == "thin_lens" || type == "orthographic";
+    const bool realistic = type == "realistic";
     // The fields of the other kinds of camera are errors that say so.
-    for (const char* key : {"fov", "aperture_radius", "focus_distance", "view_size"}) {
+    for (const char* key : {"fov", "aperture_radius", "focus_distance", "view_size", "lens", "aperture_diameter", "film_diagonal"}) {
       const std::string k = key;
-      bool applies = k == "fov" ? perspective : k == "view_size" ? type == "orthographic" : lens;
+      bool applies = k == "fov"                 ? perspective
+                     : k == "view_size"         ? type == "orthographic"
+                     : k == "focus_distance"    ? lens || realistic
+                     : k == "aperture_radius"   ? lens
+                                                : realistic;
       if (o.has(k) && !applies) o.at(k).fail(fmt::format("not used by a camera of type \"{}\"", type));
     }
-    c.projection = perspective ? Projection::kPerspective : type == "orthographic" ? Projection::kOrthographic : Projection::kSpherical;
+    c.projection = perspective ? Projection::kPerspective
+                   : type == "orthographic" ? Projection::kOrthographic
+                   : realistic              ? Projection::kRealistic
+                                            : Projection::kSpherical;
     if (perspective) c.fov = float(o.number("fov", 40, 1e-3, 179.9));
     if (type == "orthographic") c.view_size = float(o.number("view_size", 2, 1e-20, 1e30));
     const Json* la = o.optional("look_at");
@@ -131,6 +140,26 @@ struct Loader {
     if (lens) {
       c.lens_radius = float(o.number("aperture_radius", 0, 0, 1e30));
       c.focus_distance = float(o.number("focus_distance", target_distance, 1e-6, 1e30));
+    }
+    if (realistic) {
+      // A lens file of pbrt's format, its stop opened to aperture_diameter (millimetres; the
+      // stop's own when not given or wider), focused at focus_distance (scene units, taken as
+      // metres, the lens's own unit), in front of a film of film_diagonal millimetres.
+      const std::string file = resolve_path(o.string("lens"));
+      const double diameter = o.number("aperture_diameter", 1e30, 1e-6, 1e30);
+      const double focus = o.number("focus_distance", target_distance, 1e-6, 1e30);
+      const double diagonal = o.number("film_diagonal", 35, 1e-3, 1e6);
+      LensFile lf;
+      try {
+        lf = read_lens_file(file, diameter);
+      } catch (const InputError& e) {
+        o.at("lens").fail(e.what());
+      }
+      try {
+        c.lens = std::make_shared<const LensSystem>(lf.interfaces, focus, diagonal * 0.001);
+      } catch (const std::invalid_argument& e) {
+        at.fail(e.what());
+      }
     }
     if (o.has("medium")) scene.camera_medium = medium_id(o, "medium");
     o.finish();

@@ -59,17 +59,22 @@ RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, Ren
                   film_pos = Vec2(float(fx + x) + 0.5f + fs.offset.x, float(fy + y) + 0.5f + fs.offset.y);
                   weight = fs.weight;
                 }
-                Ray ray = scene.camera.generate_ray(film_pos.x, film_pos.y, u_lens);
+                float camera_weight;
+                Ray ray = scene.camera.generate_ray(film_pos.x, film_pos.y, u_lens, camera_weight);
                 PathAovs aov;
                 PathAovs* aovs = opt.aovs ? &aov : nullptr;
-                Rgb L = volumetric ? volpath_li(scene, ray, sampler, stats, aovs) : path_li(scene, ray, sampler, stats, aovs);
+                Rgb L(0.0f);
+                // A ray that a realistic camera's lens blocks brings no light (and counts).
+                if (camera_weight > 0)
+                  L = volumetric ? volpath_li(scene, ray, sampler, stats, aovs) : path_li(scene, ray, sampler, stats, aovs);
+                if (camera_weight != 1) weight *= camera_weight;
                 ++n;
                 if (!L.is_finite()) {
                   ++bad;  // dropped and counted: the sample counts as taken, with no radiance
                   film.at(x, y).count++;
                   continue;
                 }
-                if (!filter_box) {
+                if (weight != 1) {
                   L = L * weight;
                   // The accounts of radiance add up to the image: they are weighed alike.
                   aov.emitted = aov.emitted * weight;

@@ -83,7 +83,11 @@ std::vector<json> values_of(const std::string& block) {
 void make_files(const json& j, const fs::path& dir) {
   if (j.is_object() || j.is_array())
     for (const auto& [key, v] : j.items()) {
-      if (key == "file" && v.is_string()) {
+      if (key == "lens" && v.is_string()) {  // the lens file of the realistic camera's example
+        fs::path p = dir / v.get<std::string>();
+        fs::create_directories(p.parent_path());
+        std::ofstream(p) << "# radius thickness index diameter\n0 2 0 10\n50 5 1.5 20\n-50 0 1 20\n";
+      } else if (key == "file" && v.is_string()) {
         fs::path p = dir / v.get<std::string>();
         fs::create_directories(p.parent_path());
         std::string ext = p.extension().string();

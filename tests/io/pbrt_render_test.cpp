@@ -83,6 +83,84 @@ TEST_F(PbrtRender, ImagesAreNotMirrored) {
   }
 }
 
+// A singlet behind a stop (lens_system_test.cpp): f = 49 mm, in pbrt's lens file format.
+constexpr const char* kSingletLens = "# stop, then a biconvex singlet\n0 2 0 10\n50 5 1.5 20\n-50 0 1 20\n";
+
+TEST_F(PbrtRender, RealisticCameraSeesThroughItsLens) {
+  write("lens.dat", kSingletLens);
+  // Under a uniform sky of radiance 1, a pixel shows the mean weight of its rays: the lens's
+  // measurement of the light, brightest at the centre and falling off toward the corners.
+  PbrtLoad l = load(R"(Film "rgb" "integer xresolution" 24 "integer yresolution" 16 "float diagonal" 60
+Camera "realistic" "string lensfile" "lens.dat" "float aperturediameter" 8 "float focusdistance" 2
+WorldBegin
+LightSource "infinite" "rgb L" [1 1 1]
+)");
+  EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
+  const int spp = 256;
+  Film f = render_scene(l.scene, 24, 16, spp);
+  // The same weights straight from the camera, over the four centre pixels.
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j) {
+      float w;
+      const float fx = 11 + 2 * (i + 0.5f) / 64, fy = 7 + 2 * (j + 0.5f) / 64;
+      l.scene.camera.generate_ray(fx, fy, Vec2(float((i * 37 + j * 11) % 64 + 0.5f) / 64, float((i * 13 + j * 29) % 64 + 0.5f) / 64), w);
+      sum += w, sum2 += double(w) * w, ++n;
+    }
+  const double mean = sum / n, sigma = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+  ASSERT_GT(mean, 0);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(region(f, c, 11, 7, 13, 9), mean, 5 * sigma / std::sqrt(4.0 * spp) + 0.01 * mean) << c;
+  EXPECT_LT(region(f, 1, 0, 0, 2, 2), 0.9 * mean);  // a corner: cos^4 and the lens's rim
+  // The lens turns the scene over, and tray turns the image back as pbrt does: a red ball on
+  // the left stays on the left, a blue one above stays above.
+  PbrtLoad o = load(R"(Film "rgb" "integer xresolution" 48 "integer yresolution" 48 "float diagonal" 70
+LookAt 0 0 -5  0 0 0  0 1 0
+Camera "realistic" "string lensfile" "lens.dat" "float aperturediameter" 10 "float focusdistance" 5
+WorldBegin
+LightSource "infinite" "rgb L" [1 1 1]
+AttributeBegin
+  Material "diffuse" "rgb reflectance" [0.9 0.05 0.05]
+  Translate -1.3 0 0
+  Shape "sphere" "float radius" 0.7
+AttributeEnd
+AttributeBegin
+  Material "diffuse" "rgb reflectance" [0.05 0.05 0.9]
+  Translate 0 1.3 0
+  Shape "sphere" "float radius" 0.7
+AttributeEnd
+)");
+  Film g = render_scene(o.scene, 48, 48, 16);
+  const double red_left = region(g, 0, 0, 16, 16, 32) - region(g, 2, 0, 16, 16, 32);
+  const double red_right = region(g, 0, 32, 16, 48, 32) - region(g, 2, 32, 16, 48, 32);
+  const double blue_top = region(g, 2, 16, 0, 32, 16) - region(g, 0, 16, 0, 32, 16);
+  const double blue_bottom = region(g, 2, 16, 32, 32, 48) - region(g, 0, 16, 32, 32, 48);
+  EXPECT_GT(red_left, 0);
+  EXPECT_GT(red_left, 10 * std::fabs(red_right));
+  EXPECT_GT(blue_top, 0);
+  EXPECT_GT(blue_top, 10 * std::fabs(blue_bottom));
+}
+
+TEST_F(PbrtRender, RealisticCameraErrors) {
+  write("lens.dat", kSingletLens);
+  write("short.dat", "0 2 0 10\n50 5 1.5\n");
+  const std::string cam = "Camera \"realistic\" ";
+  EXPECT_NE(error(cam + "\nWorldBegin").find("scene.pbrt:1:1: error: Camera \"realistic\": no \"lensfile\""), std::string::npos);
+  EXPECT_NE(error(cam + "\"string lensfile\" \"none.dat\"\nWorldBegin").find("none.dat: cannot read the lens file"), std::string::npos);
+  const std::string bad = error(cam + "\"string lensfile\" \"short.dat\"\nWorldBegin");
+  EXPECT_NE(bad.find("scene.pbrt:1"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("short.dat:2: 3 numbers after the last surface"), std::string::npos) << bad;
+  EXPECT_NE(error(cam + "\"string lensfile\" \"lens.dat\" \"float focusdistance\" 0.1\nWorldBegin").find("cannot focus"), std::string::npos);
+  EXPECT_NE(error(cam + "\"string lensfile\" \"lens.dat\" \"float aperturediameter\" 0\nWorldBegin").find("aperturediameter must be positive"),
+            std::string::npos);
+  // Wider than the stop: the stop's own 10 mm, with a warning; other apertures are circles.
+  PbrtLoad l = load(cam + "\"string lensfile\" \"lens.dat\" \"float aperturediameter\" 30 \"string aperture\" \"pentagon\"\nWorldBegin");
+  EXPECT_NE(warning(l, "wider than the lens's stop; its 10 mm are used"), "");
+  EXPECT_NE(warning(l, "the aperture \"pentagon\" is not supported"), "");
+  EXPECT_DOUBLE_EQ(l.scene.camera_desc.lens->interfaces()[0].aperture_radius, 0.005);
+}
+
 TEST(PbrtCornellBox, SameSceneAndSameBitsAsTheJsonBox) {
   const std::string dir = std::string(TRAY_SOURCE_DIR) + "/scenes/";
   Scene js = load_scene_json(dir + "cornell-box.json");

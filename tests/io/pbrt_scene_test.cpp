@@ -402,7 +402,6 @@ TEST_F(PbrtScene, OrthographicAndSphericalCameras) {
   PbrtLoad e = load("Camera \"spherical\" \"string mapping\" \"equirectangular\"\nWorldBegin");
   EXPECT_EQ(e.scene.camera_desc.mapping, SphericalMapping::kEquirectangular);
   EXPECT_NE(error("Camera \"spherical\" \"string mapping\" \"cube\"\nWorldBegin").find("unknown mapping \"cube\""), std::string::npos);
-  EXPECT_NE(warning(load("Camera \"realistic\"\nWorldBegin"), "realistic\" is not supported"), "");
 }
 
 TEST_F(PbrtScene, ExposureScalesTheLights) {
