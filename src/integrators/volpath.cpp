@@ -310,7 +310,10 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
     const MediumInterface media = scene.medium_interface(hit);
     const Material& stored = scene.materials[material];
     if (stored.is_interface()) {
-      // Through the boundary, into the medium beyond it; nothing else changes.
+      // Through the boundary, into the medium beyond it; nothing else changes. An emitting one
+      // (pbrt's area light on an "interface" shape) glows, weighed against the light samples
+      // of the path's last vertex, whose shadow rays pass through it alike.
+      surface_emission(scene, light, tri, sp, -ray.d, specular, pdf_dir, prev_p, prev_n, emit);
       medium = media.medium_toward(ray.d, sp.ng, medium);
       if (++crossings > kMaxCrossings) break;
       ray = spawn_ray(sp.p, sp.ng, ray.d);

@@ -256,7 +256,6 @@ class PbrtBuilder : public PbrtTarget {
   float m_iso = 100;
   float m_emission_scale = 1;  // pbrt's imaging ratio: exposure time * ISO / 100
   uint32_t m_default_material = UINT32_MAX;
-  uint32_t m_black_material = UINT32_MAX;  // for emitters whose material is "interface"
   uint32_t m_interface_material = UINT32_MAX;  // for shapes of the "interface" material that bound media
 
   // Media (pbrt_media.cpp). A name gets its scene medium when first mentioned, by

@@ -252,25 +252,19 @@ void PbrtBuilder::build_shape(Directive& d, const PbrtGraphicsState& gs, const T
   const PbrtAreaLight* light = in_instance || !gs.area_light ? nullptr : &*gs.area_light;
   PbrtMaterialRef ref = gs.material;
   ShapeTarget target{0, light, MediumInterface{gs.inside_medium, gs.outside_medium}};
-  if (ref.interface && !light && target.media.transition()) {
-    // The boundary of media, which rays pass through.
+  if (ref.interface && (light || target.media.transition())) {
+    // The boundary of media, which rays pass through; with an area light, a glowing surface that
+    // rays pass through (pbrt-v4 counts its emission, then skips the intersection).
     if (m_interface_material == UINT32_MAX) {
       m_interface_material = uint32_t(m_scene.materials.size());
       m_scene.materials.push_back(Material::interface());
     }
     target.material = m_interface_material;
   } else if (ref.interface) {
-    if (!light) {
-      m_diag.warn(d.loc, fmt::format("{}: a shape with the \"interface\" material and the same medium on both sides "
-                                     "changes nothing; the shape was left out", what));
-      for (const Param& q : p.params) q.used = true;
-      return;
-    }
-    if (m_black_material == UINT32_MAX) {
-      m_black_material = uint32_t(m_scene.materials.size());
-      m_scene.materials.push_back(Material{});
-    }
-    target.material = m_black_material;
+    m_diag.warn(d.loc, fmt::format("{}: a shape with the \"interface\" material and the same medium on both sides "
+                                   "changes nothing; the shape was left out", what));
+    for (const Param& q : p.params) q.used = true;
+    return;
   } else {
     target.material = material_index(ref);
     if (ref.interior_medium >= 0) target.media.inside = ref.interior_medium;  // subsurface: the medium inside

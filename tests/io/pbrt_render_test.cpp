@@ -161,6 +161,45 @@ TEST_F(PbrtRender, RealisticCameraErrors) {
   EXPECT_DOUBLE_EQ(l.scene.camera_desc.lens->interfaces()[0].aperture_radius, 0.005);
 }
 
+// pbrt-v4 counts the emission of an area light whose shape has the "interface" material, then
+// skips the intersection: the glowing surface hides nothing.
+TEST_F(PbrtRender, EmittingInterfacesLetRaysThrough) {
+  // A diffuse ball of albedo 0.5 inside a sphere that glows 0.5 inward, itself inside a sky of
+  // 0.25; the camera is inside the glowing sphere too, and the ball fills its view. The ball
+  // sees 0.5 + 0.25 in every direction and shows 0.375; were the glowing sphere opaque, it
+  // would show 0.25.
+  PbrtLoad l = load(R"(LookAt 0 0 -3  0 0 0  0 1 0
+Camera "perspective" "float fov" 10
+Sampler "independent"
+Integrator "path" "integer maxdepth" 20
+WorldBegin
+LightSource "infinite" "rgb L" [0.25 0.25 0.25]
+AttributeBegin
+  Material "interface"
+  ReverseOrientation
+  AreaLightSource "diffuse" "rgb L" [0.5 0.5 0.5]
+  Shape "sphere" "float radius" 10
+AttributeEnd
+Material "diffuse" "rgb reflectance" [0.5 0.5 0.5]
+Shape "sphere" "float radius" 1
+)");
+  EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
+  const int n = 8;
+  Film f = render_scene(l.scene, n, n, 256);
+  for (int c = 0; c < 3; ++c) {
+    // The pixels are independent estimates: their spread gives the mean's standard error.
+    double sum = 0, sum2 = 0;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const double v = test::pixel_mean(f, x, y, c);
+        sum += v, sum2 += v * v;
+      }
+    const double mean = sum / (n * n), se = std::sqrt(std::max(0.0, sum2 / (n * n) - mean * mean) / (n * n - 1));
+    EXPECT_NEAR(mean, 0.375, 5 * se + 1e-4) << c;
+    EXPECT_GT(std::fabs(mean - 0.25), 50 * se + 0.05) << c;
+  }
+}
+
 TEST(PbrtCornellBox, SameSceneAndSameBitsAsTheJsonBox) {
   const std::string dir = std::string(TRAY_SOURCE_DIR) + "/scenes/";
   Scene js = load_scene_json(dir + "cornell-box.json");

@@ -726,7 +726,7 @@ Shape "sphere"
 TEST_F(PbrtScene, InterfaceShapesAreLeftOut) {
   PbrtLoad l = load("WorldBegin\nMaterial \"interface\"\nShape \"sphere\"\nAreaLightSource \"diffuse\"\nShape \"sphere\"\n");
   ASSERT_EQ(l.scene.shapes.size(), 1u) << "only the emitter stays";
-  EXPECT_TRUE(l.scene.materials[l.scene.shapes[0].material].is_black());
+  EXPECT_TRUE(l.scene.materials[l.scene.shapes[0].material].is_interface());  // it glows, and rays pass through it
   EXPECT_EQ(l.scene.lights.size(), 1u);
   EXPECT_NE(warning(l, "scene.pbrt:3: warning: Shape \"sphere\": a shape with the \"interface\" material"), "");
 }
