@@ -230,8 +230,10 @@ LensSystem::Sample LensSystem::sample(double x, double y, Vec2 u) const {
   // The camera's measurement (pbrt-v4 eq. 5.9): cos^4 of the ray's angle to the axis times
   // the sampled area over the squared distance to the rear surface.
   const double cos_theta = d.normalized().z;
+  const float w = float(cos_theta * cos_theta * cos_theta * cos_theta * b.area() / (rear_z() * rear_z()));
+  if (!std::isfinite(w) || !is_finite(out->d) || !is_finite(out->o)) return s;  // a lens of absurd sizes
   s.ray = *out;
-  s.weight = float(cos_theta * cos_theta * cos_theta * cos_theta * b.area() / (rear_z() * rear_z()));
+  s.weight = w;
   return s;
 }
 
