@@ -68,6 +68,24 @@ double radical_inverse(uint32_t base, uint32_t i) {
   return v;
 }
 
+// Moves r to where it meets surface e (its vertex at z), heading toward the film or away from
+// it; n is the normal there (left as it is at the stop). False when the ray misses the surface
+// or its aperture, or runs the wrong way to reach the stop.
+bool reach(const LensInterface& e, double z, bool toward_film, DRay& r, DVec& n) {
+  double t;
+  if (e.curvature_radius == 0) {
+    // A ray turned back by an earlier surface never reaches the stop.
+    if (toward_film ? !(r.d.z > 0) : !(r.d.z < 0)) return false;
+    t = (z - r.o.z) / r.d.z;
+  } else if (!hit_surface(e.curvature_radius, z + e.curvature_radius, r, t, n)) {
+    return false;
+  }
+  const DVec p = r.o + r.d * t;
+  if (!(p.x * p.x + p.y * p.y <= e.aperture_radius * e.aperture_radius)) return false;
+  r.o = p;
+  return true;
+}
+
 constexpr int kPupilIntervals = 64;   // film radii at which the exit pupil is bounded (pbrt's 64)
 constexpr int kPupilSamples = 1 << 14;  // rays traced per interval (pbrt traces 2^20)
 
@@ -98,20 +116,9 @@ std::optional<LensRay> LensSystem::trace_from_film(const LensRay& camera_ray) co
   for (size_t k = m_interfaces.size(); k-- > 0;) {
     const LensInterface& e = m_interfaces[k];
     z -= e.thickness;
-    double t;
     DVec n{0, 0, 0};
-    const bool stop = e.curvature_radius == 0;
-    if (stop) {
-      // A ray turned back toward the film by an earlier surface never reaches the stop.
-      if (!(r.d.z < 0)) return std::nullopt;
-      t = (z - r.o.z) / r.d.z;
-    } else if (!hit_surface(e.curvature_radius, z + e.curvature_radius, r, t, n)) {
-      return std::nullopt;
-    }
-    const DVec p = r.o + r.d * t;
-    if (!(p.x * p.x + p.y * p.y <= e.aperture_radius * e.aperture_radius)) return std::nullopt;
-    r.o = p;
-    if (!stop) {
+    if (!reach(e, z, false, r, n)) return std::nullopt;
+    if (e.curvature_radius != 0) {
       // From the glass behind the surface into what lies in front of it (air past the stop).
       const double eta_t = k > 0 && m_interfaces[k - 1].eta != 0 ? m_interfaces[k - 1].eta : 1;
       if (!refract((r.d * -1.0).normalized(), n, e.eta, eta_t, r.d)) return std::nullopt;
@@ -125,19 +132,9 @@ std::optional<LensRay> LensSystem::trace_from_scene(const LensRay& camera_ray) c
   double z = -front_z();
   for (size_t k = 0; k < m_interfaces.size(); ++k) {
     const LensInterface& e = m_interfaces[k];
-    double t;
     DVec n{0, 0, 0};
-    const bool stop = e.curvature_radius == 0;
-    if (stop) {
-      if (!(r.d.z > 0)) return std::nullopt;
-      t = (z - r.o.z) / r.d.z;
-    } else if (!hit_surface(e.curvature_radius, z + e.curvature_radius, r, t, n)) {
-      return std::nullopt;
-    }
-    const DVec p = r.o + r.d * t;
-    if (!(p.x * p.x + p.y * p.y <= e.aperture_radius * e.aperture_radius)) return std::nullopt;
-    r.o = p;
-    if (!stop) {
+    if (!reach(e, z, true, r, n)) return std::nullopt;
+    if (e.curvature_radius != 0) {
       const double eta_i = k > 0 && m_interfaces[k - 1].eta != 0 ? m_interfaces[k - 1].eta : 1;
       const double eta_t = e.eta != 0 ? e.eta : 1;
       if (!refract((r.d * -1.0).normalized(), n, eta_i, eta_t, r.d)) return std::nullopt;

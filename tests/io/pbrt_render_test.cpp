@@ -36,10 +36,10 @@ double region(const Film& f, int c, int x0, int y0, int x1, int y1) {
 
 struct PbrtRender : test::PbrtFixture {};
 
-// A red ball on the camera's left and a blue one above the centre, lit by a white sky.
-std::string orientation_scene(const std::string& camera) {
-  return camera + R"(
-Camera "perspective" "float fov" 40
+// A red ball on the camera's left and a blue one above the centre, lit by a white sky, seen
+// from `place` (the camera's transform) by `camera`.
+std::string orientation_scene(const std::string& place, const std::string& camera = "Camera \"perspective\" \"float fov\" 40") {
+  return place + "\n" + camera + R"(
 WorldBegin
 LightSource "infinite" "rgb L" [1 1 1]
 AttributeBegin
@@ -115,22 +115,9 @@ LightSource "infinite" "rgb L" [1 1 1]
   EXPECT_LT(region(f, 1, 0, 0, 2, 2), 0.9 * mean);  // a corner: cos^4 and the lens's rim
   // The lens turns the scene over, and tray turns the image back as pbrt does: a red ball on
   // the left stays on the left, a blue one above stays above.
-  PbrtLoad o = load(R"(Film "rgb" "integer xresolution" 48 "integer yresolution" 48 "float diagonal" 70
-LookAt 0 0 -5  0 0 0  0 1 0
-Camera "realistic" "string lensfile" "lens.dat" "float aperturediameter" 10 "float focusdistance" 5
-WorldBegin
-LightSource "infinite" "rgb L" [1 1 1]
-AttributeBegin
-  Material "diffuse" "rgb reflectance" [0.9 0.05 0.05]
-  Translate -1.3 0 0
-  Shape "sphere" "float radius" 0.7
-AttributeEnd
-AttributeBegin
-  Material "diffuse" "rgb reflectance" [0.05 0.05 0.9]
-  Translate 0 1.3 0
-  Shape "sphere" "float radius" 0.7
-AttributeEnd
-)");
+  PbrtLoad o = load(orientation_scene("Film \"rgb\" \"integer xresolution\" 48 \"integer yresolution\" 48 \"float diagonal\" 70\n"
+                                      "LookAt 0 0 -5  0 0 0  0 1 0",
+                                      "Camera \"realistic\" \"string lensfile\" \"lens.dat\" \"float aperturediameter\" 10 \"float focusdistance\" 5"));
   Film g = render_scene(o.scene, 48, 48, 16);
   const double red_left = region(g, 0, 0, 16, 16, 32) - region(g, 2, 0, 16, 16, 32);
   const double red_right = region(g, 0, 32, 16, 48, 32) - region(g, 2, 32, 16, 48, 32);
