@@ -55,8 +55,8 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   render->add_option("--preview-every", ra.preview_every, "Rewrite the output images with the samples so far this often");
   render->add_option("--aovs", ra.aovs, "Also write the separate accounts (direct, indirect, albedo, normal, ...) to this multi-layer .exr (or PREFIX.LAYER.pfm files)");
   render->add_option("--denoise", ra.denoise, "Noise filter: none (default), jensen or atrous; the unfiltered image goes to OUT.noisy.EXT");
-  render->add_option("--exposure", ra.exposure, "Exposure of the .png and .jpg outputs in stops (+1 doubles the brightness; linear outputs keep the radiance)");
-  render->add_option("--tonemap", ra.tonemap, "Tone curve of the .png and .jpg outputs: clamp (default), reinhard or aces");
+  render->add_option("--exposure", ra.exposure, "Exposure of the .png and .jpg outputs in stops (+1 doubles the brightness; linear outputs keep the radiance); replaces the scene's render.exposure (default 0)");
+  render->add_option("--tonemap", ra.tonemap, "Tone curve of the .png and .jpg outputs: clamp, reinhard or aces; replaces the scene's render.tonemap (default clamp)");
   render->add_flag("--exr-float", ra.exr_float32, "Write 32-bit float EXR instead of half");
   render->add_flag("-q,--quiet", ra.quiet, "No progress bar");
 
