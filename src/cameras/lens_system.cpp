@@ -70,8 +70,8 @@ double radical_inverse(uint32_t base, uint32_t i) {
 
 // Moves r to where it meets surface e (its vertex at z), heading toward the film or away from
 // it; n is the normal there (left as it is at the stop). False when the ray misses the surface
-// or its aperture, or runs the wrong way to reach the stop.
-bool reach(const LensInterface& e, double z, bool toward_film, DRay& r, DVec& n) {
+// or the circle of `radius` around the axis, or runs the wrong way to reach the stop.
+bool reach(const LensInterface& e, double z, bool toward_film, double radius, DRay& r, DVec& n) {
   double t;
   if (e.curvature_radius == 0) {
     // A ray turned back by an earlier surface never reaches the stop.
@@ -81,7 +81,7 @@ bool reach(const LensInterface& e, double z, bool toward_film, DRay& r, DVec& n)
     return false;
   }
   const DVec p = r.o + r.d * t;
-  if (!(p.x * p.x + p.y * p.y <= e.aperture_radius * e.aperture_radius)) return false;
+  if (!(p.x * p.x + p.y * p.y <= radius * radius)) return false;
   r.o = p;
   return true;
 }
@@ -91,8 +91,9 @@ constexpr int kPupilSamples = 1 << 14;  // rays traced per interval (pbrt traces
 
 }  // namespace
 
-LensSystem::LensSystem(std::vector<LensInterface> interfaces, double focus_distance, double film_diagonal)
-    : m_interfaces(std::move(interfaces)), m_diagonal(film_diagonal) {
+LensSystem::LensSystem(std::vector<LensInterface> interfaces, double focus_distance, double film_diagonal,
+                       std::optional<Aperture> aperture)
+    : m_interfaces(std::move(interfaces)), m_diagonal(film_diagonal), m_aperture(std::move(aperture)) {
   if (m_interfaces.empty()) throw std::invalid_argument("the lens has no surfaces");
   m_interfaces.back().thickness = focus_thick_lens(focus_distance);
   if (!(m_interfaces.back().thickness > 0))
@@ -110,20 +111,33 @@ double LensSystem::front_z() const {
   return z;
 }
 
-std::optional<LensRay> LensSystem::trace_from_film(const LensRay& camera_ray) const {
+std::optional<LensRay> LensSystem::trace_from_film(const LensRay& camera_ray, float* weight) const {
+  return trace_film(camera_ray, false, weight);
+}
+
+std::optional<LensRay> LensSystem::trace_film(const LensRay& camera_ray, bool bounding, float* weight) const {
   DRay r = to_lens(camera_ray);
   double z = 0;
+  float w = 1;
   for (size_t k = m_interfaces.size(); k-- > 0;) {
     const LensInterface& e = m_interfaces[k];
     z -= e.thickness;
     DVec n{0, 0, 0};
-    if (!reach(e, z, false, r, n)) return std::nullopt;
+    const bool shaped = e.curvature_radius == 0 && m_aperture;
+    // A shaped stop's map covers the square around its circle (pbrt-v4's extent).
+    const double radius = shaped ? e.aperture_radius * m_aperture->support_radius() : e.aperture_radius;
+    if (!reach(e, z, false, radius, r, n)) return std::nullopt;
+    if (shaped && !bounding) {
+      w = m_aperture->weight(r.o.x / e.aperture_radius, r.o.y / e.aperture_radius);
+      if (!(w > 0)) return std::nullopt;
+    }
     if (e.curvature_radius != 0) {
       // From the glass behind the surface into what lies in front of it (air past the stop).
       const double eta_t = k > 0 && m_interfaces[k - 1].eta != 0 ? m_interfaces[k - 1].eta : 1;
       if (!refract((r.d * -1.0).normalized(), n, e.eta, eta_t, r.d)) return std::nullopt;
     }
   }
+  if (weight) *weight = w;
   return to_camera(r);
 }
 
@@ -133,7 +147,8 @@ std::optional<LensRay> LensSystem::trace_from_scene(const LensRay& camera_ray) c
   for (size_t k = 0; k < m_interfaces.size(); ++k) {
     const LensInterface& e = m_interfaces[k];
     DVec n{0, 0, 0};
-    if (!reach(e, z, true, r, n)) return std::nullopt;
+    // The round stop, shaped or not: this traces rays near the axis for focusing.
+    if (!reach(e, z, true, e.aperture_radius, r, n)) return std::nullopt;
     if (e.curvature_radius != 0) {
       const double eta_i = k > 0 && m_interfaces[k - 1].eta != 0 ? m_interfaces[k - 1].eta : 1;
       const double eta_t = e.eta != 0 ? e.eta : 1;
@@ -162,7 +177,8 @@ double LensSystem::focus_thick_lens(double focus_distance) const {
   const LensRay from_scene{Vec3(x, 0, float(front_z() + 1)), Vec3(0, 0, -1)};
   auto to_film = trace_from_scene(from_scene);
   const LensRay from_film{Vec3(x, 0, float(rear_z() - 1)), Vec3(0, 0, 1)};
-  auto to_scene = trace_from_film(from_film);
+  // The stop as a circle, which a paraxial ray passes whatever its shape.
+  auto to_scene = trace_film(from_film, true, nullptr);
   if (!to_film || !to_scene) throw std::invalid_argument("no light passes through the lens along its axis (is the aperture stop closed?)");
   cardinal(from_scene, *to_film, pz[0], fz[0]);
   cardinal(from_film, *to_scene, pz[1], fz[1]);
@@ -192,7 +208,7 @@ LensSystem::Bounds LensSystem::bound_exit_pupil(double r0, double r1) const {
       const double py = search.y0 + (search.y1 - search.y0) * radical_inverse(3, uint32_t(i));
       if (any && px >= b.x0 && px <= b.x1 && py >= b.y0 && py <= b.y1) continue;
       const LensRay ray{Vec3(float(fx), 0, 0), Vec3(float(px - fx), float(py), float(rear_z()))};
-      if (!trace_from_film(ray)) continue;
+      if (!trace_film(ray, true, nullptr)) continue;
       any = true;
       b.x0 = std::min(b.x0, px), b.x1 = std::max(b.x1, px);
       b.y0 = std::min(b.y0, py), b.y1 = std::max(b.y1, py);
@@ -222,12 +238,14 @@ LensSystem::Sample LensSystem::sample(double x, double y, Vec2 u) const {
   const DVec film{x, y, 0}, rear{cos_t * px - sin_t * py, sin_t * px + cos_t * py, rear_z()};
   const DVec d = rear - film;
   const LensRay from_film{Vec3(float(x), float(y), 0), Vec3(float(d.x), float(d.y), float(d.z))};
-  auto out = trace_from_film(from_film);
+  float stop = 1;
+  auto out = trace_from_film(from_film, &stop);
   if (!out) return s;
   // The camera's measurement (pbrt-v4 eq. 5.9): cos^4 of the ray's angle to the axis times
-  // the sampled area over the squared distance to the rear surface.
+  // the sampled area over the squared distance to the rear surface, times the stop's
+  // transmission.
   const double cos_theta = d.normalized().z;
-  const float w = float(cos_theta * cos_theta * cos_theta * cos_theta * b.area() / (rear_z() * rear_z()));
+  const float w = float(stop * cos_theta * cos_theta * cos_theta * cos_theta * b.area() / (rear_z() * rear_z()));
   if (!std::isfinite(w) || !is_finite(out->d) || !is_finite(out->o)) return s;  // a lens of absurd sizes
   s.ray = *out;
   s.weight = w;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "cameras/aperture.h"
 #include "core/vec.h"
 
 namespace tray {
@@ -29,13 +30,16 @@ struct LensRay {
 class LensSystem {
  public:
   // Every rear surface's distance to the film set so that the plane at focus_distance (metres
-  // from the film) is sharp; film_diagonal in metres. Throws std::invalid_argument when the lens
-  // passes no light along its axis or cannot focus that close.
-  LensSystem(std::vector<LensInterface> interfaces, double focus_distance, double film_diagonal);
+  // from the film) is sharp; film_diagonal in metres. The stop is a circle, or shaped by
+  // `aperture`. Throws std::invalid_argument when the lens passes no light along its axis or
+  // cannot focus that close.
+  LensSystem(std::vector<LensInterface> interfaces, double focus_distance, double film_diagonal,
+             std::optional<Aperture> aperture = std::nullopt);
 
   // Traces a camera-space ray from the film toward the scene; nullopt when a surface's aperture
-  // blocks it or it is totally reflected.
-  std::optional<LensRay> trace_from_film(const LensRay& r) const;
+  // blocks it or it is totally reflected. `weight`, when given, receives the stop's
+  // transmission where the ray crosses it (1 for a round stop).
+  std::optional<LensRay> trace_from_film(const LensRay& r, float* weight = nullptr) const;
   // The same from the scene toward the film (used for focusing).
   std::optional<LensRay> trace_from_scene(const LensRay& r) const;
 
@@ -60,13 +64,19 @@ class LensSystem {
   };
   const Bounds& pupil_bounds(double r) const;
   double film_diagonal() const { return m_diagonal; }
+  const std::optional<Aperture>& aperture() const { return m_aperture; }
 
  private:
+  // trace_from_film, with the stop taken as the circle that holds the aperture's shape when
+  // `bounding` (a bound for film points on +x then holds at every angle, though the shape is
+  // not round).
+  std::optional<LensRay> trace_film(const LensRay& r, bool bounding, float* weight) const;
   double focus_thick_lens(double focus_distance) const;
   Bounds bound_exit_pupil(double r0, double r1) const;
 
   std::vector<LensInterface> m_interfaces;
   double m_diagonal;
+  std::optional<Aperture> m_aperture;
   std::vector<Bounds> m_pupils;  // for film radii in kPupilIntervals equal steps of half the diagonal
 };
 

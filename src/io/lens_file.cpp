@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "io/image_io.h"
 
 namespace tray {
 
@@ -72,6 +73,18 @@ LensFile read_lens_file(const std::string& path, double aperture_diameter) {
     throw InputError(at(path, line, fmt::format("{} numbers after the last surface: each surface takes 4 (radius, thickness, index, diameter)", row.size())));
   if (lens.interfaces.empty()) throw InputError(at(path, 0, "the lens file describes no surface"));
   return lens;
+}
+
+std::optional<Aperture> read_aperture(const std::string& name, const std::function<std::string(const std::string&)>& resolve) {
+  if (name.empty() || name == "circle" || name == "circular") return std::nullopt;
+  if (auto shape = Aperture::builtin(name)) return shape;
+  const std::string path = resolve(name);
+  const Image img = read_image(path);
+  try {
+    return Aperture::from_image(img.width, img.height, img.rgb);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: error: {}", path, e.what()));
+  }
 }
 
 }  // namespace tray

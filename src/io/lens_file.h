@@ -4,6 +4,8 @@
 //   aperture diameter
 // with '#' comments to the end of a line.
 #pragma once
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,5 +23,11 @@ struct LensFile {
 // is wider than the stop. Throws InputError naming the file and line of what is wrong
 // ("lens.dat:4: the thickness -2 mm is negative"), for the scene's error to quote.
 LensFile read_lens_file(const std::string& path, double aperture_diameter);
+
+// The stop's shape that a scene names: none (a circle) for "", "circle" or "circular", one of
+// Aperture's built-in shapes ("gaussian", "square", "pentagon", "star"), or else the image file
+// resolve(name) (the scene's reader finds it), its channels' mean the transmission. Throws
+// InputError naming the image when it cannot be read or is not a transmission map.
+std::optional<Aperture> read_aperture(const std::string& name, const std::function<std::string(const std::string&)>& resolve);
 
 }  // namespace tray

@@ -250,6 +250,7 @@ class PbrtBuilder : public PbrtTarget {
     int32_t medium = -1;  // the outside medium where the camera was declared
     std::vector<LensInterface> lens;  // realistic: the lens file's surfaces, in metres
     double lens_focus = 10;           // realistic: "focusdistance", metres
+    std::optional<Aperture> aperture;  // realistic: the stop's shape ("aperture"), none for a circle
     FileLoc loc;
   } m_camera;
   double m_film_diagonal = 35;  // Film "diagonal", millimetres

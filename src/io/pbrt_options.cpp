@@ -86,8 +86,15 @@ void PbrtBuilder::camera(Directive& d) {
     if (lens.stop_clamped)
       m_diag.warn(p.find("aperturediameter")->loc, fmt::format("{}: aperturediameter {} mm is wider than the lens's stop; its {} mm are used", what, diameter, lens.stop_diameter));
     c.lens = lens.interfaces;
-    if (const Param* a = p.find("aperture"); a && !p.get_string("aperture", "").empty() && p.get_string("aperture", "") != "circular")
-      m_diag.warn(a->loc, fmt::format("{}: the aperture \"{}\" is not supported; the stop is a circle", what, p.get_string("aperture", "")));
+    // A built-in shape's name, or an image file (pbrt-v4 looks for the names first).
+    if (const Param* a = p.find("aperture")) {
+      const std::string name = p.get_string("aperture", "");
+      try {
+        c.aperture = read_aperture(name, [&](const std::string& f) { return resolve_path(f, a->loc); });
+      } catch (const InputError& e) {
+        pbrt_error(a->loc, fmt::format("{}: aperture: {}", what, e.what()));
+      }
+    }
   } else {
     pbrt_error(d.loc, fmt::format("unknown camera \"{}\" (expected perspective, orthographic, realistic or spherical)", type));
   }
@@ -127,7 +134,7 @@ void PbrtBuilder::finish_camera() {
   if (c.type == "realistic") {
     cd.projection = Projection::kRealistic;
     try {
-      cd.lens = std::make_shared<const LensSystem>(c.lens, c.lens_focus, m_film_diagonal * 0.001);
+      cd.lens = std::make_shared<const LensSystem>(c.lens, c.lens_focus, m_film_diagonal * 0.001, c.aperture);
     } catch (const std::invalid_argument& e) {
       pbrt_error(c.loc, fmt::format("Camera \"realistic\": {}", e.what()));
     }

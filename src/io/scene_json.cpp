@@ -100,7 +100,7 @@ struct Loader {
     const bool perspective = type == "pinhole" || type == "thin_lens", lens = type == "thin_lens" || type == "orthographic";
     const bool realistic = type == "realistic";
     // The fields of the other kinds of camera are errors that say so.
-    for (const char* key : {"fov", "aperture_radius", "focus_distance", "view_size", "lens", "aperture_diameter", "film_diagonal"}) {
+    for (const char* key : {"fov", "aperture_radius", "focus_distance", "view_size", "lens", "aperture_diameter", "aperture", "film_diagonal"}) {
       const std::string k = key;
       bool applies = k == "fov"                 ? perspective
                      : k == "view_size"         ? type == "orthographic"
@@ -149,6 +149,9 @@ struct Loader {
       const double diameter = o.number("aperture_diameter", 1e30, 1e-6, 1e30);
       const double focus = o.number("focus_distance", target_distance, 1e-6, 1e30);
       const double diagonal = o.number("film_diagonal", 35, 1e-3, 1e6);
+      // An image's errors name the image, as a texture's do.
+      std::optional<Aperture> aperture;
+      if (o.has("aperture")) aperture = read_aperture(o.string("aperture"), [&](const std::string& f) { return resolve_path(f); });
       LensFile lf;
       try {
         lf = read_lens_file(file, diameter);
@@ -156,7 +159,7 @@ struct Loader {
         o.at("lens").fail(e.what());
       }
       try {
-        c.lens = std::make_shared<const LensSystem>(lf.interfaces, focus, diagonal * 0.001);
+        c.lens = std::make_shared<const LensSystem>(lf.interfaces, focus, diagonal * 0.001, std::move(aperture));
       } catch (const std::invalid_argument& e) {
         at.fail(e.what());
       }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "cameras/camera.h"
 #include "core/error.h"
@@ -201,6 +202,80 @@ TEST(LensSystem, JsonRealisticCamera) {
   EXPECT_NE(error(R"("type": "realistic", "lens": "none.dat")").find("camera.lens: " + (dir / "none.dat").string() + ": cannot read the lens file"),
             std::string::npos);
   EXPECT_NE(error(R"("type": "realistic", "lens": "singlet.dat", "focus_distance": 0.1)").find("cannot focus"), std::string::npos);
+}
+
+TEST(LensSystem, ShapedStopBoundsHoldEveryRayAtEveryAngle) {
+  // The pupil is bounded for film points on +x and turned to each point's angle; a shape that
+  // is not round must still lie in the turned bound. A grid over the whole rear plane, film
+  // points at several radii and angles: every ray that passes lies in its bound.
+  for (const char* name : {"pentagon", "star", "square"}) {
+    const LensSystem lens(singlet(), 2.0, 0.035, Aperture::builtin(name));
+    const double ext = 1.5 * lens.interfaces().back().aperture_radius;
+    int passed = 0;
+    for (double r : {0.0, 0.006, 0.012}) {
+      for (double angle : {0.0, 0.7, 2.0, 4.0}) {
+        const double x = r * std::cos(angle), y = r * std::sin(angle);
+        const LensSystem::Bounds& b = lens.pupil_bounds(r);
+        for (int i = 0; i < 120; ++i)
+          for (int j = 0; j < 120; ++j) {
+            const double px = -ext + 2 * ext * (i + 0.5) / 120, py = -ext + 2 * ext * (j + 0.5) / 120;
+            const LensRay ray{Vec3(float(x), float(y), 0), Vec3(float(px - x), float(py - y), float(lens.rear_z()))};
+            float w = 0;
+            if (!lens.trace_from_film(ray, &w)) continue;
+            EXPECT_GT(w, 0);
+            ++passed;
+            // The point in the frame of a film point on +x.
+            const double c = std::cos(angle), s = std::sin(angle);
+            const double qx = c * px + s * py, qy = -s * px + c * py;
+            EXPECT_TRUE(qx >= b.x0 && qx <= b.x1 && qy >= b.y0 && qy <= b.y1) << name << " r " << r << " angle " << angle;
+          }
+      }
+    }
+    EXPECT_GT(passed, 1000) << name;
+  }
+}
+
+TEST(LensSystem, ShapedStopsPassTheCircleLightAndShapeTheBokeh) {
+  // On the axis, where the stop limits the light, every shape lets through what the round stop
+  // does (the maps' normalisation), within the Jacobian of the stop's image, near 1 over a
+  // small stop.
+  auto mean_weight_on_axis = [](const LensSystem& lens) {
+    double sum = 0;
+    const int n = 256;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) sum += lens.sample(0, 0, Vec2((i + 0.5f) / n, (j + 0.5f) / n)).weight;
+    return sum / (n * n);
+  };
+  const double round = mean_weight_on_axis(LensSystem(singlet(), 2.0, 0.035));
+  ASSERT_GT(round, 0);
+  for (const char* name : {"pentagon", "star", "square", "gaussian"})
+    EXPECT_NEAR(mean_weight_on_axis(LensSystem(singlet(), 2.0, 0.035, Aperture::builtin(name))), round, 0.01 * round) << name;
+
+  // A point far out of focus images the stop: the rays of the film's centre cross a plane at
+  // 0.3 m (the lens focused at 2 m) in a pentagon, a corner on one side and a flat side on the
+  // other, 0.8 and 0.8 cos 36 of the stop's radius from the centre; a round stop's disc
+  // reaches as far both ways.
+  auto extents = [](const LensSystem& lens) {
+    double lo = 0, hi = 0;
+    for (int i = 0; i < 400; ++i)
+      for (int j = 0; j < 400; ++j) {
+        auto s = lens.sample(0, 0, Vec2((i + 0.5f) / 400, (j + 0.5f) / 400));
+        if (!(s.weight > 0)) continue;
+        const double t = (0.3 - s.ray.o.z) / s.ray.d.z, y = s.ray.o.y + t * s.ray.d.y;
+        lo = std::min(lo, y), hi = std::max(hi, y);
+      }
+    return std::pair{-lo, hi};
+  };
+  const auto [round_lo, round_hi] = extents(LensSystem(singlet(), 2.0, 0.035));
+  EXPECT_NEAR(round_lo / round_hi, 1.0, 0.02);
+  const auto [lo, hi] = extents(LensSystem(singlet(), 2.0, 0.035, Aperture::builtin("pentagon")));
+  EXPECT_NEAR(std::min(lo, hi) / std::max(lo, hi), std::cos(0.2 * std::numbers::pi), 0.03);
+  // The corner as far out as the rim of a round stop of 0.8 times the diameter (which sees the
+  // same aberration), within the reach of a texel of the map (1/128 of the radius) and its
+  // smoothed edge.
+  const auto [small_lo, small_hi] = extents(LensSystem(singlet(8), 2.0, 0.035));
+  EXPECT_NEAR(std::max(lo, hi) / small_hi, 1.0, 0.015);
+  EXPECT_LT(small_hi, 0.85 * round_hi);
 }
 
 TEST(LensFile, ReadsSurfacesInMillimetresAndSetsTheStop) {

@@ -141,11 +141,28 @@ TEST_F(PbrtRender, RealisticCameraErrors) {
   EXPECT_NE(error(cam + "\"string lensfile\" \"lens.dat\" \"float focusdistance\" 0.1\nWorldBegin").find("cannot focus"), std::string::npos);
   EXPECT_NE(error(cam + "\"string lensfile\" \"lens.dat\" \"float aperturediameter\" 0\nWorldBegin").find("aperturediameter must be positive"),
             std::string::npos);
-  // Wider than the stop: the stop's own 10 mm, with a warning; other apertures are circles.
+  // Wider than the stop: the stop's own 10 mm, with a warning.
   PbrtLoad l = load(cam + "\"string lensfile\" \"lens.dat\" \"float aperturediameter\" 30 \"string aperture\" \"pentagon\"\nWorldBegin");
   EXPECT_NE(warning(l, "wider than the lens's stop; its 10 mm are used"), "");
-  EXPECT_NE(warning(l, "the aperture \"pentagon\" is not supported"), "");
   EXPECT_DOUBLE_EQ(l.scene.camera_desc.lens->interfaces()[0].aperture_radius, 0.005);
+  // The built-in shapes and image files shape the stop; a circle is none.
+  ASSERT_TRUE(l.scene.camera_desc.lens->aperture());
+  EXPECT_GT(l.scene.camera_desc.lens->aperture()->weight(0, -0.75), 0);  // a corner toward -y, as in pbrt-v4
+  EXPECT_EQ(l.scene.camera_desc.lens->aperture()->weight(0, 0.75), 0);
+  EXPECT_FALSE(load(cam + "\"string lensfile\" \"lens.dat\" \"string aperture\" \"circular\"\nWorldBegin").scene.camera_desc.lens->aperture());
+  Image slit{3, 3, std::vector<float>(27, 0.0f)};
+  for (int c = 0; c < 3; ++c) slit.rgb[size_t(3 + c)] = 1;  // the top row's middle pixel: light through the top of the stop
+  write_image(path("slit.exr"), slit, true);
+  PbrtLoad im = load(cam + "\"string lensfile\" \"lens.dat\" \"string aperture\" \"slit.exr\"\nWorldBegin");
+  ASSERT_TRUE(im.scene.camera_desc.lens->aperture());
+  EXPECT_GT(im.scene.camera_desc.lens->aperture()->weight(0, 0.6), 0);
+  EXPECT_EQ(im.scene.camera_desc.lens->aperture()->weight(0, -0.6), 0);
+  const std::string missing = error(cam + "\"string lensfile\" \"lens.dat\"\n  \"string aperture\" \"hexagon.png\"\nWorldBegin");
+  EXPECT_NE(missing.find("scene.pbrt:2:"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("hexagon.png"), std::string::npos) << missing;
+  write_image(path("black.exr"), Image{2, 2, std::vector<float>(12, 0.0f)}, true);
+  const std::string black = error(cam + "\"string lensfile\" \"lens.dat\" \"string aperture\" \"black.exr\"\nWorldBegin");
+  EXPECT_NE(black.find("black.exr: error: the aperture image is black"), std::string::npos) << black;
 }
 
 // pbrt-v4 counts the emission of an area light whose shape has the "interface" material, then
