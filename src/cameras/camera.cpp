@@ -8,7 +8,7 @@ namespace tray {
 Camera::Camera(const CameraDesc& desc, int width, int height)
     : m_projection(desc.projection), m_mapping(desc.mapping), m_width(width), m_height(height),
       m_lens_radius(desc.projection == Projection::kSpherical || desc.projection == Projection::kRealistic ? 0 : desc.lens_radius),
-      m_focus_distance(desc.focus_distance), m_lens(desc.lens) {
+      m_focus_distance(desc.focus_distance), m_lens(desc.lens), m_lens_scale(desc.lens_scale) {
   const Transform& c2w = desc.camera_to_world;
   m_origin = c2w.point(Vec3(0, 0, 0));
   m_right = normalize(c2w.vector(Vec3(1, 0, 0)));
@@ -66,7 +66,7 @@ Ray Camera::realistic_ray(float fx, float fy, Vec2 u_lens, float& weight) const 
   const LensSystem::Sample s = m_lens->sample(x, y, u_lens);
   weight = s.weight;
   if (!(s.weight > 0)) return Ray{m_origin, m_forward, kInfinity};
-  const Vec3 o = m_origin + m_right * s.ray.o.x + m_up * s.ray.o.y + m_forward * s.ray.o.z;
+  const Vec3 o = m_origin + (m_right * s.ray.o.x + m_up * s.ray.o.y + m_forward * s.ray.o.z) * m_lens_scale;
   const Vec3 d = normalize(m_right * s.ray.d.x + m_up * s.ray.d.y + m_forward * s.ray.d.z);
   return Ray{o, d, kInfinity};
 }

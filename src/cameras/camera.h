@@ -35,6 +35,7 @@ struct CameraDesc {
   float focus_distance = 1;
   SphericalMapping mapping = SphericalMapping::kPanorama;
   std::shared_ptr<const LensSystem> lens;  // realistic: the lens, focused, and its film's diagonal
+  float lens_scale = 1;                    // realistic: scene units per metre of the lens (pbrt: the camera transform's scale)
 };
 
 class Camera {
@@ -67,6 +68,7 @@ class Camera {
   int m_width = 1, m_height = 1;
   float m_lens_radius = 0, m_focus_distance = 1;
   std::shared_ptr<const LensSystem> m_lens;
+  float m_lens_scale = 1;
   float m_film_x = 0, m_film_y = 0;  // realistic: the film's half width and height in metres
 };
 

@@ -135,6 +135,7 @@ void PbrtBuilder::finish_camera() {
     cd.projection = Projection::kRealistic;
     try {
       cd.lens = std::make_shared<const LensSystem>(c.lens, c.lens_focus, m_film_diagonal * 0.001, c.aperture);
+      cd.lens_scale = float(scale);
     } catch (const std::invalid_argument& e) {
       pbrt_error(c.loc, fmt::format("Camera \"realistic\": {}", e.what()));
     }

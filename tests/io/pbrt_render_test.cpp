@@ -129,6 +129,32 @@ LightSource "infinite" "rgb L" [1 1 1]
   EXPECT_GT(blue_top, 10 * std::fabs(blue_bottom));
 }
 
+// pbrt traces the lens in camera space and takes its rays to the world by the camera transform,
+// scale included: `Scale 0.5 0.5 0.5` before the camera (the world shrunk by half in camera
+// space) gives a lens twice the size, rays leaving it twice as far from the eye in the same
+// directions.
+TEST_F(PbrtRender, RealisticCameraLensScalesWithTheCameraTransform) {
+  write("lens.dat", kSingletLens);
+  auto camera = [&](const std::string& scale) {
+    PbrtLoad l = load(scale + "\nLookAt 1 2 -3  0 0 0  0 1 0\nCamera \"realistic\" \"string lensfile\" \"lens.dat\" \"float focusdistance\" 2\nWorldBegin\n");
+    return Camera(l.scene.camera_desc, 200, 120);
+  };
+  const Camera plain = camera(""), doubled = camera("Scale 0.5 0.5 0.5");
+  const Vec3 eye(1, 2, -3);
+  int compared = 0;
+  for (int i = 0; i < 8; ++i) {
+    float w1, w2;
+    const Vec2 u((i + 0.5f) / 8, (i * 3 % 8 + 0.5f) / 8);
+    const Ray a = plain.generate_ray(100, 60, u, w1), b = doubled.generate_ray(100, 60, u, w2);
+    EXPECT_EQ(w1, w2);
+    if (!(w1 > 0)) continue;
+    ++compared;
+    EXPECT_NEAR(length(b.o - eye), 2 * length(a.o - eye), 1e-5f);
+    EXPECT_NEAR(dot(a.d, b.d), 1.0f, 1e-6f);
+  }
+  EXPECT_GT(compared, 4);
+}
+
 TEST_F(PbrtRender, RealisticCameraErrors) {
   write("lens.dat", kSingletLens);
   write("short.dat", "0 2 0 10\n50 5 1.5\n");
