@@ -25,7 +25,9 @@ struct DRay {
   DVec o, d;
 };
 
-DRay to_lens(const LensRay& r) { return {{r.o.x, r.o.y, -double(r.o.z)}, {r.d.x, r.d.y, -double(r.d.z)}}; }
+// Directions in lens space are unit vectors: refraction keeps them so, and the surface tests
+// rely on it.
+DRay to_lens(const LensRay& r) { return {{r.o.x, r.o.y, -double(r.o.z)}, DVec{r.d.x, r.d.y, -double(r.d.z)}.normalized()}; }
 LensRay to_camera(const DRay& r) {
   return {Vec3(float(r.o.x), float(r.o.y), float(-r.o.z)), Vec3(float(r.d.x), float(r.d.y), float(-r.d.z))};
 }
@@ -34,24 +36,26 @@ LensRay to_camera(const DRay& r) {
 // of the sphere's two points, the one on the surface's cap, which faces the ray's origin when
 // the ray runs toward the centre's side (pbrt-v4 sec. 5.4.2). n faces the ray's origin.
 bool hit_surface(double r, double z_centre, const DRay& ray, double& t, DVec& n) {
+  // t^2 + 2 b t + c = 0 for the unit direction.
   const DVec oc = ray.o - DVec{0, 0, z_centre};
-  const double a = ray.d.dot(ray.d), b = 2 * ray.d.dot(oc), c = oc.dot(oc) - r * r;
-  const double disc = b * b - 4 * a * c;
+  const double b = ray.d.dot(oc), c = oc.dot(oc) - r * r;
+  const double disc = b * b - c;
   if (!(disc >= 0)) return false;
   // The two roots without cancellation (Numerical Recipes, sec. 5.6).
-  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
-  double t0 = q / a, t1 = q != 0 ? c / q : t0;
+  const double q = -(b + std::copysign(std::sqrt(disc), b));
+  double t0 = q, t1 = q != 0 ? c / q : t0;
   if (t0 > t1) std::swap(t0, t1);
   const bool closer = (ray.d.z > 0) != (r < 0);
   t = closer ? t0 : t1;
   if (!(t >= 0)) return false;
-  n = (oc + ray.d * t).normalized();
+  n = (oc + ray.d * t) * (1 / std::fabs(r));  // the sphere's radius is the point's distance from its centre
   if (n.dot(ray.d) > 0) n = n * -1.0;
   return true;
 }
 
 // Snell's law for the unit direction wi pointing back along the ray, n on wi's side, from index
-// eta_i into eta_t: the refracted direction, or false under total internal reflection.
+// eta_i into eta_t: the refracted direction (a unit vector), or false under total internal
+// reflection.
 bool refract(DVec wi, DVec n, double eta_i, double eta_t, DVec& wt) {
   const double eta = eta_i / eta_t;
   const double cos_i = n.dot(wi);
@@ -86,6 +90,32 @@ bool reach(const LensInterface& e, double z, bool toward_film, double radius, DR
   return true;
 }
 
+// Traces r (lens space) from the film out through every surface of `lens`; false when it is
+// blocked. A shaped stop (`aperture`) sets w to its transmission where r crosses it; when
+// `bounding`, the stop is the circle that holds the shape instead.
+bool trace_out(const std::vector<LensInterface>& lens, const Aperture* aperture, bool bounding, DRay& r, float& w) {
+  double z = 0;
+  for (size_t k = lens.size(); k-- > 0;) {
+    const LensInterface& e = lens[k];
+    z -= e.thickness;
+    DVec n{0, 0, 0};
+    const bool shaped = e.curvature_radius == 0 && aperture;
+    // A shaped stop's map covers the square around its circle (pbrt-v4's extent).
+    const double radius = shaped ? e.aperture_radius * aperture->support_radius() : e.aperture_radius;
+    if (!reach(e, z, false, radius, r, n)) return false;
+    if (shaped && !bounding) {
+      w = aperture->weight(r.o.x / e.aperture_radius, r.o.y / e.aperture_radius);
+      if (!(w > 0)) return false;
+    }
+    if (e.curvature_radius != 0) {
+      // From the glass behind the surface into what lies in front of it (air past the stop).
+      const double eta_t = k > 0 && lens[k - 1].eta != 0 ? lens[k - 1].eta : 1;
+      if (!refract(r.d * -1.0, n, e.eta, eta_t, r.d)) return false;
+    }
+  }
+  return true;
+}
+
 constexpr int kPupilIntervals = 64;   // film radii at which the exit pupil is bounded (pbrt's 64)
 constexpr int kPupilSamples = 1 << 14;  // rays traced per interval (pbrt traces 2^20)
 
@@ -117,26 +147,8 @@ std::optional<LensRay> LensSystem::trace_from_film(const LensRay& camera_ray, fl
 
 std::optional<LensRay> LensSystem::trace_film(const LensRay& camera_ray, bool bounding, float* weight) const {
   DRay r = to_lens(camera_ray);
-  double z = 0;
   float w = 1;
-  for (size_t k = m_interfaces.size(); k-- > 0;) {
-    const LensInterface& e = m_interfaces[k];
-    z -= e.thickness;
-    DVec n{0, 0, 0};
-    const bool shaped = e.curvature_radius == 0 && m_aperture;
-    // A shaped stop's map covers the square around its circle (pbrt-v4's extent).
-    const double radius = shaped ? e.aperture_radius * m_aperture->support_radius() : e.aperture_radius;
-    if (!reach(e, z, false, radius, r, n)) return std::nullopt;
-    if (shaped && !bounding) {
-      w = m_aperture->weight(r.o.x / e.aperture_radius, r.o.y / e.aperture_radius);
-      if (!(w > 0)) return std::nullopt;
-    }
-    if (e.curvature_radius != 0) {
-      // From the glass behind the surface into what lies in front of it (air past the stop).
-      const double eta_t = k > 0 && m_interfaces[k - 1].eta != 0 ? m_interfaces[k - 1].eta : 1;
-      if (!refract((r.d * -1.0).normalized(), n, e.eta, eta_t, r.d)) return std::nullopt;
-    }
-  }
+  if (!trace_out(m_interfaces, m_aperture ? &*m_aperture : nullptr, bounding, r, w)) return std::nullopt;
   if (weight) *weight = w;
   return to_camera(r);
 }
@@ -152,7 +164,7 @@ std::optional<LensRay> LensSystem::trace_from_scene(const LensRay& camera_ray) c
     if (e.curvature_radius != 0) {
       const double eta_i = k > 0 && m_interfaces[k - 1].eta != 0 ? m_interfaces[k - 1].eta : 1;
       const double eta_t = e.eta != 0 ? e.eta : 1;
-      if (!refract((r.d * -1.0).normalized(), n, eta_i, eta_t, r.d)) return std::nullopt;
+      if (!refract(r.d * -1.0, n, eta_i, eta_t, r.d)) return std::nullopt;
     }
     z += e.thickness;
   }
@@ -207,8 +219,9 @@ LensSystem::Bounds LensSystem::bound_exit_pupil(double r0, double r1) const {
       const double px = search.x0 + (search.x1 - search.x0) * radical_inverse(2, uint32_t(i));
       const double py = search.y0 + (search.y1 - search.y0) * radical_inverse(3, uint32_t(i));
       if (any && px >= b.x0 && px <= b.x1 && py >= b.y0 && py <= b.y1) continue;
-      const LensRay ray{Vec3(float(fx), 0, 0), Vec3(float(px - fx), float(py), float(rear_z()))};
-      if (!trace_film(ray, true, nullptr)) continue;
+      DRay ray{{fx, 0, 0}, DVec{px - fx, py, -rear_z()}.normalized()};
+      float w;
+      if (!trace_out(m_interfaces, m_aperture ? &*m_aperture : nullptr, true, ray, w)) continue;
       any = true;
       b.x0 = std::min(b.x0, px), b.x1 = std::max(b.x1, px);
       b.y0 = std::min(b.y0, py), b.y1 = std::max(b.y1, py);
@@ -235,19 +248,18 @@ LensSystem::Sample LensSystem::sample(double x, double y, Vec2 u) const {
   // round).
   const double px = b.x0 + (b.x1 - b.x0) * double(u.x), py = b.y0 + (b.y1 - b.y0) * double(u.y);
   const double sin_t = r != 0 ? y / r : 0, cos_t = r != 0 ? x / r : 1;
-  const DVec film{x, y, 0}, rear{cos_t * px - sin_t * py, sin_t * px + cos_t * py, rear_z()};
-  const DVec d = rear - film;
-  const LensRay from_film{Vec3(float(x), float(y), 0), Vec3(float(d.x), float(d.y), float(d.z))};
-  float stop = 1;
-  auto out = trace_from_film(from_film, &stop);
-  if (!out) return s;
+  // Lens space: toward the rear surface's plane at z = -rear_z.
+  DRay ray{{x, y, 0}, DVec{cos_t * px - sin_t * py - x, sin_t * px + cos_t * py - y, -rear_z()}.normalized()};
   // The camera's measurement (pbrt-v4 eq. 5.9): cos^4 of the ray's angle to the axis times
   // the sampled area over the squared distance to the rear surface, times the stop's
   // transmission.
-  const double cos_theta = d.normalized().z;
+  const double cos_theta = -ray.d.z;
+  float stop = 1;
+  if (!trace_out(m_interfaces, m_aperture ? &*m_aperture : nullptr, false, ray, stop)) return s;
   const float w = float(stop * cos_theta * cos_theta * cos_theta * cos_theta * b.area() / (rear_z() * rear_z()));
-  if (!std::isfinite(w) || !is_finite(out->d) || !is_finite(out->o)) return s;  // a lens of absurd sizes
-  s.ray = *out;
+  const LensRay out = to_camera(ray);
+  if (!std::isfinite(w) || !is_finite(out.d) || !is_finite(out.o)) return s;  // a lens of absurd sizes
+  s.ray = out;
   s.weight = w;
   return s;
 }
