@@ -123,7 +123,10 @@ constexpr int kPupilSamples = 1 << 14;  // rays traced per interval (pbrt traces
 
 LensSystem::LensSystem(std::vector<LensInterface> interfaces, double focus_distance, double film_diagonal,
                        std::optional<Aperture> aperture)
-    : m_interfaces(std::move(interfaces)), m_diagonal(film_diagonal), m_aperture(std::move(aperture)) {
+    : m_interfaces(std::move(interfaces)),
+      m_diagonal(film_diagonal),
+      m_intervals_per_metre(2 * kPupilIntervals / film_diagonal),
+      m_aperture(std::move(aperture)) {
   if (m_interfaces.empty()) throw std::invalid_argument("the lens has no surfaces");
   m_interfaces.back().thickness = focus_thick_lens(focus_distance);
   if (!(m_interfaces.back().thickness > 0))
@@ -235,7 +238,7 @@ LensSystem::Bounds LensSystem::bound_exit_pupil(double r0, double r1) const {
 }
 
 const LensSystem::Bounds& LensSystem::pupil_bounds(double r) const {
-  const int k = int(r / (0.5 * m_diagonal) * kPupilIntervals);
+  const int k = int(r * m_intervals_per_metre);
   return m_pupils[size_t(std::clamp(k, 0, kPupilIntervals - 1))];
 }
 
@@ -247,7 +250,8 @@ LensSystem::Sample LensSystem::sample(double x, double y, Vec2 u) const {
   // A point of the bound for film points on +x, turned to the film point's angle (the lens is
   // round).
   const double px = b.x0 + (b.x1 - b.x0) * double(u.x), py = b.y0 + (b.y1 - b.y0) * double(u.y);
-  const double sin_t = r != 0 ? y / r : 0, cos_t = r != 0 ? x / r : 1;
+  const double inv_r = r != 0 ? 1 / r : 0;
+  const double sin_t = y * inv_r, cos_t = r != 0 ? x * inv_r : 1;
   // Lens space: toward the rear surface's plane at z = -rear_z.
   DRay ray{{x, y, 0}, DVec{cos_t * px - sin_t * py - x, sin_t * px + cos_t * py - y, -rear_z()}.normalized()};
   // The camera's measurement (pbrt-v4 eq. 5.9): cos^4 of the ray's angle to the axis times

@@ -76,6 +76,7 @@ class LensSystem {
 
   std::vector<LensInterface> m_interfaces;
   double m_diagonal;
+  double m_intervals_per_metre;  // of film radius, for pupil_bounds
   std::optional<Aperture> m_aperture;
   std::vector<Bounds> m_pupils;  // for film radii in kPupilIntervals equal steps of half the diagonal
 };
