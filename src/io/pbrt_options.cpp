@@ -273,6 +273,14 @@ void PbrtBuilder::integrator(Directive& d) {
   if (type == "path" || type == "volpath") {
     if (p.get_bool("regularize", false))
       m_diag.warn(p.find("regularize")->loc, fmt::format("{}: path regularization is not supported", what));
+  } else if (type == "ambientocclusion") {
+    m_scene.settings.integrator = RenderSettings::Integrator::kAmbientOcclusion;
+    const double distance = p.get_float("maxdistance", kInfinity);
+    if (!(distance > 0)) pbrt_error(p.find("maxdistance")->loc, fmt::format("{}: maxdistance must be positive, not {}", what, distance));
+    m_scene.settings.ao_distance = float(std::min(distance, 1e30));
+    // Uniform directions ("cossample" false) change the noise, not the image: tray always
+    // draws them by the cosine.
+    p.get_bool("cossample", true);
   } else {
     m_diag.warn(d.loc, fmt::format("{} is not supported; tray renders it with its path tracer", what));
     for (const Param& q : p.params) q.used = true;

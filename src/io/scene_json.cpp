@@ -237,7 +237,13 @@ struct Loader {
     std::string integrator = o.string("integrator", "path");
     if (integrator == "path") s.integrator = RenderSettings::Integrator::kPath;
     else if (integrator == "direct") s.integrator = RenderSettings::Integrator::kDirect;
-    else o.at("integrator").fail("expected \"path\" or \"direct\"");
+    else if (integrator == "ambient_occlusion") s.integrator = RenderSettings::Integrator::kAmbientOcclusion;
+    else o.at("integrator").fail("expected \"path\", \"direct\" or \"ambient_occlusion\"");
+    if (o.has("ao_distance")) {
+      if (s.integrator != RenderSettings::Integrator::kAmbientOcclusion)
+        o.at("ao_distance").fail("used only by the \"ambient_occlusion\" integrator");
+      s.ao_distance = float(o.number("ao_distance", 0, 1e-30, 1e30));
+    }
     s.mis = o.boolean("mis", true);
     if (const Json* sm = o.optional("sampler")) {
       try {

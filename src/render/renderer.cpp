@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "integrators/ambient_occlusion.h"
 #include "integrators/path.h"
 #include "integrators/volpath.h"
 
@@ -27,6 +28,7 @@ RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, Ren
   const PixelFilter& filter = scene.pixel_filter;
   const bool filter_box = filter.is_pixel_box();
   const bool volumetric = scene.volumetric;
+  const bool occlusion = scene.settings.integrator == RenderSettings::Integrator::kAmbientOcclusion;
   const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
   std::atomic<uint64_t> rays{0}, rejected{0}, samples{0};
 
@@ -66,7 +68,9 @@ RenderStats render(const Scene& scene, Film& film, const RenderOptions& opt, Ren
                 Rgb L(0.0f);
                 // A ray that a realistic camera's lens blocks brings no light (and counts).
                 if (camera_weight > 0)
-                  L = volumetric ? volpath_li(scene, ray, sampler, stats, aovs) : path_li(scene, ray, sampler, stats, aovs);
+                  L = occlusion    ? ambient_occlusion_li(scene, ray, sampler, stats, aovs)
+                      : volumetric ? volpath_li(scene, ray, sampler, stats, aovs)
+                                   : path_li(scene, ray, sampler, stats, aovs);
                 if (camera_weight != 1) weight *= camera_weight;
                 ++n;
                 if (!L.is_finite()) {

@@ -40,7 +40,8 @@ struct RenderSettings {
   float rr_probability = 0.1f; // probability of terminating a path at each roulette
   int light_samples = 1;       // shadow rays (per light with "all") at every non-delta vertex
   AccelKind accel = AccelKind::kBvh;
-  enum class Integrator { kPath, kDirect } integrator = Integrator::kPath;
+  enum class Integrator { kPath, kDirect, kAmbientOcclusion } integrator = Integrator::kPath;
+  float ao_distance = kInfinity;  // ambient occlusion: how far a surface must be open
   bool mis = true;             // combine light and BRDF samples by the power heuristic
   LightSelection light_selection = LightSelection::kBvh;
   float clamp = 0;             // > 0: largest channel of any contribution after a bounce
