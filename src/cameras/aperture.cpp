@@ -45,6 +45,27 @@ std::vector<float> rasterize(const std::function<double(double, double)>& f) {
 }  // namespace
 
 std::optional<Aperture> Aperture::builtin(std::string_view name) {
+  // Each shape is drawn (a million subsamples) the first time it is asked for, then copied.
+  if (name == "gaussian") {
+    static const Aperture shape = draw(name);
+    return shape;
+  }
+  if (name == "square") {
+    static const Aperture shape = draw(name);
+    return shape;
+  }
+  if (name == "pentagon") {
+    static const Aperture shape = draw(name);
+    return shape;
+  }
+  if (name == "star") {
+    static const Aperture shape = draw(name);
+    return shape;
+  }
+  return std::nullopt;
+}
+
+Aperture Aperture::draw(std::string_view name) {
   using std::numbers::pi;
   // pbrt-v4 draws these with +y down (its image is turned over before use), so they are
   // evaluated here at (x, -y) to lie in lens space as they do there.
@@ -53,7 +74,7 @@ std::optional<Aperture> Aperture::builtin(std::string_view name) {
     f = [](double x, double y) { return std::max(0.0, std::exp(-(x * x + y * y)) - std::exp(-1.0)); };
   } else if (name == "square") {
     f = [](double x, double y) { return std::fabs(x) < 0.5 && std::fabs(y) < 0.5 ? 1.0 : 0.0; };
-  } else if (name == "pentagon" || name == "star") {
+  } else {
     std::vector<P2> poly;
     if (name == "pentagon") {
       // A regular pentagon of circumradius 0.8, a corner toward +y (before the turn).
@@ -68,8 +89,6 @@ std::optional<Aperture> Aperture::builtin(std::string_view name) {
       }
     }
     f = [poly](double x, double y) { return inside(poly, x, y) ? 1.0 : 0.0; };
-  } else {
-    return std::nullopt;
   }
   return Aperture(kBuiltinSize, kBuiltinSize, rasterize([&](double x, double y) { return f(x, -y); }));
 }

@@ -30,6 +30,7 @@ class Aperture {
 
  private:
   Aperture(int w, int h, std::vector<float> v);  // rows from y = -1 up; normalises, or throws
+  static Aperture draw(std::string_view name);   // one of the built-in shapes, which builtin() keeps
   int m_w = 0, m_h = 0;
   std::vector<float> m_v;
   double m_support = 0;
