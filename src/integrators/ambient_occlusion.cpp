@@ -2,13 +2,9 @@
 
 #include "core/frame.h"
 #include "core/warp.h"
+#include "integrators/path_common.h"
 
 namespace tray {
-
-namespace {
-// Interfaces a camera ray may cross before it ends (coincident ones would loop).
-constexpr int kMaxCrossings = 256;
-}  // namespace
 
 template <typename S>
 Rgb ambient_occlusion_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs* aovs) {

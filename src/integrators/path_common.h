@@ -8,6 +8,10 @@
 
 namespace tray {
 
+// Interface crossings allowed between two scattering events (or along one shadow ray): a ray
+// caught between coincident interfaces ends instead of looping.
+inline constexpr int kMaxCrossings = 256;
+
 // Veach's power heuristic (beta = 2) for strategy f against strategy g, with densities already
 // multiplied by their sample counts.
 inline float power_heuristic(float f, float g) {

@@ -15,10 +15,6 @@ namespace tray {
 
 namespace {
 
-// Interface crossings allowed between two scattering events (or along one shadow ray): a ray
-// caught between coincident interfaces ends instead of looping.
-constexpr int kMaxCrossings = 256;
-
 // How a vertex scatters: a material in its shading frame, or a medium's phase function.
 struct Scatterer {
   const Material* mat = nullptr;  // null at a medium vertex
