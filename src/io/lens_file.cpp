@@ -79,6 +79,9 @@ std::optional<Aperture> read_aperture(const std::string& name, const std::functi
   if (name.empty() || name == "circle" || name == "circular") return std::nullopt;
   if (auto shape = Aperture::builtin(name)) return shape;
   const std::string path = resolve(name);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw InputError(fmt::format("{}: error: no such image, and \"{}\" is not a shape of the stop (circle, gaussian, square, pentagon or star)", path, name));
   const Image img = read_image(path);
   try {
     return Aperture::from_image(img.width, img.height, img.rgb);

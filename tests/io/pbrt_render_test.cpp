@@ -185,7 +185,7 @@ TEST_F(PbrtRender, RealisticCameraErrors) {
   EXPECT_EQ(im.scene.camera_desc.lens->aperture()->weight(0, -0.6), 0);
   const std::string missing = error(cam + "\"string lensfile\" \"lens.dat\"\n  \"string aperture\" \"hexagon.png\"\nWorldBegin");
   EXPECT_NE(missing.find("scene.pbrt:2:"), std::string::npos) << missing;
-  EXPECT_NE(missing.find("hexagon.png"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("hexagon.png: error: no such image, and \"hexagon.png\" is not a shape of the stop"), std::string::npos) << missing;
   write_image(path("black.exr"), Image{2, 2, std::vector<float>(12, 0.0f)}, true);
   const std::string black = error(cam + "\"string lensfile\" \"lens.dat\" \"string aperture\" \"black.exr\"\nWorldBegin");
   EXPECT_NE(black.find("black.exr: error: the aperture image is black"), std::string::npos) << black;
