@@ -11,10 +11,12 @@ Rgb ambient_occlusion_li(const Scene& scene, Ray ray, S& sampler, PathStats& sta
   if (aovs) *aovs = PathAovs{};
   Hit hit;
   Scene::HitInfo info;
+  float distance = 0;  // from the camera, across the interfaces passed
   for (int crossings = 0;; ++crossings) {
     ++stats.rays;
     if (!scene.intersect(ray, hit)) return Rgb(0.0f);
     info = scene.resolve(ray, hit);
+    distance += hit.t * length(ray.d);
     if (!scene.materials[info.material].is_interface() || crossings == kMaxCrossings) break;
     ray = spawn_ray(info.sp.p, info.sp.ng, ray.d);
   }
@@ -23,7 +25,7 @@ Rgb ambient_occlusion_li(const Scene& scene, Ray ray, S& sampler, PathStats& sta
   const Vec3 n = dot(sp.ng, ray.d) > 0 ? -sp.ng : sp.ng;
   if (aovs) {
     aovs->normal = n;
-    aovs->depth = hit.t * length(ray.d);
+    aovs->depth = distance;
     aovs->albedo = Rgb(1.0f);
   }
   // With cosine-distributed directions the estimator cos / (pi pdf) is 1 for each open one.

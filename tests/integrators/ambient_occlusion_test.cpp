@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "io/scene_json.h"
 #include "io/scene_pbrt.h"
 #include "test_util.h"
 
@@ -65,6 +66,16 @@ TEST(AmbientOcclusion, OpenToADistance) {
   const Film f = render_json(json);
   const double n = 16.0 * 16 * 64;
   EXPECT_NEAR(image_mean(f), 0.25, 5 * std::sqrt(0.25 * 0.75 / n));
+  // The depth account measures from the camera, across the interface: 3 to the floor's centre.
+  Scene scene = parse_scene_json(json, "ao.json");
+  scene.prepare();
+  IndependentSampler sampler(1);
+  sampler.start_pixel_sample(8, 8, 0);
+  PathStats stats;
+  PathAovs aov;
+  ambient_occlusion_li(scene, scene.camera.generate_ray(8, 8, Vec2(0.5f, 0.5f)), sampler, stats, &aov);
+  EXPECT_NEAR(aov.depth, 3.0f, 1e-4f);
+  EXPECT_EQ(aov.normal, Vec3(0, 1, 0));
   // The distance belongs to this integrator alone.
   std::string path = two_planes(R"(, "ao_distance": 2)");
   path.replace(path.find("\"ambient_occlusion\""), 19, "\"path\"");
