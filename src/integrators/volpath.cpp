@@ -225,6 +225,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
   // of the path's own, seeded from its camera ray.
   Pcg32 rng = tracking_rng(ray);
   int crossings = 0;
+  float travelled = 0;  // by the camera ray across the interfaces it passed, for the depth account
   for (;;) {
     Hit hit;
     ++stats.rays;
@@ -279,7 +280,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
           auto ratio = [](float a, float b) { return b > 0 ? a / b : 0.0f; };
           aovs->albedo = Rgb(ratio(mp.sigma_s.r, st.r), ratio(mp.sigma_s.g, st.g), ratio(mp.sigma_s.b, st.b));
           aovs->normal = wo;
-          aovs->depth = s;
+          aovs->depth = travelled + s;
         }
         Scatterer sc;
         sc.phase = &m.phase;
@@ -311,6 +312,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
       // of the path's last vertex, whose shadow rays pass through it alike.
       surface_emission(scene, light, tri, sp, -ray.d, specular, pdf_dir, prev_p, prev_n, emit);
       medium = media.medium_toward(ray.d, sp.ng, medium);
+      if (depth == 0) travelled += hit.t * length(ray.d);
       if (++crossings > kMaxCrossings) break;
       ray = spawn_ray(sp.p, sp.ng, ray.d);
       continue;
@@ -319,7 +321,7 @@ Rgb volpath_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAo
     const Vec3 wo = -ray.d;
     if (aovs && depth == 0) {
       aovs->normal = dot(sp.ns, wo) < 0 ? -sp.ns : sp.ns;
-      aovs->depth = hit.t * length(ray.d);
+      aovs->depth = travelled + hit.t * length(ray.d);
     }
     surface_emission(scene, light, tri, sp, wo, specular, pdf_dir, prev_p, prev_n, emit);
     if (depth >= max_depth) break;

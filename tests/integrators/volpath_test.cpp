@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <fmt/core.h>
 
+#include "integrators/volpath.h"
 #include "io/scene_json.h"
 #include "integrators/media_checks.h"
 #include "test_util.h"
@@ -134,6 +135,28 @@ TEST(Volpath, AnInterfaceWithoutMediaChangesNothing) {
   ASSERT_FALSE(plain.volumetric);
   ASSERT_TRUE(bounded.volumetric);
   expect_film_matches(b, [&](int x, int y, int c) { return pixel_mean(a, x, y, c); }, 0.02);
+}
+
+// The depth account is the distance from the camera, across the interfaces the camera ray
+// passes: the centre ray meets the boundary sphere, then the white ball's top at y = 1.
+TEST(Volpath, DepthCountsFromTheCameraAcrossInterfaces) {
+  const std::string json = R"({
+    "render": {"resolution": [9, 9], "spp": 1},
+    "camera": {"fov": 10, "look_at": {"eye": [0.6, 4, 0], "target": [0.6, 0, 0], "up": [0, 0, 1]}},
+    "materials": [{"name": "white", "type": "lambertian", "albedo": 0.7}, {"name": "boundary", "type": "interface"}],
+    "shapes": [{"type": "sphere", "center": [0.6, 0.5, 0], "radius": 0.5, "material": "white"},
+               {"type": "sphere", "center": [0.6, 0.8, 0], "radius": 1.6, "material": "boundary"}],
+    "lights": [{"type": "infinite", "radiance": 1}]
+  })";
+  Scene scene = parse_scene_json(json, "depth.json");
+  scene.prepare();
+  ASSERT_TRUE(scene.volumetric);
+  IndependentSampler sampler(1);
+  sampler.start_pixel_sample(4, 4, 0);
+  PathStats stats;
+  PathAovs aov;
+  volpath_li(scene, scene.camera.generate_ray(4.5f, 4.5f, Vec2(0.5f, 0.5f)), sampler, stats, &aov);
+  EXPECT_NEAR(aov.depth, 3.0f, 1e-4f);
 }
 
 // The single scattering toward the camera of a point light's light in an unbounded medium,
