@@ -46,22 +46,10 @@ std::vector<float> rasterize(const std::function<double(double, double)>& f) {
 
 std::optional<Aperture> Aperture::builtin(std::string_view name) {
   // Each shape is drawn (a million subsamples) the first time it is asked for, then copied.
-  if (name == "gaussian") {
-    static const Aperture shape = draw(name);
-    return shape;
-  }
-  if (name == "square") {
-    static const Aperture shape = draw(name);
-    return shape;
-  }
-  if (name == "pentagon") {
-    static const Aperture shape = draw(name);
-    return shape;
-  }
-  if (name == "star") {
-    static const Aperture shape = draw(name);
-    return shape;
-  }
+  if (name == "gaussian") return kept<0>(name);
+  if (name == "square") return kept<1>(name);
+  if (name == "pentagon") return kept<2>(name);
+  if (name == "star") return kept<3>(name);
   return std::nullopt;
 }
 

@@ -31,6 +31,12 @@ class Aperture {
  private:
   Aperture(int w, int h, std::vector<float> v);  // rows from y = -1 up; normalises, or throws
   static Aperture draw(std::string_view name);   // one of the built-in shapes, which builtin() keeps
+  // The shape `name` drawn once, kept in the I-th slot.
+  template <int I>
+  static const Aperture& kept(std::string_view name) {
+    static const Aperture shape = draw(name);
+    return shape;
+  }
   int m_w = 0, m_h = 0;
   std::vector<float> m_v;
   double m_support = 0;
