@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "integrators/path.h"
 #include "io/scene_json.h"
 #include "render/film.h"
 #include "render/renderer.h"
@@ -115,6 +116,20 @@ inline MeanSe mean_se(const std::vector<double>& v) {
   for (double x : v) s2 += (x - m) * (x - m);
   s2 /= double(v.size() - 1);
   return {m, std::sqrt(s2 / double(v.size()))};
+}
+
+// The accounts of one sample of an integrator li (path_li, volpath_li, ...) for the camera ray
+// through film position (fx, fy), in pixels, of the JSON scene.
+template <typename Li>
+PathAovs camera_ray_aovs(const std::string& json, float fx, float fy, Li li) {
+  Scene scene = parse_scene_json(json, "test.json");
+  scene.prepare();
+  IndependentSampler sampler(1);
+  sampler.start_pixel_sample(uint32_t(fx), uint32_t(fy), 0);
+  PathStats stats;
+  PathAovs aov;
+  li(scene, scene.camera.generate_ray(fx, fy, Vec2(0.5f, 0.5f)), sampler, stats, &aov);
+  return aov;
 }
 
 }  // namespace tray::test

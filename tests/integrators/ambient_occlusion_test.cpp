@@ -67,13 +67,7 @@ TEST(AmbientOcclusion, OpenToADistance) {
   const double n = 16.0 * 16 * 64;
   EXPECT_NEAR(image_mean(f), 0.25, 5 * std::sqrt(0.25 * 0.75 / n));
   // The depth account measures from the camera, across the interface: 3 to the floor's centre.
-  Scene scene = parse_scene_json(json, "ao.json");
-  scene.prepare();
-  IndependentSampler sampler(1);
-  sampler.start_pixel_sample(8, 8, 0);
-  PathStats stats;
-  PathAovs aov;
-  ambient_occlusion_li(scene, scene.camera.generate_ray(8, 8, Vec2(0.5f, 0.5f)), sampler, stats, &aov);
+  const PathAovs aov = test::camera_ray_aovs(json, 8, 8, ambient_occlusion_li<IndependentSampler>);
   EXPECT_NEAR(aov.depth, 3.0f, 1e-4f);
   EXPECT_EQ(aov.normal, Vec3(0, 1, 0));
   // The distance belongs to this integrator alone.

@@ -151,11 +151,7 @@ TEST(Volpath, DepthCountsFromTheCameraAcrossInterfaces) {
   Scene scene = parse_scene_json(json, "depth.json");
   scene.prepare();
   ASSERT_TRUE(scene.volumetric);
-  IndependentSampler sampler(1);
-  sampler.start_pixel_sample(4, 4, 0);
-  PathStats stats;
-  PathAovs aov;
-  volpath_li(scene, scene.camera.generate_ray(4.5f, 4.5f, Vec2(0.5f, 0.5f)), sampler, stats, &aov);
+  const PathAovs aov = test::camera_ray_aovs(json, 4.5f, 4.5f, volpath_li<IndependentSampler>);
   EXPECT_NEAR(aov.depth, 3.0f, 1e-4f);
 }
 
