@@ -31,4 +31,11 @@ inline float sqr(float v) { return v * v; }
 inline float safe_sqrt(float v) { return std::sqrt(std::max(v, 0.0f)); }
 inline float safe_acos(float v) { return std::acos(clamp(v, -1.0f, 1.0f)); }
 
+// Veach's power heuristic (beta = 2) for strategy f against strategy g, with densities already
+// multiplied by their sample counts.
+inline float power_heuristic(float f, float g) {
+  float f2 = f * f, g2 = g * g;
+  return f2 + g2 > 0 ? f2 / (f2 + g2) : 0.0f;
+}
+
 }  // namespace tray

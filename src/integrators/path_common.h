@@ -12,13 +12,6 @@ namespace tray {
 // caught between coincident interfaces ends instead of looping.
 inline constexpr int kMaxCrossings = 256;
 
-// Veach's power heuristic (beta = 2) for strategy f against strategy g, with densities already
-// multiplied by their sample counts.
-inline float power_heuristic(float f, float g) {
-  float f2 = f * f, g2 = g * g;
-  return f2 + g2 > 0 ? f2 / (f2 + g2) : 0.0f;
-}
-
 // Adds a contribution that reached the camera after `bounces` scattering events (0: emission
 // seen directly, 1: direct lighting, 2 and more: indirect light, which may be clamped), of
 // which `diffuse_bounces` were diffuse, to the radiance L and to the separate accounts.

@@ -9,7 +9,8 @@ namespace tray {
 namespace {
 
 // Every type read_brdf knows, for the message about an unknown one ("mix" is read by the scene).
-constexpr const char* kTypes = "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic, diffuse_transmission, mix or interface";
+constexpr const char* kTypes =
+    "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic, coated, diffuse_transmission, mix or interface";
 
 // Fails at the second of two keys that must not both be given.
 void exclusive(JsonObject& o, const char* a, const char* b) {
@@ -76,6 +77,62 @@ Brdf read_conductor(JsonObject& o) {
   return c;
 }
 
+// A base under a coating (materials/coated.h): the coating's eta and roughness, a "diffuse" base
+// of "albedo" or a "conductor" base (its "metal", "conductor_eta" and "conductor_k" relative to
+// air, or its "reflectance" under the coating; "base_roughness"), and the layer.
+Brdf read_coated(JsonObject& o) {
+  Coated c;
+  c.eta = read_eta(o);
+  c.distribution = read_distribution(o, 0);
+  const std::string base = o.string("base", "diffuse");
+  const char* metal_keys[] = {"metal", "conductor_eta", "conductor_k", "reflectance", "base_roughness", "base_alpha"};
+  if (base == "diffuse") {
+    for (const char* k : metal_keys)
+      if (o.has(k)) o.at(k).fail("only a \"conductor\" base takes this (the diffuse base has an \"albedo\")");
+    c.base = Lambertian{o.rgb("albedo", Rgb(0.5f), 0, 1)};
+  } else if (base == "conductor") {
+    if (o.has("albedo")) o.at("albedo").fail("a conductor base has no albedo (give its \"metal\", \"conductor_eta\" and \"conductor_k\", or \"reflectance\")");
+    Conductor m;
+    const bool has_metal = o.has("metal"), has_eta = o.has("conductor_eta"), has_k = o.has("conductor_k");
+    if (has_metal && (has_eta || has_k)) o.at(has_eta ? "conductor_eta" : "conductor_k").fail("give either \"metal\" or \"conductor_eta\" and \"conductor_k\", not both");
+    if (o.has("reflectance") && (has_metal || has_eta || has_k))
+      o.at("reflectance").fail("give one of \"reflectance\", \"metal\", or \"conductor_eta\" and \"conductor_k\"");
+    if (o.has("reflectance")) {
+      m.set_reflectance(o.rgb("reflectance", 0, 1));
+    } else {
+      if (has_metal) {
+        std::string name = o.string("metal");
+        const MetalIor* mi = find_metal(name);
+        if (!mi) o.at("metal").fail(fmt::format("unknown metal \"{}\" (expected one of {})", name, metal_names()));
+        m.eta = mi->eta;
+        m.k = mi->k;
+      } else if (has_eta || has_k) {
+        if (!has_eta || !has_k) o.path().fail("a conductor base needs both \"conductor_eta\" and \"conductor_k\" (or a \"metal\")");
+        m.eta = o.rgb("conductor_eta", 0, 100);
+        m.k = o.rgb("conductor_k", 0, 100);
+        for (int i = 0; i < 3; ++i)
+          if (m.eta[i] == 0 && m.k[i] == 0) o.at("conductor_eta").fail("eta and k must not both be zero in a channel");
+      }
+      // Seen from inside the coating.
+      m.eta = m.eta * (1 / c.eta);
+      m.k = m.k * (1 / c.eta);
+    }
+    const float a = read_alpha(o, "base_roughness", "base_alpha", 0);
+    m.distribution = {a, a};
+    c.base = m;
+  } else {
+    o.at("base").fail(fmt::format("unknown base \"{}\" (expected diffuse or conductor)", base));
+  }
+  c.thickness = float(o.number("thickness", 0.01, 0, 1e6));
+  if (!(c.thickness > 0)) o.at("thickness").fail("the thickness must be positive");
+  c.layer_albedo = o.rgb("layer_albedo", Rgb(0.0f), 0, 1);
+  c.g = float(o.number("g", 0, -1, 1));
+  if (std::fabs(c.g) >= 1) o.at("g").fail("g must lie strictly between -1 and 1");
+  c.max_depth = uint8_t(o.integer("max_depth", 10, 0, 255));
+  c.samples = uint8_t(o.integer("samples", 1, 1, 255));
+  return c;
+}
+
 }  // namespace
 
 Brdf read_brdf(JsonObject& o, const std::string& type) {
@@ -111,6 +168,7 @@ Brdf read_brdf(JsonObject& o, const std::string& type) {
     float eta = read_eta(o);
     return Plastic(albedo, eta, read_distribution(o, 0));
   }
+  if (type == "coated") return read_coated(o);
   if (type == "diffuse_transmission") {
     DiffuseTransmission d;
     d.reflectance = o.rgb("reflectance", d.reflectance, 0, 1);

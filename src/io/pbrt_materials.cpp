@@ -134,17 +134,38 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     bind(m, 0, TextureBinding::kAlbedo, "reflectance");
     return add(m);
   }
+  // The layer between coating and base of pbrt-v4's coated materials: its thickness (of unit
+  // extinction), the albedo and asymmetry of a medium in it, and the walks' depth and count.
+  auto layer = [&](Coated& c) {
+    c.thickness = float(p.get_float("thickness", 0.01));
+    if (!(c.thickness > 0) || !std::isfinite(c.thickness))
+      pbrt_error(p.find("thickness")->loc, fmt::format("{}: thickness must be a positive number", what));
+    c.layer_albedo = spectrum_or(p, "albedo", Rgb(0.0f), SpectrumUse::kAlbedo, what);
+    c.g = float(p.get_float("g", 0));
+    if (!(std::fabs(c.g) < 1)) pbrt_error(p.find("g")->loc, fmt::format("{}: g must lie between -1 and 1", what));
+    auto count = [&](const char* name, int def, int lo) {
+      const int v = p.get_int(name, def);
+      if (v < lo) pbrt_error(p.find(name)->loc, fmt::format("{}: {} must be at least {}", what, name, lo));
+      if (v > 255) approx(fmt::format("{} {} is taken as 255", name, v));
+      return uint8_t(std::min(v, 255));
+    };
+    c.max_depth = count("maxdepth", 10, 0);
+    c.samples = count("nsamples", 1, 1);
+  };
   if (type == "coateddiffuse") {
     Rgb rho = spectrum_or(p, "reflectance", Rgb(0.5f), SpectrumUse::kAlbedo, what);
     TrowbridgeReitz d = distribution("");
     float eta = eta_of("eta", 1.5f);
     if (!(eta > 0)) pbrt_error(loc, fmt::format("{}: eta must be positive", what));
-    // The thickness matters only with a scattering medium in the layer; the depth and sample
-    // counts steer pbrt's stochastic evaluation of the layers.
-    for (const char* q : {"thickness", "maxdepth", "nsamples"}) p.find(q);
-    if (spectrum_or(p, "albedo", Rgb(0.0f), SpectrumUse::kAlbedo, what).max() > 0 || p.get_float("g", 0) != 0)
-      approx("a medium between the coating and the base is not supported");
-    Material m(Plastic(rho, eta, d));
+    // pbrt-v4's random walks through the layer (materials/coated.h), not tray's plastic, whose
+    // closed form leaves out the layer's absorption and the walks' depth limit (for a red of
+    // 0.7 under the default layer, 3.5 % of the light).
+    Coated c;
+    c.eta = eta;
+    c.distribution = d;
+    c.base = Lambertian{rho};
+    layer(c);
+    Material m(c);
     bind_roughness(m, 0, roughness_bindings);
     bind(m, 0, TextureBinding::kAlbedo, "reflectance");
     return add(m);
@@ -156,29 +177,26 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     return add(m);
   }
   if (type == "coatedconductor") {
-    // The coating's Fresnel reflection (a conductor with k = 0 reflects exactly as the
-    // dielectric does) over the metal seen through it: indices relative to the coating's, and
-    // the light that crosses the coating twice at near-normal incidence.
-    float eta = eta_of("interface.eta", 1.5f);
-    if (!(eta > 0)) pbrt_error(loc, fmt::format("{}: interface.eta must be positive", what));
-    Conductor coat{Rgb(eta), Rgb(0.0f), distribution("interface.")};
+    // The conductor's indices are relative to the coating's, as in pbrt-v4; a reflectance is
+    // taken as it is given.
+    Coated c;
+    c.eta = eta_of("interface.eta", 1.5f);
+    if (!(c.eta > 0)) pbrt_error(loc, fmt::format("{}: interface.eta must be positive", what));
+    c.distribution = distribution("interface.");
     const std::vector<TextureBinding> coat_roughness = roughness_bindings;
     Conductor metal = conductor("conductor.");
-    const std::vector<TextureBinding> metal_roughness = roughness_bindings;
+    std::vector<TextureBinding> metal_roughness = roughness_bindings;
+    for (TextureBinding& b : metal_roughness) b.base = true;
     if (!p.find("conductor.reflectance")) {
-      metal.eta = metal.eta / eta;
-      metal.k = metal.k / eta;
+      metal.eta = metal.eta * (1 / c.eta);
+      metal.k = metal.k * (1 / c.eta);
     }
-    float f0 = sqr((eta - 1) / (eta + 1));
-    Material m(coat);
-    m.add(Rgb(sqr(1 - f0)), metal);
+    c.base = metal;
+    layer(c);
+    Material m(c);
     bind_roughness(m, 0, coat_roughness);
-    bind_roughness(m, 1, metal_roughness);
-    bind(m, 1, TextureBinding::kReflectance, "conductor.reflectance");
-    for (const char* q : {"thickness", "maxdepth", "nsamples"}) p.find(q);
-    if (spectrum_or(p, "albedo", Rgb(0.0f), SpectrumUse::kAlbedo, what).max() > 0 || p.get_float("g", 0) != 0)
-      approx("a medium between the coating and the conductor is not supported");
-    approx("the coated conductor is approximated by the sum of the coating's reflection and the conductor's");
+    bind_roughness(m, 0, metal_roughness);
+    bind(m, 0, TextureBinding::kReflectance, "conductor.reflectance");
     return add(m);
   }
   if (type == "dielectric" || type == "thindielectric") {

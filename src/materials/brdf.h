@@ -18,6 +18,7 @@
 #include <optional>
 #include <variant>
 
+#include "materials/coated.h"
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
 #include "materials/diffuse_transmission.h"
@@ -47,8 +48,10 @@ static_assert(BrdfModel<Conductor>);
 static_assert(BrdfModel<RoughDielectric>);
 static_assert(BrdfModel<Plastic>);
 static_assert(BrdfModel<DiffuseTransmission>);
+static_assert(BrdfModel<Coated>);
 
-using Brdf = std::variant<Lambertian, Phong, OrenNayar, Mirror, Dielectric, Conductor, RoughDielectric, Plastic, DiffuseTransmission>;
+using Brdf =
+    std::variant<Lambertian, Phong, OrenNayar, Mirror, Dielectric, Conductor, RoughDielectric, Plastic, DiffuseTransmission, Coated>;
 
 // The Lambertian model, the most common by far, is tested first: the test is a predictable
 // branch and lets the compiler inline it, where the variant's dispatch is an indirect call.

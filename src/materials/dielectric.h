@@ -44,19 +44,24 @@ struct Dielectric {
   Rgb eval(Vec3, Vec3) const { return Rgb(0.0f); }
   float pdf(Vec3, Vec3) const { return 0; }
 
-  std::optional<BsdfSample> sample(Vec3 wo, float uc, Vec2 /*u*/) const {
+  // With `only` one lobe, that lobe is taken with probability 1 (none if it carries no light).
+  std::optional<BsdfSample> sample(Vec3 wo, float uc, Vec2 /*u*/, Lobes only = Lobes::kBoth) const {
     if (wo.z == 0) return std::nullopt;
     float r = reflectance(wo.z);
-    if (uc < r) {
-      Vec3 wi = reflect_z(wo);
-      return BsdfSample{wi, Rgb(r / std::fabs(wi.z)), r, kLobeReflection | kLobeDelta};
-    }
     float t = 1.0f - r;
-    if (thin) return BsdfSample{-wo, transmittance * (t / std::fabs(wo.z)), t, kLobeTransmission | kLobeDelta};
+    const float p_r = only == Lobes::kBoth ? r : only == Lobes::kReflection ? 1.0f : 0.0f;
+    if (uc < p_r) {
+      if (r == 0) return std::nullopt;
+      Vec3 wi = reflect_z(wo);
+      return BsdfSample{wi, Rgb(r / std::fabs(wi.z)), p_r, kLobeReflection | kLobeDelta};
+    }
+    if (t == 0) return std::nullopt;
+    const float p_t = 1.0f - p_r;
+    if (thin) return BsdfSample{-wo, transmittance * (t / std::fabs(wo.z)), p_t, kLobeTransmission | kLobeDelta};
     auto wi = refract(wo, Vec3(0, 0, 1), eta);
     if (!wi || wi->z == 0) return std::nullopt;
     float etap = relative_eta(wo.z, eta);
-    return BsdfSample{*wi, transmittance * (t / (etap * etap * std::fabs(wi->z))), t, kLobeTransmission | kLobeDelta};
+    return BsdfSample{*wi, transmittance * (t / (etap * etap * std::fabs(wi->z))), p_t, kLobeTransmission | kLobeDelta};
   }
 
   // Reflected fraction of the flux arriving along a direction of cosine cos_o (either side).

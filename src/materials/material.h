@@ -32,6 +32,7 @@ struct TextureBinding {
   uint32_t texture = 0;
   bool remap = true;        // roughness params: the value is a roughness, not alpha
   bool complement = false;  // kWeightScale: the weight times 1 - a
+  bool base = false;        // roughness params: of a coated model's base, not of its coating
 };
 
 class Material {
@@ -146,7 +147,17 @@ inline std::optional<BsdfSample> Material::sample(Vec3 wo, float u_select, Vec2 
   if (m_count == 1) {
     // One component: its selection probability is 1 and u_select is its own number.
     auto s = tray::sample(m_components[0].brdf, wo, u_select, u);
-    if (s) s->f = s->f * m_components[0].weight;
+    if (s) {
+      s->f = s->f * m_components[0].weight;
+      if (s->pdf_is_proportional) [[unlikely]] {
+        // A random walk's weight f / pdf, kept, with the density MIS needs (bsdf_sample.h).
+        const float p = tray::pdf(m_components[0].brdf, wo, s->wi);
+        if (!(p > 0)) return std::nullopt;
+        s->f = s->f * (p / s->pdf);
+        s->pdf = p;
+        s->pdf_is_proportional = false;
+      }
+    }
     return s;
   }
   int k = 0;
@@ -166,6 +177,7 @@ inline std::optional<BsdfSample> Material::sample(Vec3 wo, float u_select, Vec2 
   }
   s->f = eval(wo, s->wi);
   s->pdf = pdf(wo, s->wi);
+  s->pdf_is_proportional = false;
   if (s->pdf == 0) return std::nullopt;
   return s;
 }
@@ -197,11 +209,20 @@ bool set_colour(M& m, TextureBinding::Param p, Rgb v) {
 
 // Sets the widths of a BRDF model's microfacet distribution, when the model has one.
 template <typename M>
-bool set_roughness(M& m, TextureBinding::Param p, float alpha) {
+bool set_roughness(M& m, TextureBinding::Param p, float alpha, bool base = false) {
   auto apply = [&](TrowbridgeReitz& d) {
     if (p != TextureBinding::kRoughnessY) d.alpha_x = alpha;
     if (p != TextureBinding::kRoughnessX) d.alpha_y = alpha;
   };
+  if (base) {
+    if constexpr (requires { m.base_distribution(); }) {
+      if (TrowbridgeReitz* d = m.base_distribution()) {
+        apply(*d);
+        return true;
+      }
+    }
+    return false;
+  }
   if constexpr (requires { m.distribution.alpha_x; }) {
     apply(m.distribution);
     return true;
@@ -230,7 +251,7 @@ Material Material::at(const TexturePoint& q, const Textures& textures) const {
     } else if (b.param >= TextureBinding::kRoughness) {
       const float r = std::clamp(v.average(), 0.0f, 1.0f);
       const float alpha = b.remap ? TrowbridgeReitz::roughness_to_alpha(r) : r;
-      std::visit([&](auto& model) { set_roughness(model, b.param, alpha); }, c.brdf);
+      std::visit([&](auto& model) { set_roughness(model, b.param, alpha, b.base); }, c.brdf);
     } else {
       std::visit([&](auto& model) { set_colour(model, b.param, v); }, c.brdf);
     }

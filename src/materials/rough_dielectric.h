@@ -53,20 +53,25 @@ struct RoughDielectric {
     return g.reflection ? Rgb(value(wo, wi, g)) : transmittance * value(wo, wi, g);
   }
 
-  float pdf(Vec3 wo, Vec3 wi) const {
+  // With `only` one lobe, the density of sampling that lobe alone (zero for the other's
+  // directions).
+  float pdf(Vec3 wo, Vec3 wi, Lobes only = Lobes::kBoth) const {
     Geometry g;
     if (!geometry(wo, wi, g)) return 0;
-    return density(wo, g);
+    if (only != Lobes::kBoth && g.reflection != (only == Lobes::kReflection)) return 0;
+    return density(wo, g, only);
   }
 
-  std::optional<BsdfSample> sample(Vec3 wo, float uc, Vec2 u) const {
-    if (is_dirac()) return Dielectric{eta, false, transmittance}.sample(wo, uc, u);
+  // With `only` one lobe, that lobe is taken whatever the Fresnel reflectance.
+  std::optional<BsdfSample> sample(Vec3 wo, float uc, Vec2 u, Lobes only = Lobes::kBoth) const {
+    if (is_dirac()) return Dielectric{eta, false, transmittance}.sample(wo, uc, u, only);
     if (wo.z == 0) return std::nullopt;
     Vec3 m = distribution.sample_visible(wo, u);
     float f = fresnel_dielectric(dot(wo, m), eta);
+    const float p_r = only == Lobes::kBoth ? f : only == Lobes::kReflection ? 1.0f : 0.0f;
     Vec3 wi;
     uint8_t lobe;
-    if (uc < f) {
+    if (uc < p_r) {
       wi = reflect(wo, m);
       lobe = kLobeReflection | kLobeGlossy;
       if (!same_hemisphere(wo, wi)) return std::nullopt;
@@ -80,7 +85,7 @@ struct RoughDielectric {
     // Value and density from the half vector of (wo, wi), as eval and pdf compute them.
     Geometry g;
     if (!geometry(wo, wi, g)) return std::nullopt;
-    float p = density(wo, g);
+    float p = density(wo, g, only);
     if (p == 0) return std::nullopt;
     return BsdfSample{wi, g.reflection ? Rgb(value(wo, wi, g)) : transmittance * value(wo, wi, g), p, lobe};
   }
@@ -123,10 +128,12 @@ struct RoughDielectric {
     return dg * (1.0f - g.fresnel) * std::fabs(g.wi_m * g.wo_m) / denom / (g.etap * g.etap);
   }
 
-  float density(Vec3 wo, const Geometry& g) const {
+  // The lobe's probability F or 1 - F is left out when it is sampled alone.
+  float density(Vec3 wo, const Geometry& g, Lobes only = Lobes::kBoth) const {
     float pm = distribution.visible_pdf(wo, g.m);
-    if (g.reflection) return pm / (4.0f * std::fabs(g.wo_m)) * g.fresnel;
-    return pm * std::fabs(g.wi_m) / sqr(g.wi_m + g.wo_m / g.etap) * (1.0f - g.fresnel);
+    const bool both = only == Lobes::kBoth;
+    if (g.reflection) return pm / (4.0f * std::fabs(g.wo_m)) * (both ? g.fresnel : 1.0f);
+    return pm * std::fabs(g.wi_m) / sqr(g.wi_m + g.wo_m / g.etap) * (both ? 1.0f - g.fresnel : 1.0f);
   }
 };
 

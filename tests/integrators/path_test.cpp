@@ -51,6 +51,26 @@ TEST(Furnace, WhiteFurnaceSphere) {
   EXPECT_LT(se, 0.01);  // the test has the power to see a 5% error
 }
 
+// A white base under a smooth coating, with a layer that absorbs nothing (materials/coated.h),
+// reflects all the light: a white furnace where the BRDF itself is estimated by random walks,
+// its light samples weighed by MIS against its walks with the densities the material gives them.
+TEST(Furnace, CoatedWhiteFurnaceSphere) {
+  std::string json = R"({
+    "render": {"resolution": [32, 32], "spp": 64, "max_depth": 50, "seed": 4},
+    "camera": {"fov": 30, "look_at": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
+    "materials": [{"name": "m", "type": "coated", "albedo": 1, "thickness": 1e-7, "max_depth": 255}],
+    "shapes": [{"type": "sphere", "radius": 1.2, "material": "m"}],
+    "lights": [{"type": "infinite", "radiance": 1}]
+  })";
+  Film film = render_json(json);
+  std::vector<double> centre;
+  for (int y = 12; y < 20; ++y)
+    for (int x = 12; x < 20; ++x) centre.push_back(pixel_mean(film, x, y, 1));
+  auto [m, se] = mean_se(centre);
+  EXPECT_NEAR(m, 1.0, 5 * se) << "standard error " << se;
+  EXPECT_LT(se, 0.01);
+}
+
 // Inside a closed sphere of albedo a emitting Le, radiance is Le / (1 - a) = 1 for a = Le = 0.5:
 // this exercises every bounce and Russian roulette's compensation.
 TEST(Furnace, InteriorFurnace) {

@@ -627,17 +627,24 @@ MakeNamedMaterial "lacquer" "string type" "coatedconductor" "float interface.eta
   const Conductor& chrome = std::get<Conductor>(mats[4].component(0).brdf);
   Rgb f0 = fresnel_conductor(1.0f, chrome.eta, chrome.k);
   EXPECT_NEAR(f0.g, 0.9f, 1e-4f);
-  EXPECT_TRUE(std::holds_alternative<Plastic>(mats[6].component(0).brdf));
-  EXPECT_NEAR(std::get<Plastic>(mats[6].component(0).brdf).albedo().r, 0.5f, 1e-6f);
+  EXPECT_NEAR(std::get<Lambertian>(std::get<Coated>(mats[6].component(0).brdf).base).albedo.r, 0.5f, 1e-6f);
   const RoughDielectric& frosted = std::get<RoughDielectric>(mats[10].component(0).brdf);
   EXPECT_FLOAT_EQ(frosted.distribution.alpha_x, 0.2f);  // alpha = sqrt(roughness)
   const Conductor& brushed = std::get<Conductor>(mats[11].component(0).brdf);
   EXPECT_FLOAT_EQ(brushed.distribution.alpha_x, 0.1f);
   EXPECT_FLOAT_EQ(brushed.distribution.alpha_y, 0.3f);
   EXPECT_FLOAT_EQ(std::get<Conductor>(mats[12].component(0).brdf).distribution.alpha_x, 0.3f);
-  ASSERT_EQ(mats[13].size(), 2);
-  EXPECT_EQ(std::get<Conductor>(mats[13].component(0).brdf).k, Rgb(0.0f)) << "the coating reflects as a dielectric";
-  EXPECT_NEAR(mats[13].component(1).weight.r, 0.96f * 0.96f, 1e-6f);
+  // The coated conductor: copper under the coating, its indices relative to the coating's.
+  ASSERT_EQ(mats[13].size(), 1);
+  const Coated& lacquer = std::get<Coated>(mats[13].component(0).brdf);
+  EXPECT_FLOAT_EQ(lacquer.eta, 1.5f);
+  EXPECT_FLOAT_EQ(lacquer.thickness, 0.01f);
+  EXPECT_EQ(lacquer.max_depth, 10);
+  EXPECT_EQ(lacquer.samples, 1);
+  EXPECT_TRUE(lacquer.layer_albedo.is_black());
+  const Conductor& copper = std::get<Conductor>(lacquer.base);
+  EXPECT_NEAR(copper.eta.r, named_spectrum("metal-Cu-eta")->rgb.r / 1.5f, 1e-6f);
+  EXPECT_NEAR(copper.k.g, named_spectrum("metal-Cu-k")->rgb.g / 1.5f, 1e-6f);
   EXPECT_NE(error("WorldBegin\nMakeNamedMaterial \"x\" \"rgb reflectance\" [1 1 1]").find("\"string type\" parameter is required"),
             std::string::npos);
   EXPECT_NE(error("WorldBegin\nMaterial \"velvet\""), "");
@@ -864,9 +871,8 @@ Shape "sphere"
 Material "coatedconductor" "texture conductor.roughness" "r"
 Shape "sphere"
 )");
-  // No texture is replaced by its average (the one warning is the coated conductor's model).
-  ASSERT_EQ(l.warnings.size(), 1u);
-  EXPECT_NE(l.warnings[0].find("the coated conductor is approximated"), std::string::npos) << l.warnings[0];
+  // No texture is replaced by its average.
+  EXPECT_EQ(l.warnings.size(), 0u) << l.warnings[0];
   // The check of (u, v) = (0.25, 0.25) holds tex1, its neighbour along u tex2.
   auto widths = [&](size_t shape, Vec2 uv, int component = 0) {
     const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
@@ -886,8 +892,13 @@ Shape "sphere"
   EXPECT_TRUE(std::holds_alternative<RoughDielectric>(l.scene.materials[l.scene.shapes[2].material].component(0).brdf));
   EXPECT_EQ(widths(2, b), std::make_pair(0.5f, 0.5f));
   EXPECT_EQ(widths(3, a), std::make_pair(0.2f, 0.2f));
-  EXPECT_EQ(widths(4, b, 1), std::make_pair(0.5f, 0.5f));  // the conductor under the coating
-  EXPECT_EQ(widths(4, b, 0), std::make_pair(0.0f, 0.0f));  // the coating stays smooth
+  EXPECT_EQ(widths(4, b), std::make_pair(0.0f, 0.0f));  // the coating stays smooth
+  auto base_width = [&](Vec2 uv) {
+    const Material m = l.scene.materials[l.scene.shapes[4].material].at(uv, l.scene.textures);
+    return std::get<Conductor>(std::get<Coated>(m.component(0).brdf).base).distribution.alpha_x;
+  };
+  EXPECT_EQ(base_width(a), 0.2f);  // the conductor under the coating
+  EXPECT_EQ(base_width(b), 0.5f);
 }
 
 // A conductor's textured reflectance, alone or under a coating, is its reflectance at each hit.
@@ -1040,6 +1051,43 @@ Texture "d" "spectrum" "imagemap" "string filename" "rb.exr" "string wrap" "octa
   EXPECT_NE(warning(l, "wrap \"octahedralsphere\" is not supported"), "");
 }
 
+// pbrt-v4's coated materials keep their layer: thickness, a medium's albedo and g, the walks'
+// depth and count.
+TEST_F(PbrtScene, CoatedMaterialsKeepTheirLayer) {
+  PbrtLoad l = load(R"(WorldBegin
+Material "coateddiffuse" "rgb reflectance" [0.6 0.3 0.2] "float thickness" 0.2 "rgb albedo" [0.5 0.4 0.3] "float g" 0.3
+  "integer maxdepth" 20 "integer nsamples" 4 "float roughness" 0.04
+Shape "sphere"
+Material "coatedconductor" "float thickness" 0.05 "float conductor.roughness" 0.01 "float interface.roughness" 0.09
+  "integer maxdepth" 400
+Shape "sphere"
+Material "coateddiffuse" "float thickness" 0.3
+Shape "sphere"
+)");
+  auto brdf = [&](size_t shape) { return l.scene.materials[l.scene.shapes[shape].material].component(0).brdf; };
+  const Coated lacquer = std::get<Coated>(brdf(0));
+  EXPECT_EQ(std::get<Lambertian>(lacquer.base).albedo, Rgb(0.6f, 0.3f, 0.2f));
+  EXPECT_FLOAT_EQ(lacquer.thickness, 0.2f);
+  EXPECT_EQ(lacquer.layer_albedo, Rgb(0.5f, 0.4f, 0.3f));
+  EXPECT_FLOAT_EQ(lacquer.g, 0.3f);
+  EXPECT_EQ(lacquer.max_depth, 20);
+  EXPECT_EQ(lacquer.samples, 4);
+  EXPECT_NEAR(lacquer.distribution.alpha_x, 0.2f, 1e-6f);
+  const Coated metal = std::get<Coated>(brdf(1));
+  EXPECT_FLOAT_EQ(metal.thickness, 0.05f);
+  EXPECT_NEAR(std::get<Conductor>(metal.base).distribution.alpha_x, 0.1f, 1e-6f);
+  EXPECT_NEAR(metal.distribution.alpha_y, 0.3f, 1e-6f);
+  EXPECT_EQ(metal.max_depth, 255);
+  EXPECT_NE(warning(l, "maxdepth 400 is taken as 255"), "");
+  EXPECT_FLOAT_EQ(std::get<Coated>(brdf(2)).thickness, 0.3f);
+  EXPECT_TRUE(std::get<Coated>(brdf(2)).layer_albedo.is_black());
+  for (const char* bad : {"\"float thickness\" 0", "\"float thickness\" -1", "\"float g\" 1", "\"integer nsamples\" 0",
+                          "\"integer maxdepth\" -1"}) {
+    const std::string e = error(std::string("WorldBegin\nMaterial \"coatedconductor\" ") + bad + "\nShape \"sphere\"");
+    EXPECT_NE(e.find("scene.pbrt:2"), std::string::npos) << bad << ": " << e;
+  }
+}
+
 TEST_F(PbrtScene, ConductorReflectanceTextures) {
   PbrtLoad l = load(R"(WorldBegin
 Texture "r" "spectrum" "checkerboard" "rgb tex1" [0.9 0.6 0.2] "rgb tex2" [0.3 0.3 0.3]
@@ -1052,13 +1100,14 @@ Shape "sphere"
   const Vec2 a(0.25f, 0.25f), b(1.25f, 0.25f);
   auto k = [&](size_t shape, Vec2 uv, int component) {
     const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
-    const Conductor& c = std::get<Conductor>(m.component(component).brdf);
+    const Brdf& brdf = m.component(0).brdf;
+    const Conductor& c = component == 0 ? std::get<Conductor>(brdf) : std::get<Conductor>(std::get<Coated>(brdf).base);
     EXPECT_EQ(c.eta, Rgb(1.0f));
     return c.k;
   };
   EXPECT_EQ(k(0, a, 0), conductor_k_of_reflectance(Rgb(0.9f, 0.6f, 0.2f)));
   EXPECT_EQ(k(0, b, 0), conductor_k_of_reflectance(Rgb(0.3f)));
-  EXPECT_EQ(k(1, b, 1), conductor_k_of_reflectance(Rgb(0.3f)));
+  EXPECT_EQ(k(1, b, 1), conductor_k_of_reflectance(Rgb(0.3f)));  // the base under the coating
 }
 
 // diffusetransmission keeps both colours, scaled and clamped as pbrt does, and evaluates

@@ -192,5 +192,24 @@ TEST(Dielectric, IsDiracOnly) {
   EXPECT_FALSE(d.sample(Vec3(1, 0, 0), 0.5f, Vec2(0.5f, 0.5f)));
 }
 
+// The smooth interface's one lobe has probability 1, and carries its Fresnel weight.
+TEST(Dielectric, OneLobeTakesItsWeight) {
+  const Dielectric d{1.5f};
+  const Vec3 wo = direction(50, 10);
+  const float r = fresnel_dielectric(wo.z, 1.5f);
+  auto refl = d.sample(wo, 0.99f, Vec2(0.5f, 0.5f), Lobes::kReflection);
+  ASSERT_TRUE(refl);
+  EXPECT_TRUE(refl->flags & kLobeReflection);
+  EXPECT_FLOAT_EQ(refl->pdf, 1.0f);
+  EXPECT_NEAR(refl->f.r * std::fabs(refl->wi.z), r, 1e-6f);
+  auto refr = d.sample(wo, 0.0f, Vec2(0.5f, 0.5f), Lobes::kTransmission);
+  ASSERT_TRUE(refr);
+  EXPECT_TRUE(refr->flags & kLobeTransmission);
+  EXPECT_FLOAT_EQ(refr->pdf, 1.0f);
+  EXPECT_NEAR(refr->f.r * std::fabs(refr->wi.z), (1 - r) / (1.5f * 1.5f), 1e-6f);
+  // Beyond the critical angle inside, nothing is transmitted.
+  EXPECT_FALSE(d.sample(direction(135, 0), 0.5f, Vec2(0.5f, 0.5f), Lobes::kTransmission));
+}
+
 }  // namespace
 }  // namespace tray

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "io/material_json.h"
+#include "materials/metal_ior.h"
 #include "test_util.h"
 
 namespace tray {
@@ -91,11 +92,49 @@ TEST(MaterialJson, RoughDielectricAndPlastic) {
   EXPECT_NE(error(R"({"type": "plastic", "eta": -1})").find("out of range"), std::string::npos);
 }
 
+TEST(MaterialJson, Coated) {
+  auto d = std::get<Coated>(read(R"({"type": "coated"})"));
+  EXPECT_FLOAT_EQ(d.eta, 1.5f);
+  EXPECT_TRUE(d.distribution.is_smooth());
+  EXPECT_EQ(std::get<Lambertian>(d.base).albedo, Rgb(0.5f));
+  EXPECT_FLOAT_EQ(d.thickness, 0.01f);
+  EXPECT_TRUE(d.layer_albedo.is_black());
+  EXPECT_EQ(d.max_depth, 10);
+  EXPECT_EQ(d.samples, 1);
+  auto w = std::get<Coated>(read(R"({"type": "coated", "albedo": [0.6, 0.3, 0.1], "eta": 1.4, "roughness": 0.04,
+      "thickness": 0.2, "layer_albedo": 0.5, "g": -0.2, "max_depth": 30, "samples": 2})"));
+  EXPECT_EQ(std::get<Lambertian>(w.base).albedo, Rgb(0.6f, 0.3f, 0.1f));
+  EXPECT_NEAR(w.distribution.alpha_x, 0.2f, 1e-6f);
+  EXPECT_FLOAT_EQ(w.thickness, 0.2f);
+  EXPECT_EQ(w.layer_albedo, Rgb(0.5f));
+  EXPECT_FLOAT_EQ(w.g, -0.2f);
+  EXPECT_EQ(w.max_depth, 30);
+  EXPECT_EQ(w.samples, 2);
+  // A conductor base: its indices seen from inside the coating; a reflectance as given.
+  auto gold = std::get<Coated>(read(R"({"type": "coated", "base": "conductor", "metal": "Au", "base_roughness": 0.09, "eta": 1.6})"));
+  const Conductor& au = std::get<Conductor>(gold.base);
+  EXPECT_NEAR(au.eta.r, find_metal("Au")->eta.r / 1.6f, 1e-6f);
+  EXPECT_NEAR(au.k.b, find_metal("Au")->k.b / 1.6f, 1e-6f);
+  EXPECT_NEAR(au.distribution.alpha_y, 0.3f, 1e-6f);
+  auto r = std::get<Coated>(read(R"({"type": "coated", "base": "conductor", "reflectance": 0.8})"));
+  EXPECT_NEAR(fresnel_conductor(1.0f, std::get<Conductor>(r.base).eta, std::get<Conductor>(r.base).k).g, 0.8f, 1e-4f);
+  EXPECT_TRUE(std::holds_alternative<Conductor>(std::get<Coated>(read(R"({"type": "coated", "base": "conductor"})")).base));
+  // Errors name the field.
+  EXPECT_NE(error(R"({"type": "coated", "metal": "Au"})").find("materials[0].metal"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "coated", "base": "conductor", "albedo": 0.5})").find("materials[0].albedo"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "coated", "base": "wood"})").find("diffuse or conductor"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "coated", "thickness": 0})").find("materials[0].thickness"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "coated", "g": 1})").find("materials[0].g"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "coated", "samples": 0})").find("materials[0].samples"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "coated", "max_depth": 300})").find("materials[0].max_depth"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "coated", "base": "conductor", "metal": "Au", "conductor_k": 1})").find("not both"), std::string::npos);
+}
+
 TEST(MaterialJson, UnknownTypeListsTheKnownOnes) {
   std::string e = error(R"({"type": "velvet"})");
   EXPECT_NE(e.find("materials[0].type"), std::string::npos) << e;
   for (const char* t : {"lambertian", "phong", "oren_nayar", "mirror", "dielectric", "conductor", "rough_dielectric",
-                        "plastic", "mix"})
+                        "plastic", "coated", "mix"})
     EXPECT_NE(e.find(t), std::string::npos) << t << " in " << e;
 }
 

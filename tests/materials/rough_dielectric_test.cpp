@@ -24,6 +24,32 @@ TEST(ChiSquare, RoughDielectric) {
                          "anisotropic");
 }
 
+// One lobe alone (as a layered model samples its coating): samples of that lobe only, with the
+// density pdf(wo, wi, only) and the values of eval.
+struct OneLobe {
+  RoughDielectric b;
+  Lobes only;
+  std::optional<BsdfSample> sample(Vec3 wo, float uc, Vec2 u) const { return b.sample(wo, uc, u, only); }
+  float pdf(Vec3 wo, Vec3 wi) const { return b.pdf(wo, wi, only); }
+  Rgb eval(Vec3 wo, Vec3 wi) const { return b.eval(wo, wi); }
+};
+
+TEST(ChiSquare, RoughDielectricOneLobe) {
+  for (Lobes only : {Lobes::kReflection, Lobes::kTransmission})
+    for (double theta : {20.0, 70.0, 160.0}) {
+      const OneLobe one{RoughDielectric{1.5f, {0.3f, 0.3f}}, only};
+      const std::string what = std::string(only == Lobes::kReflection ? "reflection" : "transmission") + ", theta " + std::to_string(theta);
+      brdf_test::expect_chi2(one, direction(theta, 30), stats::sidak(0.01, 6), what, 150000);
+      brdf_test::expect_sample_matches_eval(one, direction(theta, 30));
+      Pcg32 rng(3, 5);
+      for (int i = 0; i < 2000; ++i) {
+        const Vec3 wo = direction(theta, 30);
+        auto s = one.sample(wo, rng.next_float(), Vec2(rng.next_float(), rng.next_float()));
+        if (s) EXPECT_EQ(bool(s->flags & kLobeReflection), only == Lobes::kReflection) << what;
+      }
+    }
+}
+
 TEST(RoughDielectric, PdfIntegratesToTheSuccessFraction) {
   for (float a : kAlphas)
     for (double theta : kAngles) {

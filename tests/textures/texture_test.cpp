@@ -137,6 +137,31 @@ TEST(Texture, CheckerboardAlbedoInARender) {
   EXPECT_NEAR(d.mean, 0.1, 5 * d.se + 1e-4);
 }
 
+// A coated material's textures set its base's colour and its coating's roughness, and leave the
+// layer's own albedo alone.
+TEST(Texture, CoatedTexturesSetTheBaseAndTheCoating) {
+  std::string json = R"({
+    "render": {"resolution": [8, 8], "spp": 1},
+    "camera": {"fov": 10, "look_at": {"eye": [0.5, 0.5, 5], "target": [0.5, 0.5, 0]}},
+    "textures": [{"name": "checks", "type": "checkerboard", "colors": [0.9, 0.1], "scale": 2}],
+    "materials": [{"name": "wood", "type": "coated", "albedo": {"texture": "checks"}, "roughness": {"texture": "checks"},
+                   "layer_albedo": 0.3},
+                  {"name": "metal", "type": "coated", "base": "conductor", "reflectance": {"texture": "checks"}}],
+    "shapes": [{"type": "quad", "corner": [-1, -1, 0], "edge_u": [3, 0, 0], "edge_v": [0, 3, 0], "material": "wood"},
+               {"type": "quad", "corner": [-1, -1, -1], "edge_u": [3, 0, 0], "edge_v": [0, 3, 0], "material": "metal"}]
+  })";
+  Scene scene;
+  test::render_json(json, 0, &scene);
+  auto at = [&](int m, Vec2 uv) { return std::get<Coated>(scene.materials[size_t(m)].at(TexturePoint{uv}, scene.textures).component(0).brdf); };
+  const Vec2 even(0.25f, 0.25f), odd(0.75f, 0.25f);
+  EXPECT_EQ(std::get<Lambertian>(at(0, even).base).albedo, Rgb(0.9f));
+  EXPECT_EQ(std::get<Lambertian>(at(0, odd).base).albedo, Rgb(0.1f));
+  EXPECT_EQ(at(0, odd).layer_albedo, Rgb(0.3f));
+  EXPECT_NEAR(at(0, even).distribution.alpha_x, std::sqrt(0.9f), 1e-6f);
+  const Conductor c = std::get<Conductor>(at(1, odd).base);
+  EXPECT_NEAR(fresnel_conductor(1.0f, c.eta, c.k).r, 0.1f, 1e-4f);
+}
+
 // A textured roughness gives, where the texture holds r, the bits of a material of roughness
 // r: the plane's metal under a sky and a lamp, whose reflections never meet the plane again.
 TEST(Texture, TexturedRoughnessIsTheRoughnessOfEachCheck) {
