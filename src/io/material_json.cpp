@@ -78,8 +78,8 @@ Brdf read_conductor(JsonObject& o) {
 }
 
 // A base under a coating (materials/coated.h): the coating's eta and roughness, a "diffuse" base
-// of "albedo" or a "conductor" base (its "metal", "conductor_eta" and "conductor_k" relative to
-// air, or its "reflectance" under the coating; "base_roughness"), and the layer.
+// of "albedo" or a "conductor" base (its "metal", "conductor_eta" and "conductor_k", or its
+// "reflectance", all in air; "base_roughness"), and the layer.
 Brdf read_coated(JsonObject& o) {
   Coated c;
   c.eta = read_eta(o);
@@ -99,24 +99,22 @@ Brdf read_coated(JsonObject& o) {
       o.at("reflectance").fail("give one of \"reflectance\", \"metal\", or \"conductor_eta\" and \"conductor_k\"");
     if (o.has("reflectance")) {
       m.set_reflectance(o.rgb("reflectance", 0, 1));
-    } else {
-      if (has_metal) {
-        std::string name = o.string("metal");
-        const MetalIor* mi = find_metal(name);
-        if (!mi) o.at("metal").fail(fmt::format("unknown metal \"{}\" (expected one of {})", name, metal_names()));
-        m.eta = mi->eta;
-        m.k = mi->k;
-      } else if (has_eta || has_k) {
-        if (!has_eta || !has_k) o.path().fail("a conductor base needs both \"conductor_eta\" and \"conductor_k\" (or a \"metal\")");
-        m.eta = o.rgb("conductor_eta", 0, 100);
-        m.k = o.rgb("conductor_k", 0, 100);
-        for (int i = 0; i < 3; ++i)
-          if (m.eta[i] == 0 && m.k[i] == 0) o.at("conductor_eta").fail("eta and k must not both be zero in a channel");
-      }
-      // Seen from inside the coating.
-      m.eta = m.eta * (1 / c.eta);
-      m.k = m.k * (1 / c.eta);
+    } else if (has_metal) {
+      std::string name = o.string("metal");
+      const MetalIor* mi = find_metal(name);
+      if (!mi) o.at("metal").fail(fmt::format("unknown metal \"{}\" (expected one of {})", name, metal_names()));
+      m.eta = mi->eta;
+      m.k = mi->k;
+    } else if (has_eta || has_k) {
+      if (!has_eta || !has_k) o.path().fail("a conductor base needs both \"conductor_eta\" and \"conductor_k\" (or a \"metal\")");
+      m.eta = o.rgb("conductor_eta", 0, 100);
+      m.k = o.rgb("conductor_k", 0, 100);
+      for (int i = 0; i < 3; ++i)
+        if (m.eta[i] == 0 && m.k[i] == 0) o.at("conductor_eta").fail("eta and k must not both be zero in a channel");
     }
+    // Seen from inside the coating, as pbrt-v4 sees it.
+    m.eta = m.eta * (1 / c.eta);
+    m.k = m.k * (1 / c.eta);
     const float a = read_alpha(o, "base_roughness", "base_alpha", 0);
     m.distribution = {a, a};
     c.base = m;

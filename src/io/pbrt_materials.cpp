@@ -177,8 +177,8 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     return add(m);
   }
   if (type == "coatedconductor") {
-    // The conductor's indices are relative to the coating's, as in pbrt-v4; a reflectance is
-    // taken as it is given.
+    // The conductor's indices (or those of its reflectance in air) are taken relative to the
+    // coating's, as in pbrt-v4.
     Coated c;
     c.eta = eta_of("interface.eta", 1.5f);
     if (!(c.eta > 0)) pbrt_error(loc, fmt::format("{}: interface.eta must be positive", what));
@@ -187,10 +187,8 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     Conductor metal = conductor("conductor.");
     std::vector<TextureBinding> metal_roughness = roughness_bindings;
     for (TextureBinding& b : metal_roughness) b.base = true;
-    if (!p.find("conductor.reflectance")) {
-      metal.eta = metal.eta * (1 / c.eta);
-      metal.k = metal.k * (1 / c.eta);
-    }
+    metal.eta = metal.eta * (1 / c.eta);
+    metal.k = metal.k * (1 / c.eta);
     c.base = metal;
     layer(c);
     Material m(c);

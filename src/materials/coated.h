@@ -53,12 +53,17 @@ struct Coated {
   uint8_t max_depth = 10, samples = 1;
 
   // A texture's value at a hit: the Lambertian base's albedo, or the conductor base's
-  // normal-incidence reflectance.
+  // normal-incidence reflectance in air, its indices then taken relative to the coating's as
+  // pbrt-v4 takes them (divided by eta).
   void set_albedo(Rgb a) {
     if (auto* l = std::get_if<Lambertian>(&base)) l->albedo = a;
   }
   void set_reflectance(Rgb r) {
-    if (auto* c = std::get_if<Conductor>(&base)) c->set_reflectance(r);
+    if (auto* c = std::get_if<Conductor>(&base)) {
+      c->set_reflectance(r);
+      c->eta = c->eta * (1 / eta);
+      c->k = c->k * (1 / eta);
+    }
   }
   // The conductor base's microfacets (a roughness texture's, say), or null.
   TrowbridgeReitz* base_distribution() {

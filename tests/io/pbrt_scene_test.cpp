@@ -1102,12 +1102,14 @@ Shape "sphere"
     const Material m = l.scene.materials[l.scene.shapes[shape].material].at(uv, l.scene.textures);
     const Brdf& brdf = m.component(0).brdf;
     const Conductor& c = component == 0 ? std::get<Conductor>(brdf) : std::get<Conductor>(std::get<Coated>(brdf).base);
-    EXPECT_EQ(c.eta, Rgb(1.0f));
-    return c.k;
+    // Under a coating, the indices are relative to the coating's, as pbrt-v4 takes them.
+    EXPECT_EQ(c.eta, Rgb(component == 0 ? 1.0f : 1 / 1.5f));
+    return component == 0 ? c.k : c.k * 1.5f;
   };
   EXPECT_EQ(k(0, a, 0), conductor_k_of_reflectance(Rgb(0.9f, 0.6f, 0.2f)));
   EXPECT_EQ(k(0, b, 0), conductor_k_of_reflectance(Rgb(0.3f)));
-  EXPECT_EQ(k(1, b, 1), conductor_k_of_reflectance(Rgb(0.3f)));  // the base under the coating
+  const Rgb under = k(1, b, 1), expected = conductor_k_of_reflectance(Rgb(0.3f));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(under[i], expected[i], 1e-5f * expected[i]);
 }
 
 // diffusetransmission keeps both colours, scaled and clamped as pbrt does, and evaluates

@@ -222,9 +222,11 @@ TEST(Coated, TexturedBaseColours) {
   EXPECT_EQ(std::get<Lambertian>(c.base).albedo, Rgb(0.7f));
   c.set_reflectance(Rgb(0.5f));  // not a conductor: no change
   EXPECT_EQ(std::get<Lambertian>(c.base).albedo, Rgb(0.7f));
+  // A conductor's reflectance in air, its indices relative to the coating's.
   Coated m = coated_metal(0.1f);
   m.set_reflectance(Rgb(0.5f));
-  EXPECT_NEAR(fresnel_conductor(1.0f, std::get<Conductor>(m.base).eta, std::get<Conductor>(m.base).k).r, 0.5f, 1e-4f);
+  EXPECT_NEAR(std::get<Conductor>(m.base).eta.r, 1 / 1.5f, 1e-6f);
+  EXPECT_NEAR(std::get<Conductor>(m.base).k.b, conductor_k_of_reflectance(Rgb(0.5f)).b / 1.5f, 1e-6f);
 }
 
 }  // namespace

@@ -117,7 +117,8 @@ TEST(MaterialJson, Coated) {
   EXPECT_NEAR(au.k.b, find_metal("Au")->k.b / 1.6f, 1e-6f);
   EXPECT_NEAR(au.distribution.alpha_y, 0.3f, 1e-6f);
   auto r = std::get<Coated>(read(R"({"type": "coated", "base": "conductor", "reflectance": 0.8})"));
-  EXPECT_NEAR(fresnel_conductor(1.0f, std::get<Conductor>(r.base).eta, std::get<Conductor>(r.base).k).g, 0.8f, 1e-4f);
+  EXPECT_NEAR(std::get<Conductor>(r.base).eta.g, 1 / 1.5f, 1e-6f);
+  EXPECT_NEAR(std::get<Conductor>(r.base).k.g, conductor_k_of_reflectance(Rgb(0.8f)).g / 1.5f, 1e-5f);
   EXPECT_TRUE(std::holds_alternative<Conductor>(std::get<Coated>(read(R"({"type": "coated", "base": "conductor"})")).base));
   // Errors name the field.
   EXPECT_NE(error(R"({"type": "coated", "metal": "Au"})").find("materials[0].metal"), std::string::npos);

@@ -159,7 +159,7 @@ TEST(Texture, CoatedTexturesSetTheBaseAndTheCoating) {
   EXPECT_EQ(at(0, odd).layer_albedo, Rgb(0.3f));
   EXPECT_NEAR(at(0, even).distribution.alpha_x, std::sqrt(0.9f), 1e-6f);
   const Conductor c = std::get<Conductor>(at(1, odd).base);
-  EXPECT_NEAR(fresnel_conductor(1.0f, c.eta, c.k).r, 0.1f, 1e-4f);
+  EXPECT_NEAR(c.k.r, conductor_k_of_reflectance(Rgb(0.1f)).r / 1.5f, 1e-5f);
 }
 
 // A textured roughness gives, where the texture holds r, the bits of a material of roughness
