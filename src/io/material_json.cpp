@@ -51,13 +51,14 @@ float read_eta(JsonObject& o) {
   return eta;
 }
 
-Brdf read_conductor(JsonObject& o) {
-  Conductor c;
-  bool has_metal = o.has("metal"), has_eta = o.has("eta"), has_k = o.has("k"), has_r = o.has("reflectance");
+// A conductor's complex index: its normal-incidence "reflectance", a "metal" preset, or its
+// index given by eta_key and k_key; copper when none is given.
+void read_conductor_index(JsonObject& o, Conductor& c, const char* eta_key, const char* k_key) {
+  bool has_metal = o.has("metal"), has_eta = o.has(eta_key), has_k = o.has(k_key), has_r = o.has("reflectance");
   if (has_metal && (has_eta || has_k))
-    o.at(has_eta ? "eta" : "k").fail("give either \"metal\" or \"eta\" and \"k\", not both");
+    o.at(has_eta ? eta_key : k_key).fail(fmt::format("give either \"metal\" or \"{}\" and \"{}\", not both", eta_key, k_key));
   if (has_r && (has_metal || has_eta || has_k))
-    o.at("reflectance").fail("give one of \"reflectance\", \"metal\", or \"eta\" and \"k\"");
+    o.at("reflectance").fail(fmt::format("give one of \"reflectance\", \"metal\", or \"{}\" and \"{}\"", eta_key, k_key));
   if (has_r) {
     c.set_reflectance(o.rgb("reflectance", 0, 1));
   } else if (has_metal) {
@@ -67,12 +68,17 @@ Brdf read_conductor(JsonObject& o) {
     c.eta = m->eta;
     c.k = m->k;
   } else if (has_eta || has_k) {
-    if (!has_eta || !has_k) o.path().fail("a conductor needs both \"eta\" and \"k\" (or a \"metal\")");
-    c.eta = o.rgb("eta", 0, 100);
-    c.k = o.rgb("k", 0, 100);
+    if (!has_eta || !has_k) o.path().fail(fmt::format("a conductor needs both \"{}\" and \"{}\" (or a \"metal\")", eta_key, k_key));
+    c.eta = o.rgb(eta_key, 0, 100);
+    c.k = o.rgb(k_key, 0, 100);
     for (int i = 0; i < 3; ++i)
-      if (c.eta[i] == 0 && c.k[i] == 0) o.at("eta").fail("eta and k must not both be zero in a channel");
+      if (c.eta[i] == 0 && c.k[i] == 0) o.at(eta_key).fail("eta and k must not both be zero in a channel");
   }
+}
+
+Brdf read_conductor(JsonObject& o) {
+  Conductor c;
+  read_conductor_index(o, c, "eta", "k");
   c.distribution = read_distribution(o, 0);
   return c;
 }
@@ -85,33 +91,14 @@ Brdf read_coated(JsonObject& o) {
   c.eta = read_eta(o);
   c.distribution = read_distribution(o, 0);
   const std::string base = o.string("base", "diffuse");
-  const char* metal_keys[] = {"metal", "conductor_eta", "conductor_k", "reflectance", "base_roughness", "base_alpha"};
   if (base == "diffuse") {
-    for (const char* k : metal_keys)
+    for (const char* k : {"metal", "conductor_eta", "conductor_k", "reflectance", "base_roughness", "base_alpha"})
       if (o.has(k)) o.at(k).fail("only a \"conductor\" base takes this (the diffuse base has an \"albedo\")");
     c.base = Lambertian{o.rgb("albedo", Rgb(0.5f), 0, 1)};
   } else if (base == "conductor") {
     if (o.has("albedo")) o.at("albedo").fail("a conductor base has no albedo (give its \"metal\", \"conductor_eta\" and \"conductor_k\", or \"reflectance\")");
     Conductor m;
-    const bool has_metal = o.has("metal"), has_eta = o.has("conductor_eta"), has_k = o.has("conductor_k");
-    if (has_metal && (has_eta || has_k)) o.at(has_eta ? "conductor_eta" : "conductor_k").fail("give either \"metal\" or \"conductor_eta\" and \"conductor_k\", not both");
-    if (o.has("reflectance") && (has_metal || has_eta || has_k))
-      o.at("reflectance").fail("give one of \"reflectance\", \"metal\", or \"conductor_eta\" and \"conductor_k\"");
-    if (o.has("reflectance")) {
-      m.set_reflectance(o.rgb("reflectance", 0, 1));
-    } else if (has_metal) {
-      std::string name = o.string("metal");
-      const MetalIor* mi = find_metal(name);
-      if (!mi) o.at("metal").fail(fmt::format("unknown metal \"{}\" (expected one of {})", name, metal_names()));
-      m.eta = mi->eta;
-      m.k = mi->k;
-    } else if (has_eta || has_k) {
-      if (!has_eta || !has_k) o.path().fail("a conductor base needs both \"conductor_eta\" and \"conductor_k\" (or a \"metal\")");
-      m.eta = o.rgb("conductor_eta", 0, 100);
-      m.k = o.rgb("conductor_k", 0, 100);
-      for (int i = 0; i < 3; ++i)
-        if (m.eta[i] == 0 && m.k[i] == 0) o.at("conductor_eta").fail("eta and k must not both be zero in a channel");
-    }
+    read_conductor_index(o, m, "conductor_eta", "conductor_k");
     // Seen from inside the coating, as pbrt-v4 sees it.
     m.eta = m.eta * (1 / c.eta);
     m.k = m.k * (1 / c.eta);
