@@ -207,32 +207,32 @@ std::optional<BsdfSample> Coated::sample(Vec3 wo, float uc, Vec2 u) const {
   }
   Pcg32 rng = walk_rng(wo, Vec3(uc, u.x, u.y), 0x73616d706c65ull);
   auto r = [&] { return rng.next_float(); };
+  // The walk's weight f |cos| / pdf so far: kept as one ratio, since the value and the density
+  // of a walk of hundreds of events would each leave float's range.
+  Rgb weight = bs->f * (std::fabs(bs->wi.z) / bs->pdf);
   Vec3 w = bs->wi;
   bool specular = bs->is_delta();
-  Rgb f = bs->f * std::fabs(bs->wi.z);
-  float pdf = bs->pdf;
   float z = thickness;
   for (int depth = 0; depth < max_depth; ++depth) {
-    const float rr = f.max() / pdf;
+    const float rr = weight.max();
     if (depth > 3 && rr < 0.25f) {
       const float q = std::max(0.0f, 1.0f - rr);
       if (r() < q) return std::nullopt;
-      pdf *= 1.0f - q;
+      weight *= 1.0f / (1.0f - q);
     }
     if (w.z == 0) return std::nullopt;
     if (!l.medium) {
       z = z == thickness ? 0.0f : thickness;
-      f *= Layer::transmittance(thickness, w);
+      weight *= Layer::transmittance(thickness, w);
     } else {
       const float dz = -std::log1p(-r()) * std::fabs(w.z);
       const float zp = w.z > 0 ? z + dz : z - dz;
       if (zp == z) return std::nullopt;
       if (0 < zp && zp < thickness) {
+        // Scattered: the phase function is sampled exactly, so the weight takes the albedo.
         const Vec3 wn = l.phase.sample(-w, {r(), r()});
-        const float pn = l.phase.eval(-w, wn);
-        if (!(pn > 0) || wn.z == 0) return std::nullopt;
-        f *= layer_albedo * pn;
-        pdf *= pn;
+        if (!(l.phase.eval(-w, wn) > 0) || wn.z == 0) return std::nullopt;
+        weight *= layer_albedo;
         specular = false;
         w = wn;
         z = zp;
@@ -242,18 +242,16 @@ std::optional<BsdfSample> Coated::sample(Vec3 wo, float uc, Vec2 u) const {
     }
     const auto is = z == 0 ? l.base_sample(-w, r(), {r(), r()}) : l.coat.sample(-w, r(), {r(), r()});
     if (!usable(is)) return std::nullopt;
-    f *= is->f;
-    pdf *= is->pdf;
     specular = specular && is->is_delta();
     w = is->wi;
     if (is->flags & kLobeTransmission) {
-      // Out through the coating.
+      // Out through the coating: f |cos| / pdf is the walk's weight.
       const uint8_t lobe = kLobeReflection | (specular ? kLobeDelta : std::holds_alternative<Lambertian>(base) && !l.medium ? kLobeDiffuse : kLobeGlossy);
-      BsdfSample out{flip ? -w : w, f, pdf, lobe};
+      BsdfSample out{flip ? -w : w, weight * is->f * (1.0f / is->pdf), 1.0f, lobe};
       out.pdf_is_proportional = !specular;
       return out;
     }
-    f *= std::fabs(is->wi.z);
+    weight *= is->f * (std::fabs(is->wi.z) / is->pdf);
   }
   return std::nullopt;
 }

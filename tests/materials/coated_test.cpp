@@ -170,6 +170,23 @@ TEST(Coated, SamplesAndEvaluationsAgree) {
     }
 }
 
+// A layer whose medium scatters without absorbing (albedo 1), over a white base under a smooth
+// coating, loses nothing: every walk's light leaves again, by sampling and by evaluation.
+TEST(Coated, LosslessScatteringLayerReflectsEverything) {
+  for (float g : {-0.5f, 0.0f, 0.7f}) {
+    Coated c = coated(Rgb(1.0f), 0, 0.4f, 255);
+    c.layer_albedo = Rgb(1.0f);
+    c.g = g;
+    for (double theta : {0.0, 60.0, 85.0}) {
+      const Vec3 wo = direction(theta, 0);
+      const Albedo by_sample = albedo_by_sample(c, wo, 20000, 11), by_eval = albedo_by_eval(c, wo, 20000, 13);
+      const double mirror = fresnel_dielectric(wo.z, c.eta);
+      EXPECT_NEAR(by_sample.c[0].mean, 1.0, 5 * by_sample.c[0].std_error + 2e-3) << g << " " << theta;
+      EXPECT_NEAR(by_eval.c[0].mean + mirror, 1.0, 5 * by_eval.c[0].std_error + 2e-3) << g << " " << theta;
+    }
+  }
+}
+
 TEST(Coated, PdfCoversEvalAndIsAFunctionOfItsArguments) {
   const Coated cs[] = {coated(Rgb(0.5f), 0.3f, 0.01f, 10), coated_metal(0.2f, 0.0f, 0.01f, 10), coated_metal(0.1f, 0.2f, 0.01f, 10)};
   Pcg32 rng(5, 7);
