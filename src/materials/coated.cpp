@@ -41,6 +41,22 @@ struct Layer {
   static float transmittance(float dz, Vec3 w) {
     return std::fabs(dz) <= FLT_MIN ? 1.0f : std::exp(-std::fabs(dz / w.z));
   }
+  // The depth at which a walk from depth z along w meets the medium, a free path drawn with
+  // uniform u (unit extinction).
+  static float free_flight(float z, Vec3 w, float u) {
+    const float dz = -std::log1p(-u) * std::fabs(w.z);
+    return w.z > 0 ? z + dz : z - dz;
+  }
+  // Russian roulette past a walk's third vertex once its weight is below 1/4 (pbrt-v4's rule):
+  // false when the walk ends, else the weight grows to make up for the walks that ended.
+  template <typename Uniform>
+  static bool survive(int depth, Rgb& weight, Uniform& r) {
+    if (depth <= 3 || !(weight.max() < 0.25f)) return true;
+    const float q = std::max(0.0f, 1.0f - weight.max());
+    if (r() < q) return false;
+    weight *= 1.0f / (1.0f - q);
+    return true;
+  }
 };
 
 bool usable(const std::optional<BsdfSample>& s) { return s && !s->f.is_black() && s->pdf > 0 && s->wi.z != 0; }
@@ -87,17 +103,12 @@ Rgb Coated::eval(Vec3 wo, Vec3 wi) const {
     float z = thickness;
     Vec3 w = wos->wi;
     for (int depth = 0; depth < max_depth; ++depth) {
-      if (depth > 3 && beta.max() < 0.25f) {
-        const float q = std::max(0.0f, 1.0f - beta.max());
-        if (r() < q) break;
-        beta *= 1.0f / (1.0f - q);
-      }
+      if (!Layer::survive(depth, beta, r)) break;
       if (!l.medium) {
         z = z == thickness ? 0.0f : thickness;
         beta *= Layer::transmittance(thickness, w);
       } else {
-        const float dz = -std::log1p(-r()) * std::fabs(w.z);
-        const float zp = w.z > 0 ? z + dz : z - dz;
+        const float zp = Layer::free_flight(z, w, r());
         if (zp == z) continue;
         if (0 < zp && zp < thickness) {
           // Scattered in the layer: toward wis, then on in a direction the phase function draws.
@@ -214,19 +225,13 @@ std::optional<BsdfSample> Coated::sample(Vec3 wo, float uc, Vec2 u) const {
   bool specular = bs->is_delta();
   float z = thickness;
   for (int depth = 0; depth < max_depth; ++depth) {
-    const float rr = weight.max();
-    if (depth > 3 && rr < 0.25f) {
-      const float q = std::max(0.0f, 1.0f - rr);
-      if (r() < q) return std::nullopt;
-      weight *= 1.0f / (1.0f - q);
-    }
+    if (!Layer::survive(depth, weight, r)) return std::nullopt;
     if (w.z == 0) return std::nullopt;
     if (!l.medium) {
       z = z == thickness ? 0.0f : thickness;
       weight *= Layer::transmittance(thickness, w);
     } else {
-      const float dz = -std::log1p(-r()) * std::fabs(w.z);
-      const float zp = w.z > 0 ? z + dz : z - dz;
+      const float zp = Layer::free_flight(z, w, r());
       if (zp == z) return std::nullopt;
       if (0 < zp && zp < thickness) {
         // Scattered: the phase function is sampled exactly, so the weight takes the albedo.
