@@ -19,7 +19,7 @@ namespace tray {
 
 namespace {
 
-constexpr uint32_t kMaxLeaves = 1u << 30;
+constexpr uint32_t kMaxLeaves = 1u << 29;
 
 
 void set_empty(Bvh::Node& n, int i) {
@@ -163,7 +163,9 @@ inline uint32_t test_boxes_avx2(const Bvh::Node& n, const RayBoxes& rb, float t_
 #endif
 
 // The closest hit among a leaf's triangle lanes, all tested against the same t_max; ties go
-// to the lowest lane, so both kernels pick the same primitive. Returns the lane or -1.
+// to the lowest lane, so both kernels pick the same primitive. Returns the lane or -1. kFibres:
+// fibres' lanes (kFibreLane) are seen from their front only.
+template <bool kFibres>
 int leaf_triangles_scalar(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float t_max, float& t_out, Vec2& uv_out) {
   int best = -1;
   for (int lane = 0; lane < 4; ++lane) {
@@ -172,7 +174,8 @@ int leaf_triangles_scalar(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, fl
     for (int k = 0; k < 3; ++k) p[k] = Vec3(leaf.v[3 * k][lane], leaf.v[3 * k + 1][lane], leaf.v[3 * k + 2][lane]);
     float t;
     Vec2 uv;
-    if (intersect_triangle(o, sh, t_max, p[0], p[1], p[2], t, uv) && (best < 0 || t < t_out)) {
+    const bool front_only = kFibres && (leaf.prim[lane] & Bvh::kFibreLane);
+    if (intersect_triangle(o, sh, t_max, p[0], p[1], p[2], t, uv, front_only) && (best < 0 || t < t_out)) {
       best = lane;
       t_out = t;
       uv_out = uv;
@@ -185,6 +188,7 @@ int leaf_triangles_scalar(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, fl
 // The same test on four lanes at once: every operation is the scalar one, in the same order,
 // so the results are bit for bit those of intersect_triangle. Lanes whose edge functions have
 // an exact zero are redone by the scalar test, which resolves them in double precision.
+template <bool kFibres>
 int leaf_triangles_sse(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float t_max, float& t_out, Vec2& uv_out) {
   // The origin's coordinates picked through an array: Vec3's operator[] branches on the index,
   // and the ray's dominant axis, which kz is, is not predictable.
@@ -217,6 +221,13 @@ int leaf_triangles_sse(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float
   __m128 reject_pos = _mm_or_ps(_mm_cmple_ps(tt, zero), _mm_cmpgt_ps(tt, tmax_det));
   __m128 reject = _mm_or_ps(_mm_and_ps(any_neg, any_pos), _mm_cmpeq_ps(det, zero));
   reject = _mm_or_ps(reject, _mm_blendv_ps(reject_pos, reject_neg, det_neg));
+  if constexpr (kFibres) {
+    // A fibre's triangle met from behind (det < 0: the side its winding does not face).
+    const __m128i lanes = _mm_load_si128(reinterpret_cast<const __m128i*>(leaf.prim));
+    const __m128i flag = _mm_set1_epi32(int(Bvh::kFibreLane));
+    const __m128 fibre = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(lanes, flag), flag));
+    reject = _mm_or_ps(reject, _mm_and_ps(fibre, det_neg));
+  }
   __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), det);
   __m128 t = _mm_mul_ps(tt, inv);
   __m128 ok = _mm_andnot_ps(reject, _mm_and_ps(_mm_cmpgt_ps(t, zero), _mm_cmplt_ps(t, _mm_set1_ps(t_max))));
@@ -241,7 +252,7 @@ int leaf_triangles_sse(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float
       } else if (redo & (1 << lane)) {
         Vec3 p[3];
         for (int k = 0; k < 3; ++k) p[k] = Vec3(leaf.v[3 * k][lane], leaf.v[3 * k + 1][lane], leaf.v[3 * k + 2][lane]);
-        if (!intersect_triangle(o, sh, t_max, p[0], p[1], p[2], tl, uvl)) continue;
+        if (!intersect_triangle(o, sh, t_max, p[0], p[1], p[2], tl, uvl, kFibres && (leaf.prim[lane] & Bvh::kFibreLane))) continue;
       } else {
         continue;
       }
@@ -291,11 +302,12 @@ bool Bvh::simd_available() {
 // triangles' vertices is most of the time of a large mesh's layout.
 uint32_t Bvh::make_leaf(const uint32_t* prims, uint32_t count) {
   if (count == 0 || count > 4) throw std::logic_error("bvh: a leaf holds 1 to 4 primitives");
-  if (m_leaves.size() >= kMaxLeaves) throw std::length_error("the bvh holds at most 2^30 leaves");
+  if (m_leaves.size() >= kMaxLeaves) throw std::length_error("the bvh holds at most 2^29 leaves");
   m_leaves.emplace_back();
   uint32_t code = kLeaf | uint32_t(m_leaves.size() - 1);
   for (uint32_t lane = 0; lane < count; ++lane)
-    if (!m_geometry.is_triangle(prims[lane])) code |= kHasShapes;
+    if (m_geometry.is_fibre_triangle(prims[lane])) code |= kHasFibres;
+    else if (!m_geometry.is_triangle(prims[lane])) code |= kHasShapes;
   return code;
 }
 
@@ -306,11 +318,12 @@ void Bvh::fill_leaf(Leaf4& leaf, const uint32_t* prims, uint32_t count) const {
     leaf.prim[lane] = kNoPrim;
     if (lane >= count) continue;
     uint32_t prim = prims[lane];
-    if (m_geometry.is_triangle(prim)) {
+    const bool fibre = m_geometry.is_fibre_triangle(prim);
+    if (fibre || m_geometry.is_triangle(prim)) {
       Vec3 p[3];
       m_geometry.triangle(prim, p[0], p[1], p[2]);
       for (int k = 0; k < 9; ++k) leaf.v[k][lane] = p[k / 3][k % 3];
-      leaf.prim[lane] = prim;
+      leaf.prim[lane] = fibre ? prim | kFibreLane : prim;
     } else {
       leaf.prim[lane] = prim | kShapeLane;
     }
@@ -324,7 +337,7 @@ void Bvh::build(const SceneGeometry& g) {
   m_simd = simd_available();
   const uint32_t n = g.count();
   if (n == 0) return;
-  if (n >= kShapeLane) throw std::length_error("the bvh holds at most 2^31 primitives");
+  if (n >= kFibreLane) throw std::length_error("the bvh holds at most 2^30 primitives");
   std::vector<Bounds3> boxes;
   boxes.reserve(n);
   advise_huge_pages(boxes.data(), n * sizeof(Bounds3));
@@ -441,18 +454,20 @@ inline bool Bvh::test_leaf(uint32_t code, const Ray& ray, const RayShear& shear,
   float t;
   Vec2 uv;
   int lane;
+  const bool fibres = code & kHasFibres;
 #ifdef TRAY_BVH_AVX2
   if constexpr (kSimd)
-    lane = leaf_triangles_sse(leaf, ray.o, shear, t_max, t, uv);
+    lane = fibres ? leaf_triangles_sse<true>(leaf, ray.o, shear, t_max, t, uv) : leaf_triangles_sse<false>(leaf, ray.o, shear, t_max, t, uv);
   else
 #endif
-    lane = leaf_triangles_scalar(leaf, ray.o, shear, t_max, t, uv);
+    lane = fibres ? leaf_triangles_scalar<true>(leaf, ray.o, shear, t_max, t, uv)
+                  : leaf_triangles_scalar<false>(leaf, ray.o, shear, t_max, t, uv);
   bool found = false;
   if (lane >= 0) {
     if constexpr (kAnyHit) return true;
     found = true;
     t_max = t;
-    *hit = {t, leaf.prim[lane], uv};
+    *hit = {t, fibres ? leaf.prim[lane] & ~kFibreLane : leaf.prim[lane], uv};
   }
   if (code & kHasShapes)
     for (int l = 0; l < 4; ++l) {

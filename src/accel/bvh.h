@@ -9,6 +9,8 @@
 // structures of arrays, and are tested four at a time with the watertight algorithm of Woop,
 // Benthin and Wald 2013 (the ray's shear computed once per ray); other shapes and instances
 // are tested through the scene geometry. The SAH counts leaves in blocks of four, so leaves fill up.
+// The triangles of fibre tubes (SceneGeometry::is_fibre_triangle) are triangle lanes too, seen
+// from their front only.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -30,10 +32,11 @@ class Bvh {
     float lo_x[kWidth], hi_x[kWidth], lo_y[kWidth], hi_y[kWidth], lo_z[kWidth], hi_z[kWidth];
     uint32_t child[kWidth];  // see kLeaf / kEmpty
   };
-  // A child entry with the top bit set is a leaf: bits 0..29 hold its Leaf4, bit 30 says that
-  // some of its lanes are not triangles.
+  // A child entry with the top bit set is a leaf: bits 0..28 hold its Leaf4, bit 30 says that
+  // some of its lanes are not triangles, bit 29 that some are fibres' triangles.
   static constexpr uint32_t kLeaf = 0x80000000u;
   static constexpr uint32_t kHasShapes = 0x40000000u;
+  static constexpr uint32_t kHasFibres = 0x20000000u;
   static constexpr uint32_t kEmpty = 0xffffffffu;
 
   // The primitives of one leaf, one per lane. A triangle lane holds its vertices; lanes of
@@ -45,6 +48,7 @@ class Bvh {
     uint32_t prim[4];
   };
   static constexpr uint32_t kShapeLane = 0x80000000u;
+  static constexpr uint32_t kFibreLane = 0x40000000u;  // a triangle lane seen from its front only
   static constexpr uint32_t kNoPrim = 0xffffffffu;
 
   void build(const SceneGeometry& geometry);

@@ -32,16 +32,21 @@ SceneGeometry::SceneGeometry(std::span<const Shape> shapes, std::span<const Mesh
     for (Vec3 p : m.geom.positions) m_bounds.expand(p);
   for (uint32_t i = 0; i < instances.size(); ++i) m_bounds.expand(bounds(m_instance_begin + i));
 
+  // Per-hit tests: cut-outs, and fibres on the tubes of curves.
   auto cut_out = [&](uint32_t material) { return material < materials.size() && materials[material].has_alpha(); };
-  bool any = false;
-  for (const Material& m : materials) any = any || m.has_alpha();
-  if (!any) return;
+  auto fibre = [&](uint32_t material) { return material < materials.size() && materials[material].is_fibre(); };
+  const bool fibres = std::any_of(materials.begin(), materials.end(), [](const Material& m) { return m.is_fibre(); }) &&
+                      std::any_of(meshes.begin(), meshes.end(), [](const Mesh& m) { return m.geom.fibres; });
+  if (!fibres && std::none_of(materials.begin(), materials.end(), [](const Material& m) { return m.has_alpha(); })) return;
   auto flags = std::make_shared<std::vector<uint8_t>>(m_count, uint8_t(0));
-  for (size_t i = 0; i < shapes.size(); ++i) (*flags)[i] = cut_out(shapes[i].material);
+  for (size_t i = 0; i < shapes.size(); ++i) (*flags)[i] = cut_out(shapes[i].material) ? kCutOut : 0;
   size_t prim = shapes.size();
   for (const Mesh& m : meshes)
-    for (uint32_t tri = 0; tri < m.geom.triangle_count(); ++tri) (*flags)[prim++] = cut_out(m.material_of(tri));
-  m_alpha = std::move(flags);
+    for (uint32_t tri = 0; tri < m.geom.triangle_count(); ++tri) {
+      const uint32_t material = m.material_of(tri);
+      (*flags)[prim++] = uint8_t((cut_out(material) ? kCutOut : 0) | (m.geom.fibres && fibre(material) ? kFibre : 0));
+    }
+  m_flags = std::move(flags);
 }
 
 bool SceneGeometry::alpha_passes(uint32_t prim, const Ray& ray, float t, Vec2 uv) const {
@@ -95,7 +100,7 @@ bool SceneGeometry::intersect_opaque(uint32_t prim, const Ray& ray, float& t, Ve
   if (prim < shape_count()) return m_shapes[prim].intersect(ray, t, uv);
   Vec3 a, b, c;
   triangle(prim, a, b, c);
-  return intersect_triangle(ray.o, RayShear(ray.d), ray.t_max, a, b, c, t, uv);
+  return intersect_triangle(ray.o, RayShear(ray.d), ray.t_max, a, b, c, t, uv, m_flags && ((*m_flags)[prim] & kFibre));
 }
 
 bool SceneGeometry::intersect_instance(uint32_t prim, const Ray& ray, Hit& hit) const {
@@ -117,7 +122,7 @@ bool SceneGeometry::intersect(uint32_t prim, const Ray& ray, Hit& hit) const {
   Vec2 uv;
   // Scenes without cut-outs take the geometric test alone.
   if (!intersect_opaque(prim, ray, t, uv)) return false;
-  if (m_alpha && (*m_alpha)[prim] && !alpha_passes(prim, ray, t, uv)) return false;
+  if (has_alpha(prim) && !alpha_passes(prim, ray, t, uv)) return false;
   hit = {t, prim, uv};
   return true;
 }
@@ -126,7 +131,7 @@ bool SceneGeometry::occludes(uint32_t prim, const Ray& ray) const {
   if (is_instance(prim)) return instance_occludes(prim, ray);
   float t;
   Vec2 uv;
-  return intersect_opaque(prim, ray, t, uv) && (!m_alpha || !(*m_alpha)[prim] || alpha_passes(prim, ray, t, uv));
+  return intersect_opaque(prim, ray, t, uv) && (!has_alpha(prim) || alpha_passes(prim, ray, t, uv));
 }
 
 }  // namespace tray

@@ -4,7 +4,12 @@
 // Triangles (from shapes or meshes) can be fetched as three vertices, so that accelerators can
 // store and test them in their own layout; other shapes are tested through Shape::intersect.
 // Primitives whose material is a cut-out (Material::has_alpha) are tested through intersect
-// too, which applies the alpha test: is_triangle is false for them, as for instances.
+// too, which applies the alpha test: is_triangle is false for them, as for instances. So are
+// the triangles of fibre tubes (TriangleMesh::fibres) of a fibre's material
+// (Material::is_fibre), which rays meet from outside only, the side their winding faces: light
+// that a fibre's model sends across the fibre leaves the tube at once. Accelerators that test
+// triangles themselves may take those (is_fibre_triangle) with intersect_triangle's
+// front_only.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -37,14 +42,16 @@ class SceneGeometry {
 
   bool is_triangle(uint32_t prim) const {
     return (prim >= shape_count() || std::holds_alternative<Triangle>(m_shapes[prim].geometry)) && prim < m_instance_begin &&
-           !has_alpha(prim);
+           !(m_flags && (*m_flags)[prim]);
   }
+  // A mesh triangle of a fibre tube, without cut-out: a triangle seen from its front only.
+  bool is_fibre_triangle(uint32_t prim) const { return m_flags && (*m_flags)[prim] == kFibre; }
   // Whether the primitive is an instance, and which (an index into the instances).
   bool is_instance(uint32_t prim) const { return prim >= m_instance_begin; }
   uint32_t instance_of(uint32_t prim) const { return prim - m_instance_begin; }
   uint32_t instance_count() const { return uint32_t(m_instances.size()); }
   // Whether the primitive's material is a cut-out.
-  bool has_alpha(uint32_t prim) const { return m_alpha && (*m_alpha)[prim]; }
+  bool has_alpha(uint32_t prim) const { return m_flags && ((*m_flags)[prim] & kCutOut); }
   // The vertices of a triangle primitive (is_triangle(prim) must hold).
   void triangle(uint32_t prim, Vec3& a, Vec3& b, Vec3& c) const {
     if (prim < shape_count()) {
@@ -98,9 +105,10 @@ class SceneGeometry {
   Bounds3 m_bounds;
   std::span<const Material> m_materials;
   std::span<const Texture> m_textures;
-  // One flag per primitive when some primitive is a cut-out, else null. Shared by the copies
-  // every accelerator keeps.
-  std::shared_ptr<const std::vector<uint8_t>> m_alpha;
+  // Flags per primitive when some primitive is a cut-out or a fibre's, else null. Shared by the
+  // copies every accelerator keeps.
+  static constexpr uint8_t kCutOut = 1, kFibre = 2;
+  std::shared_ptr<const std::vector<uint8_t>> m_flags;
 };
 
 }  // namespace tray

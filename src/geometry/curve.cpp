@@ -196,6 +196,7 @@ TriangleMesh tessellate_curve(const CurveDesc& c, const std::vector<CurveRing>& 
     ++rings;
   }
   // Quads between consecutive rings, two triangles each, facing along the vertex normals.
+  m.fibres = !c.ribbon;
   const uint32_t per_ring = uint32_t(c.ribbon ? 2 : sides + 1);
   for (uint32_t i = 0; i + 1 < rings; ++i)
     for (uint32_t a = 0; a + 1 < per_ring; ++a) {

@@ -14,6 +14,9 @@ struct TriangleMesh {
   std::vector<Vec2> uvs;                // empty, or one per position
   std::vector<uint32_t> indices;        // three per triangle, into positions
   std::vector<int32_t> face_material;   // empty, or one per triangle (index into the file's materials, -1 none)
+  // Closed tubes that stand for thin curves (geometry/curve.h), their vertex normals pointing
+  // out: rays that leave a fibre's model (Hair) into the tube pass its back faces.
+  bool fibres = false;
 
   size_t triangle_count() const { return indices.size() / 3; }
 };

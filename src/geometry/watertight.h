@@ -31,9 +31,10 @@ struct RayShear {
 };
 
 // Tests ray (o, sheared by `sh`) against triangle (p0, p1, p2) for t in (0, t_max). On a hit,
-// writes t and the barycentrics (b1, b2) of p1 and p2.
+// writes t and the barycentrics (b1, b2) of p1 and p2. det > 0 when the ray meets the side
+// that the winding's normal (p1 - p0) x (p2 - p0) faces; front_only misses the other side.
 inline bool intersect_triangle(Vec3 o, const RayShear& sh, float t_max, Vec3 p0, Vec3 p1, Vec3 p2,
-                               float& t_out, Vec2& b_out) {
+                               float& t_out, Vec2& b_out, bool front_only = false) {
   const Vec3 pa = p0 - o, pb = p1 - o, pc = p2 - o;
   const float a[3] = {pa.x, pa.y, pa.z}, b[3] = {pb.x, pb.y, pb.z}, c[3] = {pc.x, pc.y, pc.z};  // as in RayShear
   float ax = a[sh.kx] - sh.sx * a[sh.kz], ay = a[sh.ky] - sh.sy * a[sh.kz];
@@ -49,7 +50,7 @@ inline bool intersect_triangle(Vec3 o, const RayShear& sh, float t_max, Vec3 p0,
   }
   if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) return false;
   float det = u + v + w;
-  if (det == 0) return false;
+  if (det == 0 || (front_only && det < 0)) return false;
   float az = sh.sz * a[sh.kz], bz = sh.sz * b[sh.kz], cz = sh.sz * c[sh.kz];
   float tt = u * az + v * bz + w * cz;
   if (det < 0 ? (tt >= 0 || tt < t_max * det) : (tt <= 0 || tt > t_max * det)) return false;

@@ -10,7 +10,8 @@ namespace {
 
 // Every type read_brdf knows, for the message about an unknown one ("mix" is read by the scene).
 constexpr const char* kTypes =
-    "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic, coated, diffuse_transmission, mix or interface";
+    "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic, coated, diffuse_transmission, hair, mix or "
+    "interface";
 
 // Fails at the second of two keys that must not both be given.
 void exclusive(JsonObject& o, const char* a, const char* b) {
@@ -118,6 +119,34 @@ Brdf read_coated(JsonObject& o) {
   return c;
 }
 
+// A fibre (materials/hair.h): its absorption given as "sigma_a", as the colour "reflectance",
+// or as melanin concentrations ("eumelanin", "pheomelanin"; by default eumelanin 1.3, brown).
+Hair read_hair(JsonObject& o) {
+  const float eta = float(o.number("eta", 1.55, 0, 10));
+  if (!(eta > 0)) o.at("eta").fail("the index of refraction must be positive");
+  auto roughness = [&](const char* key) {
+    const float b = float(o.number(key, 0.3, 0, 1));
+    if (!(b > 0)) o.at(key).fail(fmt::format("{} must be positive (at most 1)", key));
+    return b;
+  };
+  const float beta_m = roughness("beta_m"), beta_n = roughness("beta_n");
+  const float alpha = float(o.number("alpha", 2, -90, 90));
+  const bool melanin = o.has("eumelanin") || o.has("pheomelanin");
+  if (int(o.has("sigma_a")) + int(o.has("reflectance")) + int(melanin) > 1)
+    o.path().fail("give one of \"sigma_a\", \"reflectance\", or \"eumelanin\" and \"pheomelanin\"");
+  Rgb sigma_a;
+  if (o.has("sigma_a")) {
+    sigma_a = o.rgb("sigma_a", 0, 1e30f);
+  } else if (o.has("reflectance")) {
+    sigma_a = Hair::sigma_a_from_colour(o.rgb("reflectance", 0, 1), beta_n);
+  } else {
+    const float eu = float(o.number("eumelanin", melanin ? 0 : 1.3, 0, 1e6));
+    const float pheo = float(o.number("pheomelanin", 0, 0, 1e6));
+    sigma_a = Hair::sigma_a_from_melanin(eu, pheo);
+  }
+  return Hair(sigma_a, eta, beta_m, beta_n, alpha);
+}
+
 }  // namespace
 
 Brdf read_brdf(JsonObject& o, const std::string& type) {
@@ -154,6 +183,7 @@ Brdf read_brdf(JsonObject& o, const std::string& type) {
     return Plastic(albedo, eta, read_distribution(o, 0));
   }
   if (type == "coated") return read_coated(o);
+  if (type == "hair") return read_hair(o);
   if (type == "diffuse_transmission") {
     DiffuseTransmission d;
     d.reflectance = o.rgb("reflectance", d.reflectance, 0, 1);

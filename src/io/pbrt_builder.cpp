@@ -390,7 +390,7 @@ int64_t PbrtBuilder::build_object(const ObjectDefinition& def) {
   object.name = def.name;
   std::swap(object.shapes, m_scene.shapes);
   std::swap(object.meshes, m_scene.meshes);
-  std::map<uint32_t, CurveBatch> world_curves;
+  std::map<std::pair<uint32_t, bool>, CurveBatch> world_curves;
   std::swap(world_curves, m_curves);
   build_recorded(def, nullptr);
   flush_curves();

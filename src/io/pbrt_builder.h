@@ -173,14 +173,15 @@ class PbrtBuilder : public PbrtTarget {
   void add_mesh(TriangleMesh m, std::vector<float> power_area, const ShapeTarget& t, const FileLoc& loc,
                 const std::string& what);
 
-  // Curves (tessellated): the curves of each material that do not emit gather in one mesh,
-  // added at the end, so that a head of hair is one mesh and not thousands.
+  // Curves (tessellated): the curves of each material that do not emit gather in one mesh (one
+  // of tubes, one of ribbons), added at the end, so that a head of hair is one mesh and not
+  // thousands.
   void add_curve(Directive& d, const ShapeTarget& t, const Transform& ctm, bool reverse);
   struct CurveBatch {
     TriangleMesh mesh;
     FileLoc loc;  // of its first curve
   };
-  std::map<uint32_t, CurveBatch> m_curves;
+  std::map<std::pair<uint32_t, bool>, CurveBatch> m_curves;  // by material and ribbon
   void flush_curves();
 
   // The scene material `material` with pbrt's shape alpha (Material::set_alpha), made once.

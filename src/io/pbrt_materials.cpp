@@ -311,37 +311,32 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     return add(m);
   }
   if (type == "hair") {
-    // pbrt-v4's hair BSDF (Chiang et al. 2016, "A Practical and Controllable Hair and Fur Model
-    // for Production Path Tracing") is approximated by its colour under a rough coat of the
-    // fibre's index: tray's plastic, the coat's width the longitudinal roughness beta_m. The
-    // colour is `reflectance`, or the one Chiang et al.'s eq. 9 gives to the absorption
-    // sigma_a (their mapping from colour to absorption, inverted): exp(-sqrt(sigma_a) D(beta_n));
-    // sigma_a is given or made of melanin concentrations (pbrt's default: eumelanin 1.3).
-    const float beta_m = std::clamp(float_value(p, "beta_m", what).value_or(0.3f), 0.0f, 1.0f);
-    const float beta_n = std::clamp(float_value(p, "beta_n", what).value_or(0.3f), 0.0f, 1.0f);
+    // pbrt-v4's hair BSDF (materials/hair.h), on the tubes that tray makes of curves.
+    const float beta_m = float_value(p, "beta_m", what).value_or(0.3f);
+    const float beta_n = float_value(p, "beta_n", what).value_or(0.3f);
+    if (!(beta_m > 0 && beta_m <= 1)) pbrt_error(loc, fmt::format("{}: beta_m must lie in (0, 1]", what));
+    if (!(beta_n > 0 && beta_n <= 1)) pbrt_error(loc, fmt::format("{}: beta_n must lie in (0, 1]", what));
     const float eta = float_value(p, "eta", what).value_or(1.55f);
-    if (!(eta > 0)) pbrt_error(loc, fmt::format("{}: eta must be positive", what));
-    p.find("alpha");  // the scales' tilt: no counterpart
-    Rgb colour;
-    std::optional<Rgb> sigma_a = spectrum(p, "sigma_a", SpectrumUse::kUnbounded, what);
-    if (!sigma_a && p.find("reflectance")) {
-      colour = spectrum_or(p, "reflectance", Rgb(0.5f), SpectrumUse::kAlbedo, what);
+    if (!(eta > 0) || !std::isfinite(eta)) pbrt_error(loc, fmt::format("{}: eta must be positive", what));
+    const float alpha = float_value(p, "alpha", what).value_or(2.0f);
+    if (!(std::fabs(alpha) <= 90)) pbrt_error(loc, fmt::format("{}: alpha must lie in [-90, 90] degrees", what));
+    Rgb sigma_a;
+    bool textured_colour = false;
+    if (std::optional<Rgb> given = spectrum(p, "sigma_a", SpectrumUse::kUnbounded, what)) {
+      sigma_a = Rgb(std::max(given->r, 0.0f), std::max(given->g, 0.0f), std::max(given->b, 0.0f));
+    } else if (p.find("reflectance")) {
+      sigma_a = Hair::sigma_a_from_colour(spectrum_or(p, "reflectance", Rgb(0.5f), SpectrumUse::kAlbedo, what), beta_n);
+      textured_colour = true;
     } else {
-      if (!sigma_a) {
-        const bool given = p.find("eumelanin") || p.find("pheomelanin");
-        const float eu = float_value(p, "eumelanin", what).value_or(given ? 0.0f : 1.3f);
-        const float pheo = float_value(p, "pheomelanin", what).value_or(0.0f);
-        if (eu < 0 || pheo < 0) pbrt_error(loc, fmt::format("{}: melanin concentrations must not be negative", what));
-        // Absorption per unit concentration (d'Eon et al. 2011, as in pbrt).
-        sigma_a = Rgb(0.419f, 0.697f, 1.37f) * eu + Rgb(0.187f, 0.4f, 1.05f) * pheo;
-      }
-      const float b = beta_n, d = 5.969f - 0.215f * b + 2.532f * b * b - 10.73f * b * b * b + 5.574f * b * b * b * b +
-                                  0.245f * b * b * b * b * b;
-      auto channel = [&](float s) { return std::exp(-std::sqrt(std::max(s, 0.0f)) * d); };
-      colour = Rgb(channel(sigma_a->r), channel(sigma_a->g), channel(sigma_a->b));
+      const bool given = p.find("eumelanin") || p.find("pheomelanin");
+      const float eu = float_value(p, "eumelanin", what).value_or(given ? 0.0f : 1.3f);
+      const float pheo = float_value(p, "pheomelanin", what).value_or(0.0f);
+      if (!(eu >= 0 && pheo >= 0) || !std::isfinite(eu + pheo)) pbrt_error(loc, fmt::format("{}: melanin concentrations must not be negative", what));
+      sigma_a = Hair::sigma_a_from_melanin(eu, pheo);
     }
-    approx("the hair model is approximated by its colour under a rough coating (tray's plastic)");
-    return add(Material(Plastic(colour, eta, TrowbridgeReitz{std::max(beta_m, 1e-3f), std::max(beta_m, 1e-3f)})));
+    Material m(Hair(sigma_a, eta, beta_m, beta_n, alpha));
+    if (textured_colour) bind(m, 0, TextureBinding::kReflectance, "reflectance");
+    return add(m);
   }
   if (type == "subsurface") {
     // A dielectric boundary around a homogeneous medium, traced by the volumetric path tracer:

@@ -500,14 +500,19 @@ void PbrtBuilder::add_curve(Directive& d, const ShapeTarget& t, const Transform&
   m_diag.warn(d.loc, c.ribbon ? fmt::format("{}: tray has no curves; each ribbon becomes a strip of triangles", what)
                               : fmt::format("{}: tray has no curves; each {} curve becomes a tube of {} sides", what, type, kCurveTubeSides));
   TriangleMesh m = tessellate_curve(c, rings);
-  to_world(m, ctm, false, reverse);
+  // A tube's normals keep pointing out (its back faces are then its inside, which fibres pass):
+  // pbrt's orientation matters only to the side an emitting curve lights.
+  const bool turn = reverse && (c.ribbon || t.light);
+  to_world(m, ctm, !c.ribbon && ctm.swaps_handedness(), turn);  // a tube's winding faces out too
+  if (turn) m.fibres = false;
   if (t.light) {
     m_primitives -= triangles;  // add_mesh counts them
     add_mesh(std::move(m), {}, t, d.loc, what);
     return;
   }
-  CurveBatch& batch = m_curves[t.material];
+  CurveBatch& batch = m_curves[{t.material, c.ribbon}];
   if (batch.mesh.positions.empty()) batch.loc = d.loc;
+  batch.mesh.fibres = m.fibres;
   const uint32_t base = uint32_t(batch.mesh.positions.size());
   batch.mesh.positions.insert(batch.mesh.positions.end(), m.positions.begin(), m.positions.end());
   batch.mesh.normals.insert(batch.mesh.normals.end(), m.normals.begin(), m.normals.end());
@@ -516,9 +521,9 @@ void PbrtBuilder::add_curve(Directive& d, const ShapeTarget& t, const Transform&
 }
 
 void PbrtBuilder::flush_curves() {
-  for (auto& [material, batch] : m_curves) {
+  for (auto& [key, batch] : m_curves) {
     m_primitives -= batch.mesh.triangle_count();  // counted as each curve came; add_mesh counts them again
-    add_mesh(std::move(batch.mesh), {}, ShapeTarget{material, nullptr}, batch.loc, "Shape \"curve\"");
+    add_mesh(std::move(batch.mesh), {}, ShapeTarget{key.first, nullptr}, batch.loc, "Shape \"curve\"");
   }
   m_curves.clear();
 }

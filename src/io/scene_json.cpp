@@ -756,6 +756,7 @@ struct Loader {
     const JsonPath sp = o.at("strands");
     if (!strands.is_array() || strands.empty()) sp.fail("expected an array of strands, each an array of control points");
     TriangleMesh out;
+    out.fibres = true;
     for (size_t i = 0; i < strands.size(); ++i) {
       const Json& pts = strands[i];
       if (!pts.is_array()) sp.index(i).fail("expected an array of control points");
@@ -818,6 +819,7 @@ struct Loader {
     }
     if (t.swaps_handedness() != flip)
       for (size_t i = 0; i + 2 < m.geom.indices.size(); i += 3) std::swap(m.geom.indices[i + 1], m.geom.indices[i + 2]);
+    if (flip) m.geom.fibres = false;  // tubes turned inside out: no longer seen from outside only
     DroppedTriangles dropped = remove_degenerate_triangles(m.geom);
     if (dropped.total())
       warn(file_path, 0, fmt::format("{}: in world space, {} skipped", at.path, dropped.describe()));

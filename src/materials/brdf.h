@@ -22,6 +22,7 @@
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
 #include "materials/diffuse_transmission.h"
+#include "materials/hair.h"
 #include "materials/lambertian.h"
 #include "materials/mirror.h"
 #include "materials/oren_nayar.h"
@@ -49,9 +50,11 @@ static_assert(BrdfModel<RoughDielectric>);
 static_assert(BrdfModel<Plastic>);
 static_assert(BrdfModel<DiffuseTransmission>);
 static_assert(BrdfModel<Coated>);
+static_assert(BrdfModel<Hair>);
 
 using Brdf =
-    std::variant<Lambertian, Phong, OrenNayar, Mirror, Dielectric, Conductor, RoughDielectric, Plastic, DiffuseTransmission, Coated>;
+    std::variant<Lambertian, Phong, OrenNayar, Mirror, Dielectric, Conductor, RoughDielectric, Plastic, DiffuseTransmission, Coated,
+                 Hair>;
 
 // The Lambertian model, the most common by far, is tested first: the test is a predictable
 // branch and lets the compiler inline it, where the variant's dispatch is an indirect call.

@@ -44,6 +44,10 @@ void Material::update_selection() {
         m_components[i].brdf);
     if (d && d->alpha_x != d->alpha_y) m_anisotropic = true;
   }
+  // A fibre's model reads its direction from the frame's first axis (materials/hair.h).
+  m_fibre = std::any_of(m_components.begin(), m_components.begin() + m_count,
+                        [](const MaterialComponent& c) { return std::holds_alternative<Hair>(c.brdf); });
+  if (m_fibre) m_anisotropic = true;
 }
 
 Rgb Material::albedo_estimate() const {

@@ -54,6 +54,10 @@ class Material {
   // its BRDF then depends on the frame's orientation around the normal, which follows the
   // surface's dp/du (Scene::tangent).
   bool is_anisotropic() const { return m_anisotropic; }
+  // True when some component is a fibre (Hair): the frame's first axis is then the fibre's
+  // direction, dp/du, as for anisotropic models, and on the closed tubes that stand for curves
+  // rays pass the back faces (SceneGeometry), so that light crossing a fibre leaves it at once.
+  bool is_fibre() const { return m_fibre; }
   // Directional albedo estimate of the whole material, sum_i w_i a_i.
   Rgb albedo_estimate() const;
   // True when the material reflects nothing (a pure emitter, say).
@@ -114,6 +118,7 @@ class Material {
   bool m_all_delta = false;
   bool m_all_diffuse = false;
   bool m_anisotropic = false;
+  bool m_fibre = false;
   bool m_interface = false;
   int m_binding_count = 0;
   int32_t m_normal_map = -1;

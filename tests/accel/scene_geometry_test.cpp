@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "accel/bvh.h"
+#include "geometry/curve.h"
 #include "scene/mesh.h"
 
 namespace tray {
@@ -37,6 +39,64 @@ TEST(SceneGeometry, EveryPrimitiveIsFoundInItsMesh) {
       }
     EXPECT_EQ(prim, g.count());
   }
+}
+
+// A straight curve along x of width 0.2 through the origin's (y, z) plane, as a tube or as a
+// ribbon facing +z, with material 0.
+Mesh curve_mesh(bool ribbon) {
+  CurveDesc c;
+  c.bezier = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(3, 0, 0)};
+  c.width0 = c.width1 = 0.2f;
+  c.ribbon = ribbon;
+  if (ribbon) c.normals = {Vec3(0, 0, 1), Vec3(0, 0, 1)};
+  Mesh m;
+  m.geom = tessellate_curve(c, curve_rings(c));
+  return m;
+}
+
+// Whether any primitive is hit by (o, d), by every primitive's own test and by the BVH.
+bool hit_any(const SceneGeometry& g, const Bvh& bvh, Vec3 o, Vec3 d, float* t = nullptr) {
+  const Ray ray{o, d, kInfinity};
+  Hit h, best{kInfinity, 0, {}};
+  bool any = false;
+  for (uint32_t p = 0; p < g.count(); ++p)
+    if (g.intersect(p, Ray{o, d, best.t}, h)) any = true, best = h;
+  Hit hb;
+  EXPECT_EQ(bvh.intersect(ray, hb), any);
+  EXPECT_EQ(bvh.occluded(ray), any);
+  if (any) EXPECT_EQ(hb.t, best.t);
+  if (t) *t = best.t;
+  return any;
+}
+
+// Light that a fibre's model sends into its tube leaves it: rays pass the tube's back faces
+// when its material is a fibre's, and only then; a ribbon has no inside and is hit from both
+// sides.
+TEST(SceneGeometry, FibreTubesPassRaysFromInside) {
+  const std::vector<Material> materials = {Material(Hair(Rgb(0.5f))), Material(Lambertian{Rgb(0.5f)})};
+  for (uint32_t material : {0u, 1u}) {
+    std::vector<Mesh> meshes = {curve_mesh(false)};
+    meshes[0].material = material;
+    ASSERT_TRUE(meshes[0].geom.fibres);
+    SceneGeometry g({}, meshes, materials);
+    Bvh bvh;
+    bvh.build(g);
+    float t = 0;
+    ASSERT_TRUE(hit_any(g, bvh, Vec3(1.5f, 0.01f, 5), Vec3(0, 0, -1), &t)) << "the tube's outside is hit";
+    EXPECT_NEAR(t, 5 - 0.1f, 0.02f);
+    // From just inside the top of the tube, down through it.
+    const bool back = hit_any(g, bvh, Vec3(1.5f, 0.01f, 0.05f), Vec3(0, 0, -1));
+    EXPECT_EQ(back, material == 1) << "material " << material;
+    // Along a chord from inside, toward the light above: the same.
+    EXPECT_EQ(hit_any(g, bvh, Vec3(1.5f, 0, 0), normalize(Vec3(0, 1, 1))), material == 1);
+  }
+  std::vector<Mesh> meshes = {curve_mesh(true)};
+  EXPECT_FALSE(meshes[0].geom.fibres);
+  SceneGeometry g({}, meshes, materials);
+  Bvh bvh;
+  bvh.build(g);
+  EXPECT_TRUE(hit_any(g, bvh, Vec3(1.5f, 0, 5), Vec3(0, 0, -1)));
+  EXPECT_TRUE(hit_any(g, bvh, Vec3(1.5f, 0, -5), Vec3(0, 0, 1)));
 }
 
 }  // namespace

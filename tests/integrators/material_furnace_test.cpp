@@ -44,6 +44,29 @@ TEST(MaterialFurnace, MixOfDiffuseAndMirror) {
                    "mix");
 }
 
+// Fibres that absorb nothing: strands of curves (tubes, their frames along the strands, their
+// back faces passed by light that crosses a fibre) across the view, of several roughnesses.
+TEST(MaterialFurnace, LosslessHair) {
+  for (const char* roughness : {R"("beta_m": 0.2, "beta_n": 0.3)", R"("beta_m": 0.6, "beta_n": 0.8)"}) {
+    const std::string json = fmt::format(R"({{
+      "render": {{"resolution": [24, 24], "spp": 64, "max_depth": 64, "seed": 5, "rr_depth": 16}},
+      "camera": {{"fov": 30, "look_at": {{"eye": [0, 0, 5], "target": [0, 0, 0]}}}},
+      "materials": [{{"name": "m", "type": "hair", "sigma_a": 0, {}}}],
+      "shapes": [{{"type": "curves", "width": 0.3, "material": "m", "strands": [
+          [[-3, -0.2, 0], [-1, -0.2, 0.3], [1, -0.2, -0.3], [3, -0.2, 0]],
+          [[-3, 0.15, 0.2], [-1, 0.15, -0.1], [1, 0.15, 0.1], [3, 0.15, -0.2]]]}}],
+      "lights": [{{"type": "infinite", "radiance": 1}}]
+    }})", roughness);
+    Film film = test::render_json(json);
+    std::vector<double> v;
+    for (int y = 9; y < 15; ++y)
+      for (int x = 4; x < 20; ++x) v.push_back(test::pixel_mean(film, x, y, 1));
+    auto [m, se] = test::mean_se(v);
+    EXPECT_GT(se, 0) << "the strands are in view";
+    EXPECT_NEAR(m, 1.0, 5 * se + 2e-3) << roughness << ": standard error " << se;
+  }
+}
+
 // A sphere of a diffuse sheet (reflectance R, transmittance T) in the uniform environment: the
 // inside of its shell sees L_in = R L_in + T (the environment seen through the shell), so
 // L_in = T / (1 - R), and the outside sends R + T L_in = R + T^2 / (1 - R) toward the camera.

@@ -460,8 +460,8 @@ TEST_F(PbrtScene, TessellatedSphereKeepsItsSizeAndFacesOutward) {
   }
 }
 
-// Curves become tubes (flat and cylinder) and ribbons, the curves of one material one mesh;
-// emitting curves keep meshes of their own. Their parameters are checked as pbrt checks them.
+// Curves become tubes (flat and cylinder) and ribbons, the tubes of one material one mesh and
+// its ribbons another; emitting curves keep meshes of their own. Their parameters are checked as pbrt checks them.
 TEST_F(PbrtScene, CurvesBecomeMeshes) {
   PbrtLoad l = load(R"(WorldBegin
 Material "diffuse"
@@ -476,18 +476,23 @@ AttributeBegin
   Shape "curve" "point3 P" [0 0 0  1 0 0  2 0 0  3 0 0]
 AttributeEnd
 )");
-  ASSERT_EQ(l.scene.meshes.size(), 3u) << "one mesh per material, and the emitter's own";
+  ASSERT_EQ(l.scene.meshes.size(), 4u) << "tubes and ribbons of each material, and the emitter's own";
   ASSERT_EQ(l.scene.lights.size(), 1u);
-  // Added as they come for emitters, at the end for the others (by material).
+  // Added as they come for emitters, at the end for the others (by material, tubes first).
   const Mesh& light = l.scene.meshes[0];
   const Mesh& diffuse = l.scene.meshes[1];
-  const Mesh& conductor = l.scene.meshes[2];
+  const Mesh& ribbon = l.scene.meshes[2];
+  const Mesh& conductor = l.scene.meshes[3];
   EXPECT_EQ(light.light, 0);
   EXPECT_NE(diffuse.material, conductor.material);
+  EXPECT_EQ(ribbon.material, diffuse.material);
+  EXPECT_TRUE(diffuse.geom.fibres && conductor.geom.fibres && light.geom.fibres);
+  EXPECT_FALSE(ribbon.geom.fibres);
   // A straight tube is one piece of 12 triangles; the bent B-spline more; the ribbon's
   // straight segment turns its normal, not its tangent: one piece, 2 triangles.
   EXPECT_EQ(conductor.geom.triangle_count(), 12u);
-  EXPECT_GT(diffuse.geom.triangle_count(), 12u + 12u + 2u);
+  EXPECT_GT(diffuse.geom.triangle_count(), 12u + 12u);
+  EXPECT_EQ(ribbon.geom.triangle_count(), 2u);
   // Width 1 by default: the hexagon's corners at 0.5 (pi / 6) / sin(pi / 6) from the axis,
   // which the transform moved to y = 5.
   for (Vec3 p : conductor.geom.positions) EXPECT_NEAR(std::hypot(p.y - 5, p.z), 0.5f * 1.0471976f, 1e-4f);
@@ -515,43 +520,80 @@ AttributeEnd
             std::string::npos);
   PbrtLoad n = load("WorldBegin\nShape \"curve\" \"point3 P\" [0 0 0 1 0 0 2 0 0 3 0 0] \"normal N\" [0 0 1 0 0 1]");
   EXPECT_NE(warning(n, "normals \"N\" only orient ribbons"), "");
+  // A tube's triangles and normals face out (its inside is what fibres pass), under a mirroring
+  // transform and a reversed orientation too; an emitting one's normals turn with
+  // ReverseOrientation (the side it lights).
+  PbrtLoad m = load(R"(WorldBegin
+Scale -1 1 1
+ReverseOrientation
+Shape "curve" "point3 P" [0 0 0  1 0 0  2 0 0  3 0 0]
+AreaLightSource "diffuse" "rgb L" [1 1 1]
+Shape "curve" "point3 P" [0 0 0  1 0 0  2 0 0  3 0 0]
+)");
+  ASSERT_EQ(m.scene.meshes.size(), 2u);
+  for (const Mesh& mesh : m.scene.meshes) {
+    const bool emits = mesh.light >= 0;
+    EXPECT_EQ(mesh.geom.fibres, !emits);
+    for (uint32_t f = 0; f < mesh.geom.triangle_count(); ++f) {
+      Vec3 a, b, c;
+      mesh.vertices(f, a, b, c);
+      const Vec3 centre = (a + b + c) / 3.0f, out(0, centre.y, centre.z);
+      if (!emits) EXPECT_GT(dot(cross(b - a, c - a), out), 0) << "triangle " << f;
+      const Vec3 n = mesh.geom.normals[mesh.geom.indices[3 * f]];
+      EXPECT_EQ(dot(n, out) > 0, !emits) << "normal of triangle " << f;
+    }
+  }
 }
 
 // Hair: its colour (given, or that of its absorption, given or made of melanin) under a
 // rough coat; pbrt's mapping from colour to absorption (Chiang et al. 2016, eq. 9) undoes it.
-TEST_F(PbrtScene, HairIsItsColourUnderACoat) {
+TEST_F(PbrtScene, HairIsTheFibreModel) {
   PbrtLoad l = load(R"(WorldBegin
 Material "hair"
 Shape "sphere"
-Material "hair" "rgb reflectance" [0.6 0.4 0.2] "float beta_m" 0.5
+Material "hair" "rgb reflectance" [0.6 0.4 0.2] "float beta_m" 0.5 "float alpha" 0
 Shape "sphere"
-Material "hair" "rgb sigma_a" [0.2 0.5 1.5] "float beta_n" 0.6
+Material "hair" "rgb sigma_a" [0.2 0.5 1.5] "float beta_n" 0.6 "float eta" 1.4
 Shape "sphere"
 Material "hair" "float pheomelanin" 0.5
 Shape "sphere"
 Material "hair" "float eumelanin" 0
 Shape "sphere"
+Texture "c" "spectrum" "checkerboard" "rgb tex1" [0.2 0.3 0.4] "rgb tex2" [0.8 0.7 0.6]
+Material "hair" "texture reflectance" "c"
+Shape "sphere"
 )");
-  ASSERT_EQ(l.scene.materials.size(), 5u);
-  auto plastic = [&](int i) { return std::get<Plastic>(l.scene.materials[size_t(i)].component(0).brdf); };
-  auto absorption = [](Rgb c, float b) {  // pbrt's SigmaAFromReflectance
-    const float d = 5.969f - 0.215f * b + 2.532f * b * b - 10.73f * b * b * b + 5.574f * b * b * b * b + 0.245f * b * b * b * b * b;
-    return Rgb(std::pow(std::log(c.r) / d, 2.0f), std::pow(std::log(c.g) / d, 2.0f), std::pow(std::log(c.b) / d, 2.0f));
-  };
+  ASSERT_EQ(l.scene.materials.size(), 6u);
+  auto hair = [&](int i) { return std::get<Hair>(l.scene.materials[size_t(i)].component(0).brdf); };
   auto expect_rgb = [](Rgb a, Rgb b, float tol) {
     EXPECT_NEAR(a.r, b.r, tol);
     EXPECT_NEAR(a.g, b.g, tol);
     EXPECT_NEAR(a.b, b.b, tol);
   };
-  expect_rgb(absorption(plastic(0).albedo(), 0.3f), Rgb(0.419f, 0.697f, 1.37f) * 1.3f, 1e-4f);  // pbrt's default eumelanin
-  EXPECT_LT(plastic(0).albedo().max(), 0.05f) << "dark brown";
-  EXPECT_NEAR(plastic(0).eta(), 1.55f, 1e-6f);
-  expect_rgb(plastic(1).albedo(), Rgb(0.6f, 0.4f, 0.2f), 1e-6f);
-  EXPECT_NEAR(plastic(1).distribution().alpha_x, 0.5f, 1e-6f);
-  expect_rgb(absorption(plastic(2).albedo(), 0.6f), Rgb(0.2f, 0.5f, 1.5f), 1e-4f);
-  expect_rgb(absorption(plastic(3).albedo(), 0.3f), Rgb(0.187f, 0.4f, 1.05f) * 0.5f, 1e-4f);
-  expect_rgb(plastic(4).albedo(), Rgb(1.0f), 1e-6f);  // no melanin: white
-  EXPECT_NE(warning(l, "the hair model is approximated"), "");
+  expect_rgb(hair(0).sigma_a(), Rgb(0.419f, 0.697f, 1.37f) * 1.3f, 1e-5f);  // pbrt's default eumelanin
+  EXPECT_NEAR(hair(0).eta(), 1.55f, 1e-6f);
+  EXPECT_NEAR(hair(0).beta_m(), 0.3f, 1e-6f);
+  expect_rgb(hair(1).sigma_a(), Hair::sigma_a_from_colour(Rgb(0.6f, 0.4f, 0.2f), 0.3f), 1e-6f);
+  EXPECT_NEAR(hair(1).beta_m(), 0.5f, 1e-6f);
+  expect_rgb(hair(2).sigma_a(), Rgb(0.2f, 0.5f, 1.5f), 1e-6f);
+  EXPECT_NEAR(hair(2).beta_n(), 0.6f, 1e-6f);
+  EXPECT_NEAR(hair(2).eta(), 1.4f, 1e-6f);
+  expect_rgb(hair(3).sigma_a(), Rgb(0.187f, 0.4f, 1.05f) * 0.5f, 1e-5f);
+  expect_rgb(hair(4).sigma_a(), Rgb(0.0f), 0);  // no melanin: a clear fibre
+  // A textured colour sets the absorption at each point.
+  const Material& textured = l.scene.materials[5];
+  ASSERT_EQ(textured.binding_count(), 1);
+  EXPECT_EQ(textured.binding(0).param, TextureBinding::kReflectance);
+  const TexturePoint q(Vec2(0.25f, 0.75f));
+  const Material at = textured.at(q, l.scene.textures);
+  const Rgb colour = eval_texture(l.scene.textures[textured.binding(0).texture], q);
+  EXPECT_GT(colour.g, 0.25f);
+  expect_rgb(std::get<Hair>(at.component(0).brdf).sigma_a(), Hair::sigma_a_from_colour(colour, 0.3f), 1e-6f);
+  for (const Material& m : l.scene.materials) EXPECT_TRUE(m.is_fibre() && m.is_anisotropic());
+  EXPECT_EQ(warning(l, "hair"), "");
+  for (const char* bad : {"\"float beta_m\" 0", "\"float beta_n\" 1.5", "\"float eta\" -1", "\"float alpha\" 100",
+                          "\"float eumelanin\" -1"})
+    EXPECT_NE(error(std::string("WorldBegin\nMaterial \"hair\" ") + bad + "\nShape \"sphere\"").find("Material \"hair\""), std::string::npos) << bad;
 }
 
 TEST_F(PbrtScene, MeshErrorsAndWarnings) {

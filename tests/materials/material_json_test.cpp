@@ -131,6 +131,26 @@ TEST(MaterialJson, Coated) {
   EXPECT_NE(error(R"({"type": "coated", "base": "conductor", "metal": "Au", "conductor_k": 1})").find("not both"), std::string::npos);
 }
 
+TEST(MaterialJson, Hair) {
+  auto d = std::get<Hair>(read(R"({"type": "hair"})"));
+  EXPECT_EQ(d.sigma_a(), Hair::sigma_a_from_melanin(1.3f, 0));
+  EXPECT_FLOAT_EQ(d.eta(), 1.55f);
+  EXPECT_FLOAT_EQ(d.beta_m(), 0.3f);
+  EXPECT_FLOAT_EQ(d.beta_n(), 0.3f);
+  auto w = std::get<Hair>(read(R"({"type": "hair", "reflectance": [0.8, 0.5, 0.2], "beta_m": 0.2, "beta_n": 0.6, "eta": 1.4, "alpha": 0})"));
+  EXPECT_EQ(w.sigma_a(), Hair::sigma_a_from_colour(Rgb(0.8f, 0.5f, 0.2f), 0.6f));
+  EXPECT_FLOAT_EQ(w.beta_m(), 0.2f);
+  EXPECT_FLOAT_EQ(w.eta(), 1.4f);
+  EXPECT_EQ(std::get<Hair>(read(R"({"type": "hair", "sigma_a": [0.1, 0.2, 0.3]})")).sigma_a(), Rgb(0.1f, 0.2f, 0.3f));
+  EXPECT_EQ(std::get<Hair>(read(R"({"type": "hair", "pheomelanin": 2})")).sigma_a(), Hair::sigma_a_from_melanin(0, 2));
+  EXPECT_NE(error(R"({"type": "hair", "beta_m": 0})").find("materials[0].beta_m"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "hair", "beta_n": 2})").find("materials[0].beta_n"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "hair", "alpha": 95})").find("materials[0].alpha"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "hair", "sigma_a": -1})").find("materials[0].sigma_a"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "hair", "reflectance": 0.5, "eumelanin": 1})").find("give one of"), std::string::npos);
+  EXPECT_NE(error(R"({"type": "hair", "roughness": 0.5})").find("materials[0].roughness"), std::string::npos);
+}
+
 TEST(MaterialJson, UnknownTypeListsTheKnownOnes) {
   std::string e = error(R"({"type": "velvet"})");
   EXPECT_NE(e.find("materials[0].type"), std::string::npos) << e;
