@@ -50,9 +50,9 @@ class Material {
   bool is_delta() const { return m_all_delta; }
   // True when every component is a diffuse lobe (for the diffuse-bounce account).
   bool is_diffuse() const { return m_all_diffuse; }
-  // True when some component's microfacets have different widths along the two tangent axes:
-  // its BRDF then depends on the frame's orientation around the normal, which follows the
-  // surface's dp/du (Scene::tangent).
+  // True when some component's microfacets have different widths along the two tangent axes,
+  // or some component is a fibre: its BRDF then depends on the frame's orientation around the
+  // normal, which follows the surface's dp/du (Scene::tangent).
   bool is_anisotropic() const { return m_anisotropic; }
   // True when some component is a fibre (Hair): the frame's first axis is then the fibre's
   // direction, dp/du, as for anisotropic models, and on the closed tubes that stand for curves
