@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "io/pbrt_spectrum.h"
 
 namespace fs = std::filesystem;
 
@@ -284,8 +285,8 @@ void PbrtBuilder::world_begin(Directive& d) {
 void PbrtBuilder::world_end(Directive&) {}
 
 void PbrtBuilder::color_space(Directive& d) {
-  if (d.strings[0] != "srgb")
-    m_diag.warn(d.loc, fmt::format("ColorSpace \"{}\": tray works in linear sRGB; RGB values are read as sRGB", d.strings[0]));
+  if (!rgb_color_space(d.strings[0]))
+    pbrt_error(d.loc, fmt::format("ColorSpace \"{}\" is not known (expected \"srgb\", \"rec2020\", \"dci-p3\" or \"aces2065-1\")", d.strings[0]));
   m_gs.color_space = d.strings[0];
 }
 

@@ -128,6 +128,79 @@ constexpr Illuminant kIlluminants[] = {
 
 Rgb xyz_to_linear_srgb(const Xyz& c) { return raw_srgb(c); }
 
+namespace {
+
+using Mat3 = std::array<std::array<double, 3>, 3>;
+
+Mat3 multiply(const Mat3& a, const Mat3& b) {
+  Mat3 m{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) m[i][j] += a[i][k] * b[k][j];
+  return m;
+}
+std::array<double, 3> apply(const Mat3& m, const std::array<double, 3>& v) {
+  return {m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2], m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
+          m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2]};
+}
+Mat3 inverse(const Mat3& m) {
+  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  Mat3 r;
+  r[0] = {(m[1][1] * m[2][2] - m[1][2] * m[2][1]) / det, (m[0][2] * m[2][1] - m[0][1] * m[2][2]) / det,
+          (m[0][1] * m[1][2] - m[0][2] * m[1][1]) / det};
+  r[1] = {(m[1][2] * m[2][0] - m[1][0] * m[2][2]) / det, (m[0][0] * m[2][2] - m[0][2] * m[2][0]) / det,
+          (m[0][2] * m[1][0] - m[0][0] * m[1][2]) / det};
+  r[2] = {(m[1][0] * m[2][1] - m[1][1] * m[2][0]) / det, (m[0][1] * m[2][0] - m[0][0] * m[2][1]) / det,
+          (m[0][0] * m[1][1] - m[0][1] * m[1][0]) / det};
+  return r;
+}
+std::array<double, 3> xyz_of(Vec2 xy) { return {double(xy.x) / xy.y, 1.0, (1.0 - xy.x - xy.y) / xy.y}; }
+
+// RGB to XYZ of a space: its primaries' XYZ as columns, scaled so that (1, 1, 1) is its white
+// of luminance 1.
+Mat3 rgb_to_xyz(const RgbColorSpace& cs) {
+  Mat3 p;
+  const std::array<double, 3> cols[3] = {xyz_of(cs.r), xyz_of(cs.g), xyz_of(cs.b)};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) p[i][j] = cols[j][i];
+  const std::array<double, 3> s = apply(inverse(p), xyz_of(cs.white));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) p[i][j] *= s[j];
+  return p;
+}
+
+// The Bradford cone response (Lam 1985) and the von Kries scaling between two whites in it.
+Mat3 bradford(Vec2 from, Vec2 to) {
+  const Mat3 b = {{{0.8951, 0.2664, -0.1614}, {-0.7502, 1.7135, 0.0367}, {0.0389, -0.0685, 1.0296}}};
+  const auto s = apply(b, xyz_of(from)), d = apply(b, xyz_of(to));
+  const Mat3 scale = {{{d[0] / s[0], 0, 0}, {0, d[1] / s[1], 0}, {0, 0, d[2] / s[2]}}};
+  return multiply(inverse(b), multiply(scale, b));
+}
+
+const RgbColorSpace kSrgb{{0.64f, 0.33f}, {0.30f, 0.60f}, {0.15f, 0.06f}, {0.3127f, 0.3290f}, true};
+
+}  // namespace
+
+std::optional<RgbColorSpace> rgb_color_space(std::string_view name) {
+  if (name == "srgb") return kSrgb;
+  if (name == "rec2020") return RgbColorSpace{{0.708f, 0.292f}, {0.170f, 0.797f}, {0.131f, 0.046f}, {0.3127f, 0.3290f}};
+  if (name == "dci-p3") return RgbColorSpace{{0.680f, 0.320f}, {0.265f, 0.690f}, {0.150f, 0.060f}, {0.3127f, 0.3290f}};
+  if (name == "aces2065-1") return RgbColorSpace{{0.7347f, 0.2653f}, {0.0f, 1.0f}, {0.0001f, -0.077f}, {0.32168f, 0.33767f}};
+  return std::nullopt;
+}
+
+Rgb to_linear_srgb(Rgb c, const RgbColorSpace& cs, bool light) {
+  if (cs.is_srgb) return c;
+  Mat3 m = rgb_to_xyz(cs);
+  if (!light) m = multiply(bradford(cs.white, kSrgb.white), m);
+  m = multiply(inverse(rgb_to_xyz(kSrgb)), m);
+  const auto v = apply(m, {c.r, c.g, c.b});
+  // Rounding would leave a white's channels a few ulps past 1, which reflectances may not be.
+  auto snap = [](double x) { return std::fabs(x - 1) < 1e-6 ? 1.0f : std::fabs(x) < 1e-9 ? 0.0f : float(x); };
+  return {snap(v[0]), snap(v[1]), snap(v[2])};
+}
+
 Vec2 chromaticity(const Xyz& c) {
   double s = c.x + c.y + c.z;
   return s > 0 ? Vec2(float(c.x / s), float(c.y / s)) : Vec2(0, 0);

@@ -69,4 +69,22 @@ struct NamedSpectrum {
 };
 std::optional<NamedSpectrum> named_spectrum(std::string_view name);
 
+// pbrt-v4's RGB colour spaces (its ColorSpace directive): the xy chromaticities of their
+// primaries and of their illuminant's white. "srgb" (Rec. 709 primaries, D65), "rec2020"
+// (ITU-R BT.2020, D65), "dci-p3" (DCI-P3 primaries, D65, as pbrt-v4 defines it) and
+// "aces2065-1" (ACES AP0 primaries, the ACES white near D60; SMPTE ST 2065-1).
+struct RgbColorSpace {
+  Vec2 r, g, b, white;
+  bool is_srgb = false;
+};
+std::optional<RgbColorSpace> rgb_color_space(std::string_view name);
+
+// A colour given in colour space `cs` as tray's linear sRGB. A reflectance (or any unitless
+// colour) keeps its white: through XYZ with the white of cs adapted to D65 by the Bradford
+// transform (Lam 1985), as pbrt-v4's RGB reflectance spectra are white for (1, 1, 1) in every
+// space. A light is not adapted: white light of cs is its illuminant's colour (a slightly warm
+// white for ACES), as pbrt-v4 multiplies an RGB light's spectrum by the space's illuminant.
+// Colours outside sRGB's gamut have negative channels.
+Rgb to_linear_srgb(Rgb c, const RgbColorSpace& cs, bool light);
+
 }  // namespace tray

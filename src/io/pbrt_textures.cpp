@@ -51,6 +51,15 @@ Rgb PbrtBuilder::spectrum_of(const Param& p, SpectrumUse use, const std::string&
     case ParamType::kRgb:
       if (p.numbers.size() != 3) pbrt_error(p.loc, fmt::format("\"{}\" needs 3 numbers, not {}", p.declaration(), p.numbers.size()));
       c = Rgb(float(p.numbers[0]), float(p.numbers[1]), float(p.numbers[2]));
+      if (m_gs.color_space != "srgb") {
+        // Given in the ColorSpace of the graphics state; tray works in linear sRGB.
+        c = to_linear_srgb(c, *rgb_color_space(m_gs.color_space), use == SpectrumUse::kIlluminant);
+        if (use != SpectrumUse::kAlbedo && std::min({c.r, c.g, c.b}) < 0 && std::min({p.numbers[0], p.numbers[1], p.numbers[2]}) >= 0) {
+          m_diag.warn(p.loc, fmt::format("{}: \"{}\" in {} lies outside sRGB's gamut; its negative channels are clamped to 0", what, p.name,
+                                         m_gs.color_space));
+          c = Rgb(std::max(c.r, 0.0f), std::max(c.g, 0.0f), std::max(c.b, 0.0f));
+        }
+      }
       break;
     case ParamType::kBlackbody:
       if (!(p.numbers[0] > 0)) pbrt_error(p.loc, "a blackbody temperature must be positive (in kelvin)");

@@ -1328,9 +1328,76 @@ TEST_F(PbrtScene, OptionsAndMedia) {
                     "ColorSpace \"aces2065-1\"\nWorldBegin\nMediumInterface \"fog\" \"\"\n");
   EXPECT_EQ(l.scene.settings.seed, 42u);
   EXPECT_NE(warning(l, "scene.pbrt:2: warning: Option \"bool wavefront\" is not supported"), "");
-  EXPECT_NE(warning(l, "scene.pbrt:4: warning: ColorSpace \"aces2065-1\""), "");
+  EXPECT_EQ(warning(l, "ColorSpace"), "");
   EXPECT_EQ(warning(l, "edium"), "");
   EXPECT_EQ(l.scene.media.size(), 1u);
+}
+
+// RGB values in another ColorSpace become linear sRGB: reflectances keep their white (adapted
+// to D65), lights keep their space's illuminant (ACES's white is warmer than D65); the space
+// is part of the graphics state, and an unknown one is an error.
+TEST_F(PbrtScene, ColorSpacesConvertToSrgb) {
+  PbrtLoad l = load(R"(WorldBegin
+AttributeBegin
+  ColorSpace "aces2065-1"
+  Material "diffuse" "rgb reflectance" [1 1 1]
+  Shape "sphere"
+  Material "diffuse" "rgb reflectance" [0.2 0.3 0.1]
+  Shape "sphere"
+  LightSource "point" "rgb I" [1 1 1]
+AttributeEnd
+Material "diffuse" "rgb reflectance" [0.2 0.3 0.1]
+Shape "sphere"
+ColorSpace "rec2020"
+Material "diffuse" "rgb reflectance" [0 1 0]
+Shape "sphere"
+LightSource "point" "rgb I" [1 1 1]
+LightSource "point" "rgb I" [0 0 1]
+)");
+  auto albedo = [&](int shape) { return std::get<Lambertian>(l.scene.materials[l.scene.shapes[size_t(shape)].material].component(0).brdf).albedo; };
+  EXPECT_EQ(albedo(0), Rgb(1.0f)) << "white stays white";
+  const Rgb aces = albedo(1), srgb = albedo(2);
+  EXPECT_EQ(srgb, Rgb(0.2f, 0.3f, 0.1f)) << "after AttributeEnd, sRGB again";
+  // ACES's primaries lie far outside sRGB's: the same numbers are a more saturated green.
+  EXPECT_GT(aces.g - aces.b, srgb.g - srgb.b);
+  EXPECT_NEAR(aces.luminance(), srgb.luminance(), 0.1f);
+  // Rec. 2020's green is beyond sRGB's: negative red and blue, clamped with a warning.
+  const Rgb green = albedo(3);
+  EXPECT_EQ(green.r, 0.0f);
+  EXPECT_GT(green.g, 0.9f);
+  EXPECT_NE(warning(l, "clamped to [0, 1]"), "");
+  const Rgb aces_white = std::get<PointLight>(l.scene.lights[0]).intensity;
+  EXPECT_GT(aces_white.r, aces_white.b) << "ACES's illuminant is warmer than D65";
+  EXPECT_NEAR(aces_white.luminance(), 1.0f, 1e-4f);
+  const Rgb rec_white = std::get<PointLight>(l.scene.lights[1]).intensity;
+  EXPECT_NEAR(rec_white.r, 1.0f, 1e-4f);
+  EXPECT_NEAR(rec_white.b, 1.0f, 1e-4f) << "Rec. 2020 shares D65";
+  const Rgb blue = std::get<PointLight>(l.scene.lights[2]).intensity;
+  EXPECT_GE(std::min({blue.r, blue.g, blue.b}), 0.0f);
+  EXPECT_NE(warning(l, "outside sRGB's gamut"), "");
+  EXPECT_NE(error("ColorSpace \"adobe\"\nWorldBegin").find("scene.pbrt:1:1: error: ColorSpace \"adobe\" is not known"), std::string::npos);
+}
+
+// The conversion's matrices against published ones: Rec. 2020 to sRGB (ITU-R BT.2087, both D65)
+// and the colour of ACES's white light (its chromaticity, 0.32168, 0.33767) in sRGB.
+TEST(ColorSpaces, MatchPublishedConversions) {
+  const RgbColorSpace rec = *rgb_color_space("rec2020");
+  const Rgb r = to_linear_srgb(Rgb(1, 0, 0), rec, false);
+  EXPECT_NEAR(r.r, 1.6605f, 2e-3f);
+  EXPECT_NEAR(r.g, -0.1246f, 2e-3f);
+  EXPECT_NEAR(r.b, -0.0182f, 2e-3f);
+  const Rgb g = to_linear_srgb(Rgb(0, 1, 0), rec, false);
+  EXPECT_NEAR(g.r, -0.5876f, 2e-3f);
+  EXPECT_NEAR(g.g, 1.1329f, 2e-3f);
+  const RgbColorSpace aces = *rgb_color_space("aces2065-1");
+  const Rgb w = to_linear_srgb(Rgb(1.0f), aces, true);
+  // Its xy back from sRGB: the ACES white, not D65.
+  const double X = 0.4124 * w.r + 0.3576 * w.g + 0.1805 * w.b, Y = 0.2126 * w.r + 0.7152 * w.g + 0.0722 * w.b,
+               Z = 0.0193 * w.r + 0.1192 * w.g + 0.9505 * w.b;
+  EXPECT_NEAR(X / (X + Y + Z), 0.32168, 1e-3);
+  EXPECT_NEAR(Y / (X + Y + Z), 0.33767, 1e-3);
+  const Rgb same = to_linear_srgb(Rgb(0.3f, 0.6f, 0.9f), *rgb_color_space("srgb"), false);
+  EXPECT_EQ(same, Rgb(0.3f, 0.6f, 0.9f));
 }
 
 TEST_F(PbrtScene, ImportKeepsItsStateToItself) {
