@@ -160,8 +160,8 @@ TEST(DocsExamples, EveryJsonExampleIsAccepted) {
           scene = json::parse(kBase);
           scene["camera"] = v["camera"];
           ++cameras;
-        } else if (v.contains("grid") || v.contains("sigma_s") || v.contains("sigma_a")) {
-          // A medium: the camera's.
+        } else if ((v.contains("grid") || v.contains("sigma_s") || v.contains("sigma_a")) && v.value("type", "") != "hair") {
+          // A medium: the camera's (a fibre's absorption is a material's).
           scene = json::parse(kBase);
           scene["media"] = json::array({v});
           scene["camera"]["medium"] = v.value("name", "");
