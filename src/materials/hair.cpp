@@ -72,7 +72,8 @@ Hair::Hair(Rgb sigma_a, float eta, float beta_m, float beta_n, float alpha_degre
     : m_sigma_a(sigma_a), m_eta(eta), m_beta_m(beta_m), m_beta_n(beta_n) {
   // The roughnesses mapped to the lobes' variance and scale so that they look linear
   // (Chiang et al., eqs. 7 and 8); TT is narrower and TRT and beyond wider (d'Eon 2011).
-  const float bm = beta_m, bn = beta_n;
+  // Below 0.001 the lobes would be too narrow for single precision.
+  const float bm = std::clamp(beta_m, 1e-3f, 1.0f), bn = std::clamp(beta_n, 1e-3f, 1.0f);
   const float v0 = 0.726f * bm + 0.812f * bm * bm + 3.7f * std::pow(bm, 20.0f);
   m_v = {v0 * v0, 0.25f * v0 * v0, 4 * v0 * v0, 4 * v0 * v0};
   m_s = std::sqrt(kPi / 8) * (0.265f * bn + 1.194f * bn * bn + 5.372f * std::pow(bn, 22.0f));

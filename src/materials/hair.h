@@ -35,7 +35,7 @@
 // fibre.
 //
 // Parameters: sigma_a (RGB, per unit of the fibre's radius, >= 0), eta (1.55), beta_m and beta_n
-// (longitudinal and azimuthal roughness in (0, 1], default 0.3), alpha (the scales' tilt in
+// (longitudinal and azimuthal roughness in (0, 1], default 0.3; below 0.001 taken as 0.001), alpha (the scales' tilt in
 // degrees, default 2). A colour is turned into sigma_a by Chiang et al.'s eq. 9
 // (sigma_a_from_colour), melanin concentrations by d'Eon 2011's absorption of the two pigments.
 #pragma once

@@ -119,18 +119,24 @@ TEST(Hair, ColourAndMelaninGiveAbsorption) {
   EXPECT_LT(Hair(m).albedo_estimate().b, Hair(m).albedo_estimate().r);
 }
 
-TEST(Hair, DegenerateDirectionsStayFinite) {
-  const Hair hair(Rgb(0.5f), 1.55f, 0.05f, 0.05f, 2.0f);
+// Directions along the fibre and grazing its surface, and the parameters' extremes (what a
+// scene file may give), keep every value finite.
+TEST(Hair, DegenerateDirectionsAndExtremesStayFinite) {
   const Vec3 along(1, 0, 0), grazing = normalize(Vec3(0, 1, 1e-7f));
   Pcg32 rng(1, 1);
-  for (Vec3 wo : {along, -along, grazing, Vec3(0, 0, -1)})
-    for (int i = 0; i < 1000; ++i) {
-      auto s = hair.sample(wo, rng.next_float(), Vec2(rng.next_float(), rng.next_float()));
-      if (!s) continue;
-      EXPECT_TRUE(s->f.is_finite());
-      EXPECT_TRUE(std::isfinite(s->pdf));
-      EXPECT_TRUE(hair.eval(wo, s->wi).is_finite());
-    }
+  for (const Hair& hair : {Hair(Rgb(0.5f), 1.55f, 0.05f, 0.05f, 2.0f), Hair(Rgb(1e30f), 10.0f, 1e-30f, 1e-30f, 90.0f),
+                           Hair(Rgb(0.0f), 1e-3f, 1.0f, 1.0f, -90.0f), Hair(Rgb(0.0f), 1.0f, 1e-3f, 1.0f, 0.0f)})
+    for (Vec3 wo : {along, -along, grazing, Vec3(0, 0, -1), direction(40, 75)})
+      for (int i = 0; i < 1000; ++i) {
+        const Vec3 wi = direction(180 * rng.next_float(), 360 * rng.next_float());
+        EXPECT_TRUE(hair.eval(wo, wi).is_finite());
+        EXPECT_TRUE(std::isfinite(hair.pdf(wo, wi)));
+        auto s = hair.sample(wo, rng.next_float(), Vec2(rng.next_float(), rng.next_float()));
+        if (!s) continue;
+        EXPECT_TRUE(s->f.is_finite());
+        EXPECT_TRUE(std::isfinite(s->pdf) && s->pdf > 0);
+        EXPECT_TRUE(is_finite(s->wi));
+      }
 }
 
 }  // namespace
