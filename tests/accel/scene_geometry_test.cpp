@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "accel/bvh.h"
+#include "accel/accelerator.h"
 #include "geometry/curve.h"
 #include "scene/mesh.h"
 
@@ -54,17 +54,47 @@ Mesh curve_mesh(bool ribbon) {
   return m;
 }
 
-// Whether any primitive is hit by (o, d), by every primitive's own test and by the BVH.
-bool hit_any(const SceneGeometry& g, const Bvh& bvh, Vec3 o, Vec3 d, float* t = nullptr) {
+// The BVH (both kernels) and every other accelerator that this build has, over g.
+struct Accels {
+  Bvh simd, scalar;
+  std::vector<Accelerator> others;
+  explicit Accels(const SceneGeometry& g) {
+    simd.build(g);
+    scalar.build(g);
+    scalar.use_simd(false);
+    for (AccelKind k : {AccelKind::kLbvh, AccelKind::kEmbree, AccelKind::kBruteForce}) {
+      Accelerator a;
+      try {
+        a.build(g, k);
+      } catch (const std::runtime_error&) {
+        continue;  // Embree not built in
+      }
+      others.push_back(std::move(a));
+    }
+  }
+};
+
+// Whether any primitive is hit by (o, d), by every primitive's own test; every accelerator,
+// and the BVH's pair query, must agree.
+bool hit_any(const SceneGeometry& g, const Accels& accels, Vec3 o, Vec3 d, float* t = nullptr) {
   const Ray ray{o, d, kInfinity};
   Hit h, best{kInfinity, 0, {}};
   bool any = false;
   for (uint32_t p = 0; p < g.count(); ++p)
     if (g.intersect(p, Ray{o, d, best.t}, h)) any = true, best = h;
-  Hit hb;
-  EXPECT_EQ(bvh.intersect(ray, hb), any);
-  EXPECT_EQ(bvh.occluded(ray), any);
-  if (any) EXPECT_EQ(hb.t, best.t);
+  auto check = [&](const auto& a, const char* name) {
+    Hit hb;
+    EXPECT_EQ(a.intersect(ray, hb), any) << name;
+    EXPECT_EQ(a.occluded(ray), any) << name;
+    if (any) EXPECT_NEAR(hb.t, best.t, 1e-5f) << name;
+  };
+  check(accels.simd, "bvh");
+  check(accels.scalar, "bvh, scalar");
+  for (const Accelerator& a : accels.others) check(a, "another accelerator");
+  Hit hp;
+  const auto pair = accels.simd.intersect_and_occluded(ray, hp, ray);
+  EXPECT_EQ(pair.hit, any);
+  EXPECT_EQ(pair.occluded, any);
   if (t) *t = best.t;
   return any;
 }
@@ -79,8 +109,8 @@ TEST(SceneGeometry, FibreTubesPassRaysFromInside) {
     meshes[0].material = material;
     ASSERT_TRUE(meshes[0].geom.fibres);
     SceneGeometry g({}, meshes, materials);
-    Bvh bvh;
-    bvh.build(g);
+    const Accels bvh(g);
+    EXPECT_GE(bvh.others.size(), 2u);
     float t = 0;
     ASSERT_TRUE(hit_any(g, bvh, Vec3(1.5f, 0.01f, 5), Vec3(0, 0, -1), &t)) << "the tube's outside is hit";
     EXPECT_NEAR(t, 5 - 0.1f, 0.02f);
@@ -93,8 +123,7 @@ TEST(SceneGeometry, FibreTubesPassRaysFromInside) {
   std::vector<Mesh> meshes = {curve_mesh(true)};
   EXPECT_FALSE(meshes[0].geom.fibres);
   SceneGeometry g({}, meshes, materials);
-  Bvh bvh;
-  bvh.build(g);
+  const Accels bvh(g);
   EXPECT_TRUE(hit_any(g, bvh, Vec3(1.5f, 0, 5), Vec3(0, 0, -1)));
   EXPECT_TRUE(hit_any(g, bvh, Vec3(1.5f, 0, -5), Vec3(0, 0, 1)));
 }
