@@ -105,7 +105,7 @@ Hair::Geometry Hair::geometry(Vec3 wo) const {
   g.cos_theta_o = safe_sqrt(1 - g.sin_theta_o * g.sin_theta_o);
   g.phi_o = std::atan2(wo.z, wo.y);
   const float r = std::sqrt(wo.y * wo.y + wo.z * wo.z);
-  g.h = r > 0 ? clamp_unit(-wo.y / r) : 0.0f;
+  g.h = !std::isnan(m_h) ? m_h : r > 0 ? clamp_unit(-wo.y / r) : 0.0f;
   g.gamma_o = std::asin(g.h);
   // The refracted ray's angles: longitudinally by Snell's law, across the fibre by the
   // modified index eta' of Bravais (Marschner et al. 2003).

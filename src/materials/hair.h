@@ -26,7 +26,9 @@
 // of pbrt; on tray's fibres, which are tubes, it is where the shading normal lies around the
 // fibre as seen from wo: the normal's azimuth is phi_o - gamma_o, so h = -cos(phi_o) = -wo.y /
 // |(wo.y, wo.z)|. f therefore depends on wo beyond its angles, and is not reciprocal (as in
-// pbrt, where h comes from the camera's side of the path).
+// pbrt, where h comes from the camera's side of the path). On other surfaces (ribbons, whose
+// normal does not turn across them) h is set at each hit from the surface's v, -1 + 2 v, as
+// pbrt-v4 sets it on every shape (set_offset; TextureBinding::kFibreOffset).
 //
 // Every M_p and N_p is normalised, and with sigma_a = 0 the A_p sum to 1: a lossless fibre
 // reflects everything (the white furnace of the tests). Sampling chooses p with probability
@@ -39,7 +41,10 @@
 // degrees, default 2). A colour is turned into sigma_a by Chiang et al.'s eq. 9
 // (sigma_a_from_colour), melanin concentrations by d'Eon 2011's absorption of the two pigments.
 #pragma once
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <optional>
 
 #include "core/vec.h"
@@ -63,6 +68,8 @@ struct Hair {
   float beta_n() const { return m_beta_n; }
   // A textured colour (TextureBinding::kReflectance) sets sigma_a by sigma_a_from_colour.
   void set_reflectance(Rgb c) { m_sigma_a = sigma_a_from_colour(c, m_beta_n); }
+  // The offset h in [-1, 1] across the fibre, instead of the one the normal gives.
+  void set_offset(float h) { m_h = std::isnan(h) ? h : std::clamp(h, -1.0f, 1.0f); }
 
   uint8_t flags() const { return kLobeReflection | kLobeTransmission | kLobeGlossy; }
   Rgb eval(Vec3 wo, Vec3 wi) const;
@@ -87,6 +94,7 @@ struct Hair {
 
   Rgb m_sigma_a;
   float m_eta, m_beta_m, m_beta_n;
+  float m_h = std::numeric_limits<float>::quiet_NaN();  // NaN: from the normal
   std::array<float, 4> m_v;  // M_p's variances
   float m_s;                 // N_p's logistic scale
   std::array<float, 3> m_sin_2k_alpha, m_cos_2k_alpha;  // of alpha, 2 alpha, 4 alpha

@@ -25,8 +25,11 @@ struct MaterialComponent {
 // of its microfacet distribution (both, or the one along x or y) from the texture's value (the
 // average of its colour) as a roughness (alpha = sqrt(roughness), with remap) or as alpha; or
 // it scales the weight by the value's average a in [0, 1], or by 1 - a (a mix's amount).
+// kFibreOffset reads no texture: it sets a fibre's offset h = -1 + 2 v from the point's v
+// (materials/hair.h), on surfaces that are not fibre tubes (Scene::prepare binds it).
 struct TextureBinding {
-  enum Param : uint8_t { kWeight, kAlbedo, kReflectance, kSpecular, kTransmittance, kRoughness, kRoughnessX, kRoughnessY, kWeightScale };
+  enum Param : uint8_t { kWeight, kAlbedo, kReflectance, kSpecular, kTransmittance, kRoughness, kRoughnessX, kRoughnessY, kWeightScale,
+                         kFibreOffset };
   uint8_t component = 0;
   Param param = kAlbedo;
   uint32_t texture = 0;
@@ -56,7 +59,8 @@ class Material {
   bool is_anisotropic() const { return m_anisotropic; }
   // True when some component is a fibre (Hair): the frame's first axis is then the fibre's
   // direction, dp/du, as for anisotropic models, and on the closed tubes that stand for curves
-  // rays pass the back faces (SceneGeometry), so that light crossing a fibre leaves it at once.
+  // rays pass the back faces (SceneGeometry), so that light crossing a fibre leaves it at once;
+  // elsewhere the offset across the fibre comes from v (Scene::bind_fibre_offsets).
   bool is_fibre() const { return m_fibre; }
   // Directional albedo estimate of the whole material, sum_i w_i a_i.
   Rgb albedo_estimate() const;
@@ -246,8 +250,12 @@ Material Material::at(const TexturePoint& q, const Textures& textures) const {
   m.m_binding_count = 0;
   for (int i = 0; i < m_binding_count; ++i) {
     const TextureBinding& b = m_bindings[i];
-    Rgb v = eval_texture(textures[b.texture], q);
     MaterialComponent& c = m.m_components[b.component];
+    if (b.param == TextureBinding::kFibreOffset) {
+      if (auto* h = std::get_if<Hair>(&c.brdf)) h->set_offset(-1 + 2 * q.uv.y);
+      continue;
+    }
+    Rgb v = eval_texture(textures[b.texture], q);
     if (b.param == TextureBinding::kWeight) {
       c.weight = v;
     } else if (b.param == TextureBinding::kWeightScale) {

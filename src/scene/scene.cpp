@@ -33,7 +33,43 @@ PixelBounds render_bounds(const RenderSettings& s) {
   return b;
 }
 
+// Fibres on surfaces that are not fibre tubes (ribbons, other shapes) take their offset across
+// the fibre from each hit's v, as pbrt-v4 does on every shape (materials/hair.h): those
+// surfaces get a copy of their material that binds it, made once per material.
+void Scene::bind_fibre_offsets() {
+  auto has_offset = [](const Material& m) {
+    for (int i = 0; i < m.binding_count(); ++i)
+      if (m.binding(i).param == TextureBinding::kFibreOffset) return true;
+    return false;
+  };
+  std::vector<int64_t> variant(materials.size(), -1);
+  auto remap = [&](uint32_t& index) {
+    if (index >= variant.size() || !materials[index].is_fibre() || has_offset(materials[index])) return;
+    if (variant[index] < 0) {
+      Material v = materials[index];
+      for (int c = 0; c < v.size(); ++c)
+        if (std::holds_alternative<Hair>(v.component(c).brdf) && v.binding_count() < Material::kMaxBindings)
+          v.bind(TextureBinding{uint8_t(c), TextureBinding::kFibreOffset, 0});
+      if (!has_offset(v)) return;  // its textures fill every binding: h from the normal
+      materials.push_back(v);
+      variant[index] = int64_t(materials.size() - 1);
+    }
+    index = uint32_t(variant[index]);
+  };
+  auto survey = [&](std::vector<Shape>& ss, std::vector<Mesh>& ms) {
+    for (Shape& s : ss) remap(s.material);
+    for (Mesh& m : ms) {
+      if (m.geom.fibres) continue;
+      remap(m.material);
+      for (uint32_t& f : m.face_material) remap(f);
+    }
+  };
+  survey(shapes, meshes);
+  for (Object& o : objects) survey(o.shapes, o.meshes);
+}
+
 void Scene::prepare() {
+  bind_fibre_offsets();
   camera = Camera(camera_desc, settings.width, settings.height);
   pixel_filter = PixelFilter(settings.filter);
   // The objects' accelerators first: the scene's sees each instance through its object's.

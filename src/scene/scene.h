@@ -96,6 +96,9 @@ struct Scene {
   // Makes the camera for the final resolution, builds the accelerator and the lights' tables.
   // Call after every change to shapes or settings.
   void prepare();
+  // Part of prepare: fibre materials on surfaces other than fibre tubes get a copy that takes
+  // the offset across the fibre from the surface's v (TextureBinding::kFibreOffset).
+  void bind_fibre_offsets();
 
   bool intersect(const Ray& ray, Hit& hit) const { return accel.intersect(ray, hit); }
   bool occluded(const Ray& ray) const { return accel.occluded(ray); }
