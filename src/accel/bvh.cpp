@@ -282,6 +282,17 @@ int leaf_triangles_sse(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float
 }
 #endif
 
+// The leaf tests of leaves with fibres' triangles, out of line: only hair scenes have them, and
+// inlined beside the plain test they would swell every traversal loop.
+[[gnu::noinline]] int fibre_leaf_triangles(bool simd, const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float t_max, float& t_out,
+                                           Vec2& uv_out) {
+#ifdef TRAY_BVH_AVX2
+  if (simd) return leaf_triangles_sse<true>(leaf, o, sh, t_max, t_out, uv_out);
+#endif
+  (void)simd;
+  return leaf_triangles_scalar<true>(leaf, o, sh, t_max, t_out, uv_out);
+}
+
 struct StackEntry {
   uint32_t code;
   float t;
@@ -455,13 +466,16 @@ inline bool Bvh::test_leaf(uint32_t code, const Ray& ray, const RayShear& shear,
   Vec2 uv;
   int lane;
   const bool fibres = code & kHasFibres;
+  if (fibres) [[unlikely]] {
+    lane = fibre_leaf_triangles(kSimd, leaf, ray.o, shear, t_max, t, uv);
+  } else {
 #ifdef TRAY_BVH_AVX2
-  if constexpr (kSimd)
-    lane = fibres ? leaf_triangles_sse<true>(leaf, ray.o, shear, t_max, t, uv) : leaf_triangles_sse<false>(leaf, ray.o, shear, t_max, t, uv);
-  else
+    if constexpr (kSimd)
+      lane = leaf_triangles_sse<false>(leaf, ray.o, shear, t_max, t, uv);
+    else
 #endif
-    lane = fibres ? leaf_triangles_scalar<true>(leaf, ray.o, shear, t_max, t, uv)
-                  : leaf_triangles_scalar<false>(leaf, ray.o, shear, t_max, t, uv);
+      lane = leaf_triangles_scalar<false>(leaf, ray.o, shear, t_max, t, uv);
+  }
   bool found = false;
   if (lane >= 0) {
     if constexpr (kAnyHit) return true;
