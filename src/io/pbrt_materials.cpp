@@ -320,13 +320,13 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     if (!(eta > 0) || !std::isfinite(eta)) pbrt_error(loc, fmt::format("{}: eta must be positive", what));
     const float alpha = float_value(p, "alpha", what).value_or(2.0f);
     if (!(std::fabs(alpha) <= 90)) pbrt_error(loc, fmt::format("{}: alpha must lie in [-90, 90] degrees", what));
-    Rgb sigma_a;
-    bool textured_colour = false;
+    Rgb sigma_a;  // never negative: spectrum() refuses negative absorption
+    bool from_colour = false;
     if (std::optional<Rgb> given = spectrum(p, "sigma_a", SpectrumUse::kUnbounded, what)) {
-      sigma_a = Rgb(std::max(given->r, 0.0f), std::max(given->g, 0.0f), std::max(given->b, 0.0f));
+      sigma_a = *given;
     } else if (p.find("reflectance")) {
       sigma_a = Hair::sigma_a_from_colour(spectrum_or(p, "reflectance", Rgb(0.5f), SpectrumUse::kAlbedo, what), beta_n);
-      textured_colour = true;
+      from_colour = true;
     } else {
       const bool given = p.find("eumelanin") || p.find("pheomelanin");
       const float eu = float_value(p, "eumelanin", what).value_or(given ? 0.0f : 1.3f);
@@ -335,7 +335,7 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
       sigma_a = Hair::sigma_a_from_melanin(eu, pheo);
     }
     Material m(Hair(sigma_a, eta, beta_m, beta_n, alpha));
-    if (textured_colour) bind(m, 0, TextureBinding::kReflectance, "reflectance");
+    if (from_colour) bind(m, 0, TextureBinding::kReflectance, "reflectance");  // when it is a texture
     return add(m);
   }
   if (type == "subsurface") {

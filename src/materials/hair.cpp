@@ -165,10 +165,11 @@ Incident incident(Vec3 wi, float phi_o) {
 
 }  // namespace
 
-Rgb Hair::eval(Vec3 wo, Vec3 wi) const {
+Rgb Hair::eval(Vec3 wo, Vec3 wi) const { return value(geometry(wo), wi); }
+
+Rgb Hair::value(const Geometry& g, Vec3 wi) const {
   const float c = std::fabs(wi.z);
   if (!(c > 0)) return Rgb(0.0f);
-  const Geometry g = geometry(wo);
   const Incident in = incident(wi, g.phi_o);
   Rgb sum(0.0f);
   for (int p = 0; p < 3; ++p) {
@@ -224,7 +225,7 @@ std::optional<BsdfSample> Hair::sample(Vec3 wo, float uc, Vec2 u) const {
   s.wi = Vec3(sin_i, cos_i * std::cos(phi_i), cos_i * std::sin(phi_i));
   s.pdf = mixture_pdf(g, prob, s.wi);
   if (!(s.pdf > 0) || !std::isfinite(s.pdf)) return std::nullopt;
-  s.f = eval(wo, s.wi);
+  s.f = value(g, s.wi);
   s.flags = uint8_t(kLobeGlossy | (s.wi.z * wo.z > 0 ? kLobeReflection : kLobeTransmission));
   return s;
 }

@@ -91,6 +91,7 @@ struct Hair {
   // Each lobe's probability, the average of its A_p over the four.
   static std::array<float, 4> lobe_probabilities(const Geometry& g);
   float mixture_pdf(const Geometry& g, const std::array<float, 4>& prob, Vec3 wi) const;
+  Rgb value(const Geometry& g, Vec3 wi) const;  // eval, with wo's part computed
 
   Rgb m_sigma_a;
   float m_eta, m_beta_m, m_beta_n;
