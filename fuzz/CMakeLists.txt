@@ -53,7 +53,7 @@ endif()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scene_json_cpp})
 
 # fuzz_<name> from <name>_fuzz.cpp; its seed corpus is corpus/<name>/.
-set(TRAY_FUZZERS scene_json obj ply gzip image film vol nvdb)
+set(TRAY_FUZZERS scene_json obj ply gzip image film vol nvdb tensor)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../src/io/scene_pbrt.h)
   list(APPEND TRAY_FUZZERS scene_pbrt)
 endif()

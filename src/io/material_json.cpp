@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include "io/measured_file.h"
 #include "materials/metal_ior.h"
 
 namespace tray {
@@ -10,8 +11,8 @@ namespace {
 
 // Every type read_brdf knows, for the message about an unknown one ("mix" is read by the scene).
 constexpr const char* kTypes =
-    "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic, coated, diffuse_transmission, hair, mix or "
-    "interface";
+    "lambertian, phong, oren_nayar, mirror, dielectric, conductor, rough_dielectric, plastic, coated, diffuse_transmission, hair, measured, "
+    "mix or interface";
 
 // Fails at the second of two keys that must not both be given.
 void exclusive(JsonObject& o, const char* a, const char* b) {
@@ -149,7 +150,7 @@ Hair read_hair(JsonObject& o) {
 
 }  // namespace
 
-Brdf read_brdf(JsonObject& o, const std::string& type) {
+Brdf read_brdf(JsonObject& o, const std::string& type, const ResolvePath& resolve) {
   if (type == "lambertian") return Lambertian{o.rgb("albedo", Rgb(0.5f), 0, 1)};
   if (type == "phong") {
     exclusive(o, "specular", "ks");
@@ -184,6 +185,11 @@ Brdf read_brdf(JsonObject& o, const std::string& type) {
   }
   if (type == "coated") return read_coated(o);
   if (type == "hair") return read_hair(o);
+  if (type == "measured") {
+    // A tabulated BRDF of the RGL database (materials/measured.h); errors in the file name it.
+    const std::string file = o.string("file");
+    return Measured{load_measured_bsdf(resolve ? resolve(file) : file)};
+  }
   if (type == "diffuse_transmission") {
     DiffuseTransmission d;
     d.reflectance = o.rgb("reflectance", d.reflectance, 0, 1);

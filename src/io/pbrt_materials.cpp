@@ -10,6 +10,7 @@
 #include "core/math.h"
 #include "io/pbrt_builder.h"
 #include "io/pbrt_spectrum.h"
+#include "io/measured_file.h"
 #include "media/measured_media.h"
 
 namespace tray {
@@ -391,10 +392,11 @@ PbrtMaterialRef PbrtBuilder::build_material(const std::string& type, const Param
     return ref;
   }
   if (type == "measured") {
-    Rgb r = spectrum_or(p, "reflectance", Rgb(0.5f), SpectrumUse::kAlbedo, what);
-    for (const Param& q : p.params) q.used = true;
-    approx("this material is not supported; it is approximated by a diffuse one");
-    return add(Material(Lambertian{r}));
+    // The RGL database's tensor files (materials/measured.h); a file's errors name it.
+    const Param* file = p.find("filename");
+    if (!file || file->strings.empty()) pbrt_error(loc, fmt::format("{}: \"filename\" is required (a measured BRDF, .bsdf)", what));
+    const std::string path = resolve_path(p.get_string("filename", ""), file->loc);
+    return add(Material(Measured{load_measured_bsdf(path)}));
   }
   pbrt_error(loc, fmt::format("unknown material type \"{}\"", type));
 }

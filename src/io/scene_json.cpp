@@ -602,7 +602,7 @@ struct Loader {
         Json cj = bind_textures(comps[i], cp.index(i), uint8_t(i), bindings);
         JsonObject c(cj, cp.index(i));
         Rgb w = c.rgb("weight", 0, 1);
-        Brdf b = read_brdf(c, c.string("type"));
+        Brdf b = read_brdf(c, c.string("type"), [&](const std::string& f) { return resolve_path(f); });
         c.finish();
         m.add(w, b);
         // A textured weight counts with its largest value, not with the placeholder 1.
@@ -620,7 +620,7 @@ struct Loader {
       scene.materials.push_back(Material::interface());
       return;
     } else {
-      m = Material(read_brdf(o, type));
+      m = Material(read_brdf(o, type, [&](const std::string& f) { return resolve_path(f); }));
     }
     m.set_alpha(float(o.number("opacity", 1, 0, 1)), opacity_texture);
     m.set_normal_map(normal_map);

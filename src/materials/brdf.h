@@ -24,6 +24,7 @@
 #include "materials/diffuse_transmission.h"
 #include "materials/hair.h"
 #include "materials/lambertian.h"
+#include "materials/measured.h"
 #include "materials/mirror.h"
 #include "materials/oren_nayar.h"
 #include "materials/phong.h"
@@ -51,24 +52,31 @@ static_assert(BrdfModel<Plastic>);
 static_assert(BrdfModel<DiffuseTransmission>);
 static_assert(BrdfModel<Coated>);
 static_assert(BrdfModel<Hair>);
+static_assert(BrdfModel<Measured>);
 
 using Brdf =
     std::variant<Lambertian, Phong, OrenNayar, Mirror, Dielectric, Conductor, RoughDielectric, Plastic, DiffuseTransmission, Coated,
-                 Hair>;
+                 Hair, Measured>;
 
 // The Lambertian model, the most common by far, is tested first: the test is a predictable
-// branch and lets the compiler inline it, where the variant's dispatch is an indirect call.
+// branch and lets the compiler inline it. The other models go through the variant's dispatch,
+// an indirect call anyway, kept out of line (brdf.cpp) so that the code of the integrator's
+// loops, which inline these, stays small.
+Rgb eval_other(const Brdf& b, Vec3 wo, Vec3 wi);
+float pdf_other(const Brdf& b, Vec3 wo, Vec3 wi);
+std::optional<BsdfSample> sample_other(const Brdf& b, Vec3 wo, float uc, Vec2 u);
+
 inline Rgb eval(const Brdf& b, Vec3 wo, Vec3 wi) {
   if (const auto* l = std::get_if<Lambertian>(&b)) return l->eval(wo, wi);
-  return std::visit([&](const auto& m) { return m.eval(wo, wi); }, b);
+  return eval_other(b, wo, wi);
 }
 inline float pdf(const Brdf& b, Vec3 wo, Vec3 wi) {
   if (const auto* l = std::get_if<Lambertian>(&b)) return l->pdf(wo, wi);
-  return std::visit([&](const auto& m) { return m.pdf(wo, wi); }, b);
+  return pdf_other(b, wo, wi);
 }
 inline std::optional<BsdfSample> sample(const Brdf& b, Vec3 wo, float uc, Vec2 u) {
   if (const auto* l = std::get_if<Lambertian>(&b)) return l->sample(wo, uc, u);
-  return std::visit([&](const auto& m) { return m.sample(wo, uc, u); }, b);
+  return sample_other(b, wo, uc, u);
 }
 inline bool is_delta(const Brdf& b) {
   return std::visit([](const auto& m) { return (m.flags() & kLobeDelta) != 0; }, b);

@@ -48,6 +48,9 @@ void Material::update_selection() {
   m_fibre = std::any_of(m_components.begin(), m_components.begin() + m_count,
                         [](const MaterialComponent& c) { return std::holds_alternative<Hair>(c.brdf); });
   if (m_fibre) m_anisotropic = true;
+  // So does a measured BRDF tabulated over wo's azimuth.
+  for (int i = 0; i < m_count; ++i)
+    if (const auto* m = std::get_if<Measured>(&m_components[i].brdf); m && m->data && !m->data->isotropic) m_anisotropic = true;
 }
 
 Rgb Material::albedo_estimate() const {

@@ -13,6 +13,8 @@
 #include "io/image_io.h"
 #include "io/nanovdb_test_util.h"
 #include "io/scene_json.h"
+#include "io/tensor_writer.h"
+#include "materials/measured_test_util.h"
 #include "test_util.h"
 
 namespace tray {
@@ -79,7 +81,8 @@ std::vector<json> values_of(const std::string& block) {
   return out;
 }
 
-// Makes every "file" the value names, in dir: meshes of one triangle, NanoVDB grids, 2x2 images.
+// Makes every "file" the value names, in dir: meshes of one triangle, NanoVDB grids, measured
+// BRDFs, 2x2 images.
 void make_files(const json& j, const fs::path& dir) {
   if (j.is_object() || j.is_array())
     for (const auto& [key, v] : j.items()) {
@@ -98,6 +101,8 @@ void make_files(const json& j, const fs::path& dir) {
           std::ofstream(p) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
         else if (ext == ".nvdb")
           test::write_nanovdb(p, test::make_nanovdb_grid("density", false));
+        else if (ext == ".bsdf")
+          tensor_test::write(p.string(), measured_test::Ggx{}.file());
         else
           write_image(p.string(), Image{2, 2, std::vector<float>(12, 0.5f)});
       } else {

@@ -10,6 +10,8 @@
 #include "io/image_io.h"
 #include "io/pbrt_spectrum.h"
 #include "io/pbrt_test_util.h"
+#include "io/tensor_writer.h"
+#include "materials/measured_test_util.h"
 #include "textures/noise.h"
 #include "materials/fresnel.h"
 
@@ -547,6 +549,35 @@ Shape "curve" "point3 P" [0 0 0  1 0 0  2 0 0  3 0 0]
 
 // Hair: its colour (given, or that of its absorption, given or made of melanin) under a
 // rough coat; pbrt's mapping from colour to absorption (Chiang et al. 2016, eq. 9) undoes it.
+TEST_F(PbrtScene, MeasuredReadsTheRglTensorFile) {
+  // pbrt-v4's "measured" material: its file, relative to the scene's folder, read once for
+  // every material that names it; a missing or damaged file is an error that names it.
+  const std::vector<uint8_t> bytes = measured_test::Ggx{}.file();
+  std::filesystem::create_directories(dir / "brdfs");
+  tensor_test::write(path("brdfs/ggx.bsdf"), bytes);
+  PbrtLoad l = load(R"(WorldBegin
+Material "measured" "string filename" "brdfs/ggx.bsdf"
+Shape "sphere"
+MakeNamedMaterial "again" "string type" "measured" "string filename" "brdfs/../brdfs/ggx.bsdf"
+NamedMaterial "again"
+Shape "sphere"
+)");
+  ASSERT_EQ(l.scene.materials.size(), 2u);
+  const auto& a = std::get<Measured>(l.scene.materials[0].component(0).brdf);
+  const auto& b = std::get<Measured>(l.scene.materials[1].component(0).brdf);
+  ASSERT_NE(a.data, nullptr);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_TRUE(a.data->isotropic);
+  EXPECT_FALSE(l.scene.materials[0].is_anisotropic());
+  EXPECT_EQ(warning(l, "measured"), "");
+  EXPECT_NE(error("WorldBegin\nMaterial \"measured\"\n").find("\"filename\" is required"), std::string::npos);
+  const std::string missing = error("WorldBegin\nMaterial \"measured\" \"string filename\" \"none.bsdf\"\n");
+  EXPECT_NE(missing.find("none.bsdf: error: cannot open the file"), std::string::npos) << missing;
+  write("bad.bsdf", "tensor_file");
+  const std::string bad = error("WorldBegin\nMaterial \"measured\" \"string filename\" \"bad.bsdf\"\n");
+  EXPECT_NE(bad.find("bad.bsdf: error:"), std::string::npos) << bad;
+}
+
 TEST_F(PbrtScene, HairIsTheFibreModel) {
   PbrtLoad l = load(R"(WorldBegin
 Material "hair"

@@ -5,6 +5,9 @@
 
 #include "core/error.h"
 #include "io/material_json.h"
+#include "io/scene_json.h"
+#include "io/tensor_writer.h"
+#include "materials/measured_test_util.h"
 #include "materials/metal_ior.h"
 #include "test_util.h"
 
@@ -149,6 +152,28 @@ TEST(MaterialJson, Hair) {
   EXPECT_NE(error(R"({"type": "hair", "sigma_a": -1})").find("materials[0].sigma_a"), std::string::npos);
   EXPECT_NE(error(R"({"type": "hair", "reflectance": 0.5, "eumelanin": 1})").find("give one of"), std::string::npos);
   EXPECT_NE(error(R"({"type": "hair", "roughness": 0.5})").find("materials[0].roughness"), std::string::npos);
+}
+
+TEST(MaterialJson, MeasuredReadsItsFileBesideTheScene) {
+  // "file" is relative to the scene's folder; a missing file is an error naming it.
+  const auto dir = test::temp_dir("measured");
+  tensor_test::write((dir / "ggx.bsdf").string(), measured_test::Ggx{}.file());
+  auto scene = [&](const std::string& material) {
+    std::ofstream(dir / "scene.json") << R"({"camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
+      "materials": [)" + material + R"(],
+      "shapes": [{"type": "sphere", "radius": 1, "material": "m"}]})";
+    return (dir / "scene.json").string();
+  };
+  const Scene s = load_scene_json(scene(R"({"name": "m", "type": "measured", "file": "ggx.bsdf"})"));
+  const auto& m = std::get<Measured>(s.materials.at(0).component(0).brdf);
+  ASSERT_NE(m.data, nullptr);
+  EXPECT_NE(m.data->description.find("GGX"), std::string::npos);
+  const std::string missing = test::input_error_of([&] { load_scene_json(scene(R"({"name": "m", "type": "measured", "file": "no.bsdf"})")); });
+  EXPECT_NE(missing.find("no.bsdf: error: cannot open the file"), std::string::npos) << missing;
+  EXPECT_NE(error(R"({"type": "measured"})").find("materials[0]: missing required field \"file\""), std::string::npos);
+  const std::string extra =
+      test::input_error_of([&] { load_scene_json(scene(R"({"name": "m", "type": "measured", "file": "ggx.bsdf", "albedo": 0.5})")); });
+  EXPECT_NE(extra.find("materials[0].albedo"), std::string::npos) << extra;
 }
 
 TEST(MaterialJson, UnknownTypeListsTheKnownOnes) {
