@@ -101,6 +101,9 @@ MeasuredBsdf measured_bsdf_from_tensor(const TensorFile& file) {
     }
     return PiecewiseLinear2D();
   };
+  for (const auto& [name, f] : {std::pair<const char*, const TensorField*>{"ndf", &ndf}, {"sigma", &sigma}})
+    for (float v : f->floats())
+      if (!(v >= 0) || !std::isfinite(v)) fail(fmt::format("field \"{}\": a value is negative or not finite", name));
   b.ndf = grid("ndf", ndf, {}, false, 1, ndf.floats());
   b.sigma = grid("sigma", sigma, {}, false, 1, sigma.floats());
   b.vndf = grid("vndf", vndf, {phi, theta}, true, 1, vndf.floats());

@@ -66,9 +66,9 @@ inline float escaped_pdf_li(const Light& l, Vec3 dir) {
   return 0;
 }
 
-inline std::optional<LightSample> sample_li(const Light& l, Vec3 ref, Vec2 u) {
-  return std::visit([&](const auto& x) { return x.sample_li(ref, u); }, l);
-}
+// Out of line (light.cpp): the dispatch over eight kinds of lights, inlined where a path samples
+// a light, made the integrator's loop larger than what a call costs.
+std::optional<LightSample> sample_li(const Light& l, Vec3 ref, Vec2 u);
 // The same, of the emissive triangle `slot` of a mesh light alone when slot >= 0.
 inline std::optional<LightSample> sample_li(const Light& l, int32_t slot, Vec3 ref, Vec2 u) {
   if (slot >= 0)

@@ -46,13 +46,15 @@ Rgb value(const MeasuredBsdf& d, const Geometry& g, Vec2 s, Vec3 wi) {
   float r[3];
   d.rgb.eval(s, g.params, r);
   const float scale = d.ndf.eval(g.u_wm) / (4 * sigma * cos_i);
-  return Rgb(std::max(r[0], 0.0f), std::max(r[1], 0.0f), std::max(r[2], 0.0f)) * std::max(scale, 0.0f);
+  const Rgb f = Rgb(std::max(r[0], 0.0f), std::max(r[1], 0.0f), std::max(r[2], 0.0f)) * std::max(scale, 0.0f);
+  return f.is_finite() ? f : Rgb(0.0f);  // tables of absurd values (a damaged file) reflect nothing
 }
 
 // The density of wi for wo, from the two warps' densities.
 float density(const Geometry& g, float vndf_pdf, float lum_pdf, float wo_dot_wm) {
   const float jacobian = 4 * wo_dot_wm * std::max(2 * kPi * kPi * g.u_wm.x * g.sin_theta_m, 1e-6f);
-  return jacobian > 0 ? vndf_pdf * lum_pdf / jacobian : 0.0f;
+  const float p = jacobian > 0 ? vndf_pdf * lum_pdf / jacobian : 0.0f;
+  return std::isfinite(p) ? p : 0.0f;
 }
 
 }  // namespace

@@ -209,6 +209,33 @@ TEST(Measured, MalformedTablesAreErrorsNamingTheField) {
   TensorFile type = good;
   type.fields["ndf"].type = TensorField::kFloat64;
   expect_error(type, "ndf");
+  TensorFile negative = good;
+  const float minus = -1e-30f;
+  std::memcpy(negative.fields["sigma"].bytes.data() + 8, &minus, 4);
+  expect_error(negative, "sigma");
+}
+
+TEST(Measured, AbsurdTablesGiveFiniteValues) {
+  // Values that are valid floats but overflow in f or its pdf (a damaged file that is still a
+  // tensor file) make the surface black there, never infinite or NaN.
+  using namespace tensor_test;
+  TensorFile f = parse_tensor_file(measured_test::Ggx{}.file(), "m.bsdf");
+  auto fill = [&](const char* name, float v) {
+    auto& bytes = f.fields[name].bytes;
+    for (size_t i = 0; i + 4 <= bytes.size(); i += 4) std::memcpy(&bytes[i], &v, 4);
+  };
+  fill("ndf", 3e38f);
+  fill("sigma", 1e-38f);
+  const MeasuredBsdf b = measured_bsdf_from_tensor(f);
+  const Measured m{&b};
+  Pcg32 rng(1, 2);
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 wo = direction(89 * rng.next_float(), 360 * rng.next_float()), wi = direction(89 * rng.next_float(), 360 * rng.next_float());
+    EXPECT_TRUE(m.eval(wo, wi).is_finite());
+    EXPECT_TRUE(std::isfinite(m.pdf(wo, wi)));
+    const auto s = m.sample(wo, 0.5f, Vec2(rng.next_float(), rng.next_float()));
+    if (s) EXPECT_TRUE(s->f.is_finite() && std::isfinite(s->pdf));
+  }
 }
 
 }  // namespace
