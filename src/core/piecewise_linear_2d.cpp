@@ -32,6 +32,9 @@ float solve_linear_density(float a, float b, float area) {
   return std::clamp(t, 0.0f, 1.0f);
 }
 
+// x clamped to [0, 1], NaN to 0.
+float unit(float x) { return x > 0 ? std::min(x, 1.0f) : 0.0f; }
+
 }  // namespace
 
 PiecewiseLinear2D::PiecewiseLinear2D(std::span<const float> data, int nx, int ny, std::vector<std::vector<float>> params,
@@ -66,30 +69,27 @@ PiecewiseLinear2D::PiecewiseLinear2D(std::span<const float> data, int nx, int ny
 
   m_marginal.resize(size_t(slices) * size_t(ny));
   m_conditional.resize(size_t(slices * per_slice));
+  std::vector<double> c(static_cast<size_t>(per_slice)), m(static_cast<size_t>(ny));
   for (size_t s = 0; s < slices; ++s) {
     float* v = m_data.data() + s * per_slice;
-    float* c = m_conditional.data() + s * per_slice;
-    float* m = m_marginal.data() + s * size_t(ny);
-    // Trapezoid sums in units of the node spacing: along each row, then of the rows' totals.
+    // Trapezoid sums in units of the node spacing: along each row, then of the rows' totals; in
+    // double until normalised, so that large values neither overflow nor lose the small ones.
     for (int j = 0; j < ny; ++j) {
-      double sum = 0;
       const size_t row = size_t(j) * size_t(nx);
       c[row] = 0;
-      for (int i = 0; i + 1 < nx; ++i) {
-        sum += 0.5 * (double(v[row + size_t(i)]) + double(v[row + size_t(i) + 1]));
-        c[row + size_t(i) + 1] = float(sum);
-      }
+      for (int i = 0; i + 1 < nx; ++i) c[row + size_t(i) + 1] = c[row + size_t(i)] + 0.5 * (double(v[row + size_t(i)]) + double(v[row + size_t(i) + 1]));
     }
-    double sum = 0;
     m[0] = 0;
-    for (int j = 0; j + 1 < ny; ++j) {
-      sum += 0.5 * (double(c[size_t(j + 1) * size_t(nx) - 1]) + double(c[size_t(j + 2) * size_t(nx) - 1]));
-      m[j + 1] = float(sum);
+    for (int j = 0; j + 1 < ny; ++j) m[size_t(j) + 1] = m[size_t(j)] + 0.5 * (c[size_t(j + 1) * size_t(nx) - 1] + c[size_t(j + 2) * size_t(nx) - 1]);
+    const double total = m[size_t(ny) - 1];
+    if (!(total > 0) || !std::isfinite(total)) fail("a slice of the density is zero everywhere");
+    float* cc = m_conditional.data() + s * per_slice;
+    float* mm = m_marginal.data() + s * size_t(ny);
+    for (size_t k = 0; k < per_slice; ++k) {
+      v[k] = float(double(v[k]) / total);
+      cc[k] = float(c[k] / total);
     }
-    if (!(sum > 0) || !std::isfinite(sum)) fail("a slice of the density is zero everywhere");
-    const float inv = float(1.0 / sum);
-    for (size_t k = 0; k < per_slice; ++k) v[k] *= inv, c[k] *= inv;
-    for (int j = 0; j < ny; ++j) m[j] *= inv;
+    for (size_t j = 0; j < size_t(ny); ++j) mm[j] = float(m[j] / total);
   }
 }
 
@@ -135,7 +135,7 @@ PiecewiseLinear2D::Point PiecewiseLinear2D::sample(Vec2 u, std::span<const float
   const Slices s = slices(param);
   const size_t nx = size_t(m_nx), ny = size_t(m_ny), per_slice = nx * ny;
   constexpr float kLo = 1e-7f, kHi = 1 - 1e-7f;
-  u = Vec2(std::clamp(u.x, kLo, kHi), std::clamp(u.y, kLo, kHi));
+  u = Vec2(std::clamp(unit(u.x), kLo, kHi), std::clamp(unit(u.y), kLo, kHi));
 
   // The row: the marginal is linear between two rows' integrals r0 and r1.
   auto marginal = [&](int j) { return lookup(m_marginal, ny, size_t(j), s); };
@@ -164,7 +164,7 @@ PiecewiseLinear2D::Point PiecewiseLinear2D::sample(Vec2 u, std::span<const float
 PiecewiseLinear2D::Point PiecewiseLinear2D::invert(Vec2 p, std::span<const float> param) const {
   const Slices s = slices(param);
   const size_t nx = size_t(m_nx), ny = size_t(m_ny), per_slice = nx * ny;
-  const float gx = std::clamp(p.x, 0.0f, 1.0f) * float(m_nx - 1), gy = std::clamp(p.y, 0.0f, 1.0f) * float(m_ny - 1);
+  const float gx = unit(p.x) * float(m_nx - 1), gy = unit(p.y) * float(m_ny - 1);
   const int col = std::min(int(gx), m_nx - 2), row = std::min(int(gy), m_ny - 2);
   const float x = gx - float(col), t = gy - float(row);
   const size_t i00 = size_t(row) * nx + size_t(col);
@@ -184,7 +184,7 @@ PiecewiseLinear2D::Point PiecewiseLinear2D::invert(Vec2 p, std::span<const float
 void PiecewiseLinear2D::eval(Vec2 p, std::span<const float> param, float* out) const {
   const Slices s = slices(param);
   const size_t nx = size_t(m_nx), ny = size_t(m_ny), nc = size_t(m_channels), per_slice = nx * ny * nc;
-  const float gx = std::clamp(p.x, 0.0f, 1.0f) * float(m_nx - 1), gy = std::clamp(p.y, 0.0f, 1.0f) * float(m_ny - 1);
+  const float gx = unit(p.x) * float(m_nx - 1), gy = unit(p.y) * float(m_ny - 1);
   const int col = std::min(int(gx), m_nx - 2), row = std::min(int(gy), m_ny - 2);
   const float x = gx - float(col), y = gy - float(row);
   const size_t i00 = (size_t(row) * nx + size_t(col)) * nc;

@@ -6,6 +6,7 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfRgbaFile.h>
+#include <ImfStandardAttributes.h>
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -29,6 +30,7 @@
 #include "core/error.h"
 #include "io/aov_io.h"
 #include "io/atomic_file.h"
+#include "io/pbrt_spectrum.h"
 
 namespace fs = std::filesystem;
 
@@ -124,6 +126,9 @@ void write_exr(const std::string& tmp, const Image& img, bool float32) {
   if (img.full_width > 0) display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(img.full_width - 1, img.full_height - 1));
   Imf::Header header(display, data);
   header.compression() = Imf::ZIP_COMPRESSION;
+  // tray's colours are linear sRGB: Rec. 709 primaries and D65 white, OpenEXR's default, said
+  // explicitly so that every reader knows.
+  Imf::addChromaticities(header, Imf::Chromaticities());
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(type));
   Imf::OutputFile file(tmp.c_str(), header);
   Imf::FrameBuffer fb;
@@ -729,6 +734,32 @@ void read_exr_luminance_chroma(const std::string& path, Image& img) {
   }
 }
 
+// The colours of an image whose chromaticities attribute names other primaries or another white
+// than sRGB's, as linear sRGB: through XYZ, the file's white adapted to D65 (Bradford), so that
+// its white stays white, as a colour space's reflectances do (io/pbrt_spectrum.h). Y-only
+// images are luminance, the same in every space.
+void convert_chromaticities(const std::string& path, const Imf::Header& header, Image& img) {
+  if (!Imf::hasChromaticities(header)) return;
+  const Imf::Chromaticities& c = Imf::chromaticities(header);
+  const Imf::Chromaticities srgb;
+  auto near = [](const Imath::V2f& a, const Imath::V2f& b) { return std::fabs(a.x - b.x) < 1e-4f && std::fabs(a.y - b.y) < 1e-4f; };
+  if (near(c.red, srgb.red) && near(c.green, srgb.green) && near(c.blue, srgb.blue) && near(c.white, srgb.white)) return;
+  RgbColorSpace cs{{c.red.x, c.red.y}, {c.green.x, c.green.y}, {c.blue.x, c.blue.y}, {c.white.x, c.white.y}};
+  for (Vec2 p : {cs.r, cs.g, cs.b, cs.white})
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !(p.y != 0))
+      throw InputError(fmt::format("{}: error: the image's chromaticities are not a colour space", path));
+  const std::array<float, 9> m = to_linear_srgb_matrix(cs, false);
+  for (float v : m)
+    if (!std::isfinite(v) || std::fabs(v) > 1e6f)
+      throw InputError(fmt::format("{}: error: the image's chromaticities are not a colour space (its primaries are degenerate)", path));
+  for (size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+    const float r = img.rgb[i], g = img.rgb[i + 1], b = img.rgb[i + 2];
+    img.rgb[i] = m[0] * r + m[1] * g + m[2] * b;
+    img.rgb[i + 1] = m[3] * r + m[4] * g + m[5] * b;
+    img.rgb[i + 2] = m[6] * r + m[7] * g + m[8] * b;
+  }
+}
+
 }  // namespace
 
 Image read_exr(const std::string& path) {
@@ -748,6 +779,7 @@ Image read_exr(const std::string& path) {
     if (!has_rgb && !has_y) throw InputError(fmt::format("{}: error: the image has no R, G, B or Y channels", path));
     if (!has_rgb && (ch.findChannel("RY") || ch.findChannel("BY"))) {
       read_exr_luminance_chroma(path, img);
+      convert_chromaticities(path, file.header(), img);
       return finish_alpha(std::move(img));
     }
     Imf::FrameBuffer fb;
@@ -770,6 +802,8 @@ Image read_exr(const std::string& path) {
     file.readPixels(dw.min.y, dw.max.y);
     if (!has_rgb)
       for (size_t i = 0; i < size_t(w * h); ++i) img.rgb[3 * i + 1] = img.rgb[3 * i + 2] = img.rgb[3 * i];
+    else
+      convert_chromaticities(path, file.header(), img);
     return finish_alpha(std::move(img));
   } catch (const InputError&) {
     throw;

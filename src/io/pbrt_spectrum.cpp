@@ -201,6 +201,16 @@ Rgb to_linear_srgb(Rgb c, const RgbColorSpace& cs, bool light) {
   return {snap(v[0]), snap(v[1]), snap(v[2])};
 }
 
+std::array<float, 9> to_linear_srgb_matrix(const RgbColorSpace& cs, bool light) {
+  Mat3 m = rgb_to_xyz(cs);
+  if (!light) m = multiply(bradford(cs.white, kSrgb.white), m);
+  m = multiply(inverse(rgb_to_xyz(kSrgb)), m);
+  std::array<float, 9> out;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out[size_t(3 * i + j)] = float(m[size_t(i)][size_t(j)]);
+  return out;
+}
+
 Vec2 chromaticity(const Xyz& c) {
   double s = c.x + c.y + c.z;
   return s > 0 ? Vec2(float(c.x / s), float(c.y / s)) : Vec2(0, 0);

@@ -13,6 +13,7 @@
 // spectrum becomes exactly grey and D65 exactly white. Blackbody spectra follow Planck's law;
 // pbrt normalises them to a peak of 1, which matters only for reflectances.
 #pragma once
+#include <array>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -86,5 +87,7 @@ std::optional<RgbColorSpace> rgb_color_space(std::string_view name);
 // white for ACES), as pbrt-v4 multiplies an RGB light's spectrum by the space's illuminant.
 // Colours outside sRGB's gamut have negative channels.
 Rgb to_linear_srgb(Rgb c, const RgbColorSpace& cs, bool light);
+// The same as a matrix (row-major) that takes a colour of cs to linear sRGB, for many colours.
+std::array<float, 9> to_linear_srgb_matrix(const RgbColorSpace& cs, bool light);
 
 }  // namespace tray

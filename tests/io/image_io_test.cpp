@@ -12,6 +12,7 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfRgbaFile.h>
+#include <ImfStandardAttributes.h>
 
 #include <stb_image_write.h>
 #include <turbojpeg.h>
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/pbrt_spectrum.h"
 #include "test_util.h"
 
 namespace tray {
@@ -172,6 +174,64 @@ void write_png(const std::string& path, const std::vector<unsigned char>& px, in
 
 // RGBA and grey + alpha PNGs keep their alpha channel (never sRGB-decoded); an alpha of 1
 // everywhere is dropped; the colour is read as without alpha.
+// Writes RGB pixels (and Y instead when `grey`) with the given chromaticities attribute.
+void write_exr_with_chromaticities(const std::string& path, const std::vector<float>& rgb, const Imf::Chromaticities& c, bool grey = false) {
+  const int w = int(rgb.size() / 3);
+  Imath::Box2i window(Imath::V2i(0, 0), Imath::V2i(w - 1, 0));
+  Imf::Header header(window, window);
+  Imf::addChromaticities(header, c);
+  const char* names[3] = {"R", "G", "B"};
+  for (int k = 0; k < (grey ? 1 : 3); ++k) header.channels().insert(grey ? "Y" : names[k], Imf::Channel(Imf::FLOAT));
+  Imf::FrameBuffer fb;
+  for (int k = 0; k < (grey ? 1 : 3); ++k)
+    fb.insert(grey ? "Y" : names[k], Imf::Slice::Make(Imf::FLOAT, rgb.data() + k, window, 3 * sizeof(float), 3 * sizeof(float) * size_t(w)));
+  Imf::OutputFile file(path.c_str(), header);
+  file.setFrameBuffer(fb);
+  file.writePixels(1);
+}
+
+TEST(ImageIo, ExrChromaticitiesOtherThanSrgbAreConverted) {
+  // tray writes its EXR images with Rec. 709 primaries and D65 white said explicitly, and reads
+  // images of other primaries (ACES AP0 here) as linear sRGB, their white kept white.
+  const auto dir = test::temp_dir("chroma");
+  const std::string ours = (dir / "ours.exr").string();
+  write_image(ours, Image{2, 1, {0.2f, 0.4f, 0.6f, 1, 2, 3}}, true);
+  {
+    Imf::InputFile f(ours.c_str());
+    ASSERT_TRUE(Imf::hasChromaticities(f.header()));
+    const Imf::Chromaticities& c = Imf::chromaticities(f.header());
+    EXPECT_NEAR(c.red.x, 0.64f, 1e-6f);
+    EXPECT_NEAR(c.white.y, 0.329f, 1e-6f);
+  }
+  EXPECT_EQ(read_image(ours).rgb, (std::vector<float>{0.2f, 0.4f, 0.6f, 1, 2, 3}));
+
+  const RgbColorSpace aces = *rgb_color_space("aces2065-1");
+  const Imf::Chromaticities ap0(Imath::V2f(aces.r.x, aces.r.y), Imath::V2f(aces.g.x, aces.g.y), Imath::V2f(aces.b.x, aces.b.y),
+                                Imath::V2f(aces.white.x, aces.white.y));
+  const std::string theirs = (dir / "aces.exr").string();
+  write_exr_with_chromaticities(theirs, {1, 1, 1, 1, 0, 0, 0.1f, 0.5f, 0.2f}, ap0);
+  const Image img = read_image(theirs);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.rgb[size_t(c)], 1.0f, 1e-5f) << "white, channel " << c;
+  const Rgb red = to_linear_srgb(Rgb(1, 0, 0), aces, false), other = to_linear_srgb(Rgb(0.1f, 0.5f, 0.2f), aces, false);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(img.rgb[size_t(3 + c)], red[c], 1e-5f) << "AP0 red, channel " << c;
+    EXPECT_NEAR(img.rgb[size_t(6 + c)], other[c], 1e-5f) << "a colour, channel " << c;
+  }
+  EXPECT_GT(red.r, 1.0f);  // AP0's red lies far beyond sRGB's
+  EXPECT_LT(red.b, 0.0f);
+
+  // Luminance alone is the same in every space.
+  const std::string grey = (dir / "grey.exr").string();
+  write_exr_with_chromaticities(grey, {0.25f, 0, 0, 0.75f, 0, 0}, ap0, true);
+  EXPECT_EQ(read_image(grey).rgb, (std::vector<float>{0.25f, 0.25f, 0.25f, 0.75f, 0.75f, 0.75f}));
+
+  // Primaries on one line are no colour space.
+  const std::string flat = (dir / "flat.exr").string();
+  write_exr_with_chromaticities(flat, {1, 1, 1}, Imf::Chromaticities(Imath::V2f(0.3f, 0.3f), Imath::V2f(0.3f, 0.3f), Imath::V2f(0.3f, 0.3f)));
+  const std::string e = test::input_error_of([&] { read_image(flat); });
+  EXPECT_NE(e.find("flat.exr: error: the image's chromaticities are not a colour space"), std::string::npos) << e;
+}
+
 TEST(ImageIo, AlphaChannelsAreKeptUnlessOpaque) {
   auto dir = test::temp_dir("image-alpha");
   const std::string path = (dir / "a.png").string();

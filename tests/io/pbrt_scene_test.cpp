@@ -384,6 +384,15 @@ TEST_F(PbrtScene, TheFilmsFilenameIsTheDefaultOutput) {
   EXPECT_NE(warning(qoi, "tray does not write images like \"box.qoi\""), "");
 }
 
+// The film's colour space: tray's images are linear sRGB whatever it says; another of pbrt's
+// spaces is a warning, an unknown one an error.
+TEST_F(PbrtScene, TheFilmsColourSpaceIsSrgb) {
+  EXPECT_TRUE(load("Film \"rgb\" \"string colorspace\" \"srgb\"\nWorldBegin").warnings.empty());
+  PbrtLoad aces = load("Film \"rgb\" \"string colorspace\" \"aces2065-1\"\nWorldBegin");
+  EXPECT_NE(warning(aces, "the image is written in linear sRGB, not \"aces2065-1\"").find("scene.pbrt:1"), std::string::npos);
+  EXPECT_NE(error("Film \"rgb\" \"string colorspace\" \"prophoto\"\nWorldBegin").find("unknown colour space \"prophoto\""), std::string::npos);
+}
+
 TEST_F(PbrtScene, OrthographicAndSphericalCameras) {
   // The window spans [-2, 2] in camera space, which the camera transform scales by 3.
   PbrtLoad l = load("Scale 3 3 3\nCamera \"orthographic\" \"float screenwindow\" [-2 2 -2 2] \"float lensradius\" 0.1\n"
