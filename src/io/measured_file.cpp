@@ -53,16 +53,19 @@ MeasuredBsdf measured_bsdf_from_tensor(const TensorFile& file) {
   };
   const TensorField& theta_i = field("theta_i", 1, TensorField::kFloat32);
   const TensorField& phi_i = field("phi_i", 1, TensorField::kFloat32);
-  const TensorField& wavelengths = field("wavelengths", 1, TensorField::kFloat32);
+  // The reflectance: spectra at wavelengths, or the database's RGB files' "rgb" (linear sRGB).
+  const bool spectral = file.fields.count("spectra") || !file.fields.count("rgb");
+  const char* colour_name = spectral ? "spectra" : "rgb";
+  const TensorField* wavelengths = spectral ? &field("wavelengths", 1, TensorField::kFloat32) : nullptr;
   const TensorField& ndf = field("ndf", 2, TensorField::kFloat32);
   const TensorField& sigma = field("sigma", 2, TensorField::kFloat32);
   const TensorField& vndf = field("vndf", 4, TensorField::kFloat32);
   const TensorField& luminance = field("luminance", 4, TensorField::kFloat32);
-  const TensorField& spectra = field("spectra", 5, TensorField::kFloat32);
+  const TensorField& spectra = field(colour_name, 5, TensorField::kFloat32);
   const TensorField& description = field("description", 1, TensorField::kUInt8);
   field("jacobian", 1, TensorField::kUInt8);
 
-  const uint64_t n_phi = phi_i.shape[0], n_theta = theta_i.shape[0], n_lambda = wavelengths.shape[0];
+  const uint64_t n_phi = phi_i.shape[0], n_theta = theta_i.shape[0], n_lambda = spectral ? wavelengths->shape[0] : 3;
   auto shape = [](const TensorField& f) {
     std::string s;
     for (uint64_t e : f.shape) s += (s.empty() ? "" : " x ") + std::to_string(e);
@@ -74,8 +77,8 @@ MeasuredBsdf measured_bsdf_from_tensor(const TensorFile& file) {
     fail(fmt::format("field \"luminance\" is {}, but phi_i and theta_i have {} and {} values", shape(luminance), n_phi, n_theta));
   if (spectra.shape[0] != n_phi || spectra.shape[1] != n_theta || spectra.shape[2] != n_lambda || spectra.shape[3] != luminance.shape[2] ||
       spectra.shape[4] != luminance.shape[3])
-    fail(fmt::format("field \"spectra\" is {}; phi_i, theta_i, wavelengths and luminance give {} x {} x {} x {} x {}", shape(spectra),
-                     n_phi, n_theta, n_lambda, luminance.shape[2], luminance.shape[3]));
+    fail(fmt::format("field \"{}\" is {}; phi_i, theta_i, {} and luminance give {} x {} x {} x {} x {}", colour_name, shape(spectra),
+                     spectral ? "wavelengths" : "3 colours", n_phi, n_theta, n_lambda, luminance.shape[2], luminance.shape[3]));
   for (const TensorField* f : {&ndf, &sigma, &vndf, &luminance})
     if (f->shape[f->shape.size() - 1] < 2 || f->shape[f->shape.size() - 2] < 2 || f->shape[f->shape.size() - 1] > 65536 ||
         f->shape[f->shape.size() - 2] > 65536)
@@ -84,7 +87,8 @@ MeasuredBsdf measured_bsdf_from_tensor(const TensorFile& file) {
   MeasuredBsdf b;
   b.path = file.path;
   b.description.assign(description.bytes.begin(), description.bytes.end());
-  const std::vector<float> phi = phi_i.floats(), theta = theta_i.floats(), lambda = wavelengths.floats();
+  const std::vector<float> phi = phi_i.floats(), theta = theta_i.floats();
+  const std::vector<float> lambda = spectral ? wavelengths->floats() : std::vector<float>{};
   b.isotropic = n_phi <= 2;
   if (!b.isotropic) {
     const float span = phi.back() - phi.front();
@@ -109,12 +113,12 @@ MeasuredBsdf measured_bsdf_from_tensor(const TensorFile& file) {
   b.vndf = grid("vndf", vndf, {phi, theta}, true, 1, vndf.floats());
   b.luminance = grid("luminance", luminance, {phi, theta}, true, 1, luminance.floats());
 
-  // The spectra as colours: [phi][theta][lambda][y][x] -> [phi][theta][y][x][rgb].
+  // The colours interleaved: [phi][theta][lambda or channel][y][x] -> [phi][theta][y][x][rgb].
   for (float l : lambda)
     if (!std::isfinite(l)) fail("field \"wavelengths\": a wavelength is not finite");
   for (size_t k = 1; k < lambda.size(); ++k)
     if (!(lambda[k] > lambda[k - 1])) fail("field \"wavelengths\": the wavelengths must increase");
-  const std::vector<Rgb> weights = wavelength_weights(lambda);
+  const std::vector<Rgb> weights = spectral ? wavelength_weights(lambda) : std::vector<Rgb>{Rgb(1, 0, 0), Rgb(0, 1, 0), Rgb(0, 0, 1)};
   const std::vector<float> s = spectra.floats();
   const size_t nodes = size_t(spectra.shape[3] * spectra.shape[4]), slices = size_t(n_phi * n_theta);
   std::vector<float> rgb(slices * nodes * 3, 0.0f);
@@ -128,7 +132,7 @@ MeasuredBsdf measured_bsdf_from_tensor(const TensorFile& file) {
         out[3 * i + 2] += weights[k].b * in[i];
       }
     }
-  b.rgb = grid("spectra", spectra, {phi, theta}, false, 3, std::move(rgb));
+  b.rgb = grid(colour_name, spectra, {phi, theta}, false, 3, std::move(rgb));
   b.finish();
   return b;
 }

@@ -162,6 +162,31 @@ TEST(Measured, AnisotropicTablesTakeWmsAzimuthAsItIs) {
   brdf_test::expect_sample_matches_eval(m, direction(50, 70), 1000);
 }
 
+TEST(Measured, RgbFilesHoldTheirColoursAsTheyAre) {
+  // The database's RGB files: "rgb" of three channels instead of spectra and wavelengths.
+  measured_test::Ggx g;
+  g.rgb_file = true;
+  const MeasuredBsdf b = ggx_bsdf(g);
+  const Measured m{&b};
+  const double to = g.theta_o(3), tm = g.u_to_theta(10.0 / (g.n_x - 1));
+  const Vec3 wo(float(std::sin(to)), 0.0f, float(std::cos(to)));
+  const Vec3 wm(float(-std::sin(tm)), 0.0f, float(std::cos(tm)));
+  const Vec3 wi = reflect(wo, wm);
+  ASSERT_GT(wi.z, 0.1f);
+  const double d = g.d(std::cos(tm)) / (4 * g.sigma(to) * wi.z);
+  const Rgb f = m.eval(wo, wi);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(f[c], g.rgb[c] * d, 2e-3 * g.rgb[c] * d) << c;
+  // A file with neither is an error about the spectra.
+  TensorFile none = parse_tensor_file(g.file(), "m.bsdf");
+  none.fields.erase("rgb");
+  try {
+    measured_bsdf_from_tensor(none);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no field \"wavelengths\""), std::string::npos) << e.what();
+  }
+}
+
 TEST(Measured, AnisotropicTablesNeedTheWholeCircle) {
   // More than two phi_o make a material anisotropic; they must span 2 pi, as pbrt-v4 requires.
   using namespace tensor_test;

@@ -18,6 +18,9 @@ struct Ggx {
   // with wm's azimuth absolute instead of relative to wo's.
   bool anisotropic = false;
   int n_phi_o = 5;
+  // The reflectance as an RGB file holds it ("rgb", these three channels) instead of spectra.
+  bool rgb_file = false;
+  float rgb[3] = {0.8f, 0.5f, 0.2f};
   std::vector<float> lambda{400, 500, 600, 700};
   std::vector<float> reflectance{0.8f, 0.8f, 0.8f, 0.8f};
 
@@ -63,15 +66,25 @@ struct Ggx {
             vndf.push_back(float(d(m[2]) * dot / sigma(to) * 2 * M_PI * M_PI * u * std::sin(t)));
           }
         for (int i = 0; i < n_s * n_s; ++i) lum.push_back(1.0f);
-        for (float r : reflectance)
-          for (int i = 0; i < n_s * n_s; ++i) spectra.push_back(r);
+        if (rgb_file)
+          for (float r : rgb)
+            for (int i = 0; i < n_s * n_s; ++i) spectra.push_back(r);
+        else
+          for (float r : reflectance)
+            for (int i = 0; i < n_s * n_s; ++i) spectra.push_back(r);
       }
     const uint64_t nt = uint64_t(n_theta_o), ny = uint64_t(n_y), nx = uint64_t(n_x), ns = uint64_t(n_s), np = uint64_t(phi_count());
-    return encode({floats("theta_i", {nt}, theta_i), floats("phi_i", {np}, phi_i),
-                   floats("wavelengths", {uint64_t(lambda.size())}, lambda), floats("ndf", {ny, nx}, ndf),
-                   floats("sigma", {ny, nx}, sig), floats("vndf", {np, nt, ny, nx}, vndf), floats("luminance", {np, nt, ns, ns}, lum),
-                   floats("spectra", {np, nt, uint64_t(lambda.size()), ns, ns}, spectra), bytes("description", "GGX, alpha 0.4"),
-                   bytes("jacobian", std::string(1, '\1'))});
+    std::vector<Array> fields{floats("theta_i", {nt}, theta_i), floats("phi_i", {np}, phi_i), floats("ndf", {ny, nx}, ndf),
+                              floats("sigma", {ny, nx}, sig), floats("vndf", {np, nt, ny, nx}, vndf),
+                              floats("luminance", {np, nt, ns, ns}, lum), bytes("description", "GGX, alpha 0.4"),
+                              bytes("jacobian", std::string(1, '\1'))};
+    if (rgb_file) {
+      fields.push_back(floats("rgb", {np, nt, 3, ns, ns}, spectra));
+    } else {
+      fields.push_back(floats("wavelengths", {uint64_t(lambda.size())}, lambda));
+      fields.push_back(floats("spectra", {np, nt, uint64_t(lambda.size()), ns, ns}, spectra));
+    }
+    return encode(fields);
   }
 };
 
