@@ -12,6 +12,7 @@
 #include "compare_command.h"
 #include "converge_command.h"
 #include "convert_command.h"
+#include "info_command.h"
 #include "render_command.h"
 
 static int run(int argc, char** argv, const tray::Distributed& dist);
@@ -100,6 +101,11 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   converge->add_flag("--cpu-time", ca.cpu_time, "Measure the process's CPU time (all threads) instead of the wall clock: steadier on a shared machine");
   converge->add_flag("-q,--quiet", ca.quiet, "No messages besides the table");
 
+  tray::InfoArgs ia;
+  auto* info = app.add_subcommand("info", "What a scene holds (image, camera, geometry, materials, lights, media), without rendering it");
+  info->add_option("scene", ia.scene, "Scene file (.json or .pbrt), or a mesh (.obj, .ply, .ply.gz) in the default scene of render")->required();
+  info->add_option("--up", ia.up, "For a mesh on its own: its axis that points up, as for render");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -111,5 +117,6 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   if (*convert) return tray::run_convert(va);
   if (*compare) return tray::run_compare(compare_a, compare_b, compare_error);
   if (*converge) return tray::run_converge(ca);
+  if (*info) return tray::run_info(ia);
   return 2;
 }
