@@ -13,7 +13,7 @@ int run_convert(const ConvertArgs& args) {
   return exit_status_of([&] {
     if (args.outputs.empty()) throw InputError("tray convert: no output given (-o)");
     for (const auto& o : args.outputs) image_format_for(o);  // every format known before anything is read
-    const Display display = display_of(args.exposure, args.tonemap);
+    const Display display = display_of(args.exposure, args.tonemap, args.color_space);
     const Image img = read_any_image(args.input);
     for (const auto& o : args.outputs) {
       write_image(o, img, args.exr_float32, display);

@@ -13,6 +13,7 @@ struct ConvertArgs {
   std::vector<std::string> outputs;
   std::optional<double> exposure;
   std::optional<std::string> tonemap;
+  std::optional<std::string> color_space;
   bool exr_float32 = false;
 };
 

@@ -58,6 +58,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   render->add_option("--denoise", ra.denoise, "Noise filter: none (default), jensen or atrous; the unfiltered image goes to OUT.noisy.EXT");
   render->add_option("--exposure", ra.exposure, "Exposure of the .png and .jpg outputs in stops (+1 doubles the brightness; linear outputs keep the radiance); replaces the scene's render.exposure (default 0)");
   render->add_option("--tonemap", ra.tonemap, "Tone curve of the .png and .jpg outputs: clamp, reinhard or aces; replaces the scene's render.tonemap (default clamp)");
+  render->add_option("--color-space", ra.color_space, "Primaries of the linear outputs (.exr, .hdr, .pfm): srgb (default), rec2020, dci-p3, aces2065-1 or acescg; replaces the scene's render.color_space");
   render->add_flag("--exr-float", ra.exr_float32, "Write 32-bit float EXR instead of half");
   render->add_flag("-q,--quiet", ra.quiet, "No progress bar");
 
@@ -69,6 +70,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   merge->add_option("--denoise", ma.denoise, "Noise filter of the merged image: none (default), jensen or atrous (parts rendered with --aovs)");
   merge->add_option("--exposure", ma.exposure, "Exposure of the .png and .jpg outputs in stops, as for render");
   merge->add_option("--tonemap", ma.tonemap, "Tone curve of the .png and .jpg outputs: clamp (default), reinhard or aces");
+  merge->add_option("--color-space", ma.color_space, "Primaries of the linear outputs, as for render (default srgb)");
   merge->add_flag("--exr-float", ma.exr_float32, "Write 32-bit float EXR instead of half");
 
   tray::ConvertArgs va;
@@ -77,6 +79,7 @@ static int run(int argc, char** argv, const tray::Distributed& dist) {
   convert->add_option("-o,--output", va.outputs, "Output image(s): .exr, .hdr, .pfm, .png or .jpg")->required();
   convert->add_option("--exposure", va.exposure, "Exposure of the .png and .jpg outputs in stops");
   convert->add_option("--tonemap", va.tonemap, "Tone curve of the .png and .jpg outputs: clamp (default), reinhard or aces");
+  convert->add_option("--color-space", va.color_space, "Primaries of the linear outputs, as for render (default srgb); the input is read as linear sRGB (an EXR by its chromaticities)");
   convert->add_flag("--exr-float", va.exr_float32, "Write 32-bit float EXR instead of half");
 
   std::string compare_a, compare_b;

@@ -152,6 +152,7 @@ std::string settings_json(const RenderArgs& a, const Distributed& dist) {
   if (a.exr_float32) j["exr_float"] = true;
   if (a.exposure) j["exposure"] = *a.exposure;
   if (a.tonemap) j["tonemap"] = *a.tonemap;
+  if (a.color_space) j["color_space"] = *a.color_space;
   return j.dump();
 }
 
@@ -185,6 +186,7 @@ void apply_settings_json(const std::string& text, RenderArgs& a, const std::stri
     if (j.contains("exr_float")) a.exr_float32 = a.exr_float32 || j["exr_float"].get<bool>();
     if (!a.exposure && j.contains("exposure")) a.exposure = j["exposure"].get<double>();
     if (!a.tonemap && j.contains("tonemap")) a.tonemap = j["tonemap"].get<std::string>();
+    if (!a.color_space && j.contains("color_space")) a.color_space = j["color_space"].get<std::string>();
     if (j.contains("ranks")) {
       written_by.size = integer("ranks", 2, 1 << 24);
       written_by.rank = integer("rank", 0, written_by.size - 1);
@@ -238,7 +240,15 @@ void write_outputs(const std::vector<std::string>& outputs, const Film& film, co
 
 }  // namespace
 
-Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap, Display d) {
+Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap, const std::optional<std::string>& color_space,
+                   Display d) {
+  if (color_space) {
+    try {
+      d.space = parse_output_space(*color_space);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--color-space: ") + e.what());
+    }
+  }
   if (exposure) {
     if (!(std::fabs(*exposure) <= 64)) throw InputError(fmt::format("--exposure: {} stops is out of range [-64, 64]", *exposure));
     d.exposure = float(*exposure);
@@ -433,7 +443,7 @@ int run_render(const RenderArgs& args_in, const Distributed& dist) {
 
     check_aovs_path(args.aovs, dist.rank == 0);  // rank 0 writes every output
     const Denoiser denoiser = denoiser_of(args.denoise);
-    const Display display = display_of(args.exposure, args.tonemap, s.display);
+    const Display display = display_of(args.exposure, args.tonemap, args.color_space, s.display);
     if (denoiser != Denoiser::kNone && partial)
       throw InputError("--denoise: a partial render (--spp-range) is filtered when its parts are merged: tray merge --denoise");
     // The separate accounts are kept when they are written or filtered, and in every film the
@@ -621,7 +631,7 @@ int run_merge(const MergeArgs& args) {
     for (const auto& o : outputs) image_format_for(o);
     check_aovs_path(args.aovs, true);
     const Denoiser denoiser = denoiser_of(args.denoise);
-    const Display display = display_of(args.exposure, args.tonemap);
+    const Display display = display_of(args.exposure, args.tonemap, args.color_space);
     const bool accounts = args.aovs || denoiser != Denoiser::kNone;
     // Every part must keep the accounts that the outputs need.
     auto read_part = [&](const std::string& path, FilmInfo& info, AovFilm& a) {

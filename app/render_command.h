@@ -33,6 +33,7 @@ struct RenderArgs {
   std::optional<std::string> denoise;     // none, jensen or atrous (filters/denoiser.h)
   std::optional<double> exposure;         // stops, for the 8-bit outputs (io/tonemap.h)
   std::optional<std::string> tonemap;     // clamp, reinhard or aces
+  std::optional<std::string> color_space; // of the linear outputs (io/tonemap.h)
   bool exr_float32 = false;
   bool quiet = false;
 };
@@ -50,6 +51,7 @@ struct MergeArgs {
   std::optional<std::string> denoise;
   std::optional<double> exposure;
   std::optional<std::string> tonemap;
+  std::optional<std::string> color_space;
   bool exr_float32 = false;
 };
 
@@ -57,10 +59,11 @@ struct MergeArgs {
 // --denoise, the accounts written with --aovs: both need parts rendered with --aovs).
 int run_merge(const MergeArgs& args);
 
-// The display of the 8-bit outputs: `base` (the scene's, or the default) with what --exposure
-// and --tonemap ask for in its place; throws InputError for an exposure beyond 64 stops or an
-// unknown curve.
-Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap, Display base = {});
+// The display of the outputs: `base` (the scene's, or the default) with what --exposure,
+// --tonemap and --color-space ask for in its place; throws InputError for an exposure beyond 64
+// stops, an unknown curve or an unknown colour space.
+Display display_of(std::optional<double> exposure, const std::optional<std::string>& tonemap,
+                   const std::optional<std::string>& color_space = {}, Display base = {});
 
 // "90", "90s", "1.5m", "2h" in seconds; throws InputError naming `what` otherwise.
 double parse_duration(const std::string& s, const std::string& what);

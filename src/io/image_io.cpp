@@ -119,16 +119,38 @@ class StbFile {
 
 const stbi_io_callbacks StbFile::kCallbacks = {&StbFile::read, &StbFile::skip, &StbFile::eof};
 
-void write_exr(const std::string& tmp, const Image& img, bool float32) {
+// The primaries and white of an output space.
+RgbColorSpace primaries_of(OutputSpace space) {
+  if (space == OutputSpace::kAcesCg) return acescg_color_space();
+  return *rgb_color_space(output_space_name(space));
+}
+
+// The image's pixels in another space than linear sRGB (io/tonemap.h).
+Image in_space(const Image& img, OutputSpace space) {
+  Image out = img;
+  if (space == OutputSpace::kSrgb) return out;
+  const std::array<float, 9> m = from_linear_srgb_matrix(primaries_of(space), false);
+  for (size_t i = 0; i + 2 < out.rgb.size(); i += 3) {
+    const float r = img.rgb[i], g = img.rgb[i + 1], b = img.rgb[i + 2];
+    out.rgb[i] = m[0] * r + m[1] * g + m[2] * b;
+    out.rgb[i + 1] = m[3] * r + m[4] * g + m[5] * b;
+    out.rgb[i + 2] = m[6] * r + m[7] * g + m[8] * b;
+  }
+  return out;
+}
+
+void write_exr(const std::string& tmp, const Image& img, bool float32, OutputSpace space) {
   Imf::PixelType type = float32 ? Imf::FLOAT : Imf::HALF;
   Imath::Box2i data(Imath::V2i(img.x0, img.y0), Imath::V2i(img.x0 + img.width - 1, img.y0 + img.height - 1));
   Imath::Box2i display = data;
   if (img.full_width > 0) display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(img.full_width - 1, img.full_height - 1));
   Imf::Header header(display, data);
   header.compression() = Imf::ZIP_COMPRESSION;
-  // tray's colours are linear sRGB: Rec. 709 primaries and D65 white, OpenEXR's default, said
-  // explicitly so that every reader knows.
-  Imf::addChromaticities(header, Imf::Chromaticities());
+  // What the colours are: by default linear sRGB (Rec. 709 primaries and D65 white, OpenEXR's
+  // default, said explicitly so that every reader knows).
+  const RgbColorSpace cs = primaries_of(space);
+  Imf::addChromaticities(header, Imf::Chromaticities(Imath::V2f(cs.r.x, cs.r.y), Imath::V2f(cs.g.x, cs.g.y), Imath::V2f(cs.b.x, cs.b.y),
+                                                     Imath::V2f(cs.white.x, cs.white.y)));
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(type));
   Imf::OutputFile file(tmp.c_str(), header);
   Imf::FrameBuffer fb;
@@ -554,7 +576,11 @@ ImageFormat image_format_for(const std::string& path) {
 
 void write_image(const std::string& path, const Image& img, bool exr_float32, const Display& display) {
   ImageFormat format = image_format_for(path);
-  if (format == ImageFormat::kPfm) return write_pfm(path, img.width, img.height, 3, img.rgb);
+  // The linear outputs in the display's colour space.
+  const bool convert = display.space != OutputSpace::kSrgb && (format == ImageFormat::kExr || format == ImageFormat::kHdr || format == ImageFormat::kPfm);
+  const Image converted = convert ? in_space(img, display.space) : Image{};
+  const Image& linear = convert ? converted : img;
+  if (format == ImageFormat::kPfm) return write_pfm(path, linear.width, linear.height, 3, linear.rgb);
   // The 8-bit formats show the image through the display (the default clamps as they would).
   auto shown = [&]() -> Image {
     Image out = img;
@@ -564,10 +590,10 @@ void write_image(const std::string& path, const Image& img, bool exr_float32, co
   std::string tmp = temp_path_for(path);
   try {
     switch (format) {
-      case ImageFormat::kExr: write_exr(tmp, img, exr_float32); break;
+      case ImageFormat::kExr: write_exr(tmp, linear, exr_float32, display.space); break;
       case ImageFormat::kPng: display.identity() ? write_png(tmp, img) : write_png(tmp, shown()); break;
       case ImageFormat::kJpeg: display.identity() ? write_jpeg(tmp, img) : write_jpeg(tmp, shown()); break;
-      case ImageFormat::kHdr: write_hdr(tmp, img); break;
+      case ImageFormat::kHdr: write_hdr(tmp, linear); break;
       case ImageFormat::kPfm: break;  // written above
     }
   } catch (const std::exception& e) {

@@ -11,6 +11,7 @@
 #include "io/lens_file.h"
 #include "io/pbrt_builder.h"
 #include "io/pbrt_spectrum.h"
+#include "io/tonemap.h"
 
 namespace tray {
 
@@ -215,12 +216,10 @@ void PbrtBuilder::film(Directive& d) {
     m_diag.warn(p.find("whitebalance")->loc, fmt::format("{}: white balancing is not supported", what));
   std::string sensor = p.get_string("sensor", "cie1931");
   if (sensor != "cie1931") m_diag.warn(p.find("sensor")->loc, fmt::format("{}: sensor \"{}\" is not supported; tray renders CIE 1931 colours", what, sensor));
-  // The image's colour space: tray writes linear sRGB, and says so in an EXR's chromaticities.
+  // The linear outputs' colour space (io/tonemap.h), as pbrt writes its images in the film's.
   const std::string space = p.get_string("colorspace", "srgb");
   if (!rgb_color_space(space)) pbrt_error(p.find("colorspace")->loc, fmt::format("{}: unknown colour space \"{}\" (pbrt-v4 has srgb, rec2020, dci-p3 and aces2065-1)", what, space));
-  if (space != "srgb")
-    m_diag.warn(p.find("colorspace")->loc,
-                fmt::format("{}: the image is written in linear sRGB, not \"{}\" (an EXR's chromaticities say so)", what, space));
+  m_scene.settings.display.space = parse_output_space(space);
   if (std::isfinite(p.get_float("maxcomponentvalue", INFINITY)))
     m_diag.warn(p.find("maxcomponentvalue")->loc, fmt::format("{}: maxcomponentvalue (clamping samples) is not supported", what));
   p.report_unused(m_diag, what);

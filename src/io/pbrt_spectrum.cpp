@@ -190,26 +190,35 @@ std::optional<RgbColorSpace> rgb_color_space(std::string_view name) {
   return std::nullopt;
 }
 
-Rgb to_linear_srgb(Rgb c, const RgbColorSpace& cs, bool light) {
-  if (cs.is_srgb) return c;
+namespace {
+
+Mat3 srgb_matrix(const RgbColorSpace& cs, bool light) {
   Mat3 m = rgb_to_xyz(cs);
   if (!light) m = multiply(bradford(cs.white, kSrgb.white), m);
-  m = multiply(inverse(rgb_to_xyz(kSrgb)), m);
-  const auto v = apply(m, {c.r, c.g, c.b});
-  // Rounding would leave a white's channels a few ulps past 1, which reflectances may not be.
-  auto snap = [](double x) { return std::fabs(x - 1) < 1e-6 ? 1.0f : std::fabs(x) < 1e-9 ? 0.0f : float(x); };
-  return {snap(v[0]), snap(v[1]), snap(v[2])};
+  return multiply(inverse(rgb_to_xyz(kSrgb)), m);
 }
 
-std::array<float, 9> to_linear_srgb_matrix(const RgbColorSpace& cs, bool light) {
-  Mat3 m = rgb_to_xyz(cs);
-  if (!light) m = multiply(bradford(cs.white, kSrgb.white), m);
-  m = multiply(inverse(rgb_to_xyz(kSrgb)), m);
+std::array<float, 9> flat(const Mat3& m) {
   std::array<float, 9> out;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) out[size_t(3 * i + j)] = float(m[size_t(i)][size_t(j)]);
   return out;
 }
+
+}  // namespace
+
+Rgb to_linear_srgb(Rgb c, const RgbColorSpace& cs, bool light) {
+  if (cs.is_srgb) return c;
+  const auto v = apply(srgb_matrix(cs, light), {c.r, c.g, c.b});
+  // Rounding would leave a white's channels a few ulps past 1, which reflectances may not be.
+  auto snap = [](double x) { return std::fabs(x - 1) < 1e-6 ? 1.0f : std::fabs(x) < 1e-9 ? 0.0f : float(x); };
+  return {snap(v[0]), snap(v[1]), snap(v[2])};
+}
+
+std::array<float, 9> to_linear_srgb_matrix(const RgbColorSpace& cs, bool light) { return flat(srgb_matrix(cs, light)); }
+std::array<float, 9> from_linear_srgb_matrix(const RgbColorSpace& cs, bool light) { return flat(inverse(srgb_matrix(cs, light))); }
+
+RgbColorSpace acescg_color_space() { return {{0.713f, 0.293f}, {0.165f, 0.830f}, {0.128f, 0.044f}, {0.32168f, 0.33767f}}; }
 
 Vec2 chromaticity(const Xyz& c) {
   double s = c.x + c.y + c.z;

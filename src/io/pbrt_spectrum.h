@@ -87,7 +87,11 @@ std::optional<RgbColorSpace> rgb_color_space(std::string_view name);
 // white for ACES), as pbrt-v4 multiplies an RGB light's spectrum by the space's illuminant.
 // Colours outside sRGB's gamut have negative channels.
 Rgb to_linear_srgb(Rgb c, const RgbColorSpace& cs, bool light);
-// The same as a matrix (row-major) that takes a colour of cs to linear sRGB, for many colours.
+// The same as a matrix (row-major) that takes a colour of cs to linear sRGB, for many colours,
+// and its inverse, which takes linear sRGB to cs.
 std::array<float, 9> to_linear_srgb_matrix(const RgbColorSpace& cs, bool light);
+std::array<float, 9> from_linear_srgb_matrix(const RgbColorSpace& cs, bool light);
+// ACES AP1 with the ACES white (ACEScg's working space), which pbrt-v4 does not name.
+RgbColorSpace acescg_color_space();
 
 }  // namespace tray

@@ -288,6 +288,13 @@ struct Loader {
       }
     }
     s.display.exposure = float(o.number("exposure", 0, -64, 64));
+    if (const Json* cs = o.optional("color_space")) {
+      try {
+        s.display.space = parse_output_space(read_string(*cs, o.at("color_space")));
+      } catch (const std::invalid_argument& e) {
+        o.at("color_space").fail(e.what());
+      }
+    }
     if (const Json* tm = o.optional("tonemap")) {
       try {
         s.display.curve = parse_tone_curve(read_string(*tm, o.at("tonemap")));

@@ -22,6 +22,23 @@ const char* tone_curve_name(ToneCurve c) {
   return "clamp";
 }
 
+OutputSpace parse_output_space(const std::string& name) {
+  for (OutputSpace s : {OutputSpace::kSrgb, OutputSpace::kRec2020, OutputSpace::kDciP3, OutputSpace::kAces2065, OutputSpace::kAcesCg})
+    if (name == output_space_name(s)) return s;
+  throw std::invalid_argument("unknown colour space \"" + name + "\" (expected srgb, rec2020, dci-p3, aces2065-1 or acescg)");
+}
+
+const char* output_space_name(OutputSpace s) {
+  switch (s) {
+    case OutputSpace::kRec2020: return "rec2020";
+    case OutputSpace::kDciP3: return "dci-p3";
+    case OutputSpace::kAces2065: return "aces2065-1";
+    case OutputSpace::kAcesCg: return "acescg";
+    case OutputSpace::kSrgb: break;
+  }
+  return "srgb";
+}
+
 namespace {
 
 float unit(float v) { return v > 0 ? std::min(v, 1.0f) : 0.0f; }  // NaN: 0

@@ -24,9 +24,25 @@ enum class ToneCurve : uint8_t { kClamp, kReinhard, kAces };
 ToneCurve parse_tone_curve(const std::string& name);
 const char* tone_curve_name(ToneCurve c);
 
+// The primaries of the linear outputs (EXR, HDR, PFM). tray renders linear sRGB; another space
+// converts each pixel through XYZ (D65 adapted to the space's white by the Bradford transform,
+// io/pbrt_spectrum.h), and an EXR's chromaticities name it. The 8-bit outputs stay sRGB.
+//   srgb        Rec. 709 primaries, D65 (the default)
+//   rec2020     ITU-R BT.2020, D65
+//   dci-p3      DCI-P3 primaries with D65 (as pbrt-v4 defines it)
+//   aces2065-1  ACES AP0, the ACES white (SMPTE ST 2065-1)
+//   acescg      ACES AP1, the ACES white (the working space of ACEScg)
+enum class OutputSpace : uint8_t { kSrgb, kRec2020, kDciP3, kAces2065, kAcesCg };
+
+// One of the names above; throws std::invalid_argument otherwise.
+OutputSpace parse_output_space(const std::string& name);
+const char* output_space_name(OutputSpace s);
+
 struct Display {
   float exposure = 0;  // in stops: the radiance is multiplied by 2^exposure
   ToneCurve curve = ToneCurve::kClamp;
+  OutputSpace space = OutputSpace::kSrgb;  // of the linear outputs only
+  // Whether the 8-bit outputs show the image as it is (clamped).
   bool identity() const { return exposure == 0 && curve == ToneCurve::kClamp; }
 };
 

@@ -232,6 +232,45 @@ TEST(ImageIo, ExrChromaticitiesOtherThanSrgbAreConverted) {
   EXPECT_NE(e.find("flat.exr: error: the image's chromaticities are not a colour space"), std::string::npos) << e;
 }
 
+TEST(ImageIo, LinearOutputsTakeTheDisplaysColourSpace) {
+  // An EXR written in ACEScg says so and reads back as the linear sRGB it came from; PFM and
+  // HDR hold the converted values; PNG stays sRGB.
+  const auto dir = test::temp_dir("space");
+  const Image img{3, 1, {1, 1, 1, 0.8f, 0.2f, 0.1f, 0.05f, 0.3f, 0.9f}};
+  Display d;
+  d.space = OutputSpace::kAcesCg;
+  const std::string exr = (dir / "cg.exr").string(), pfm = (dir / "cg.pfm").string(), png = (dir / "cg.png").string();
+  write_image(exr, img, true, d);
+  write_image(pfm, img, true, d);
+  write_image(png, img, true, d);
+  {
+    Imf::InputFile f(exr.c_str());
+    const Imf::Chromaticities& c = Imf::chromaticities(f.header());
+    EXPECT_NEAR(c.red.x, 0.713f, 1e-6f);
+    EXPECT_NEAR(c.white.x, 0.32168f, 1e-6f);
+  }
+  const Image back = read_image(exr);
+  // The PFM's floats, after its three header lines (one row, so no flip to undo).
+  std::ifstream in(pfm, std::ios::binary);
+  std::string header;
+  for (int line = 0; line < 3; ++line) std::getline(in, header);
+  Image raw{3, 1, std::vector<float>(9)};
+  in.read(reinterpret_cast<char*>(raw.rgb.data()), 9 * sizeof(float));
+  ASSERT_TRUE(in);
+  const RgbColorSpace cg = acescg_color_space();
+  for (size_t i = 0; i < img.rgb.size(); ++i) EXPECT_NEAR(back.rgb[i], img.rgb[i], 2e-5f) << i;
+  for (size_t p = 0; p < 3; ++p) {
+    const Rgb srgb = to_linear_srgb(Rgb(raw.rgb[3 * p], raw.rgb[3 * p + 1], raw.rgb[3 * p + 2]), cg, false);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(srgb[c], img.rgb[3 * p + size_t(c)], 2e-5f) << p << " " << c;
+  }
+  EXPECT_NEAR(raw.rgb[0], 1.0f, 1e-5f);  // white stays white
+  EXPECT_GT(std::fabs(raw.rgb[3] - img.rgb[3]), 0.05f);  // a colour does not
+  const Image shown = read_image(png);
+  EXPECT_NEAR(shown.rgb[3], 0.8f, 0.01f);
+  EXPECT_THROW(parse_output_space("prophoto"), std::invalid_argument);
+  EXPECT_EQ(parse_output_space("aces2065-1"), OutputSpace::kAces2065);
+}
+
 TEST(ImageIo, AlphaChannelsAreKeptUnlessOpaque) {
   auto dir = test::temp_dir("image-alpha");
   const std::string path = (dir / "a.png").string();

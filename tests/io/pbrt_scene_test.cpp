@@ -384,12 +384,15 @@ TEST_F(PbrtScene, TheFilmsFilenameIsTheDefaultOutput) {
   EXPECT_NE(warning(qoi, "tray does not write images like \"box.qoi\""), "");
 }
 
-// The film's colour space: tray's images are linear sRGB whatever it says; another of pbrt's
-// spaces is a warning, an unknown one an error.
-TEST_F(PbrtScene, TheFilmsColourSpaceIsSrgb) {
-  EXPECT_TRUE(load("Film \"rgb\" \"string colorspace\" \"srgb\"\nWorldBegin").warnings.empty());
+// The film's colour space is that of the linear outputs (io/tonemap.h); an unknown one is an
+// error.
+TEST_F(PbrtScene, TheFilmsColourSpaceIsTheOutputs) {
+  PbrtLoad srgb = load("Film \"rgb\" \"string colorspace\" \"srgb\"\nWorldBegin");
+  EXPECT_TRUE(srgb.warnings.empty());
+  EXPECT_EQ(srgb.scene.settings.display.space, OutputSpace::kSrgb);
   PbrtLoad aces = load("Film \"rgb\" \"string colorspace\" \"aces2065-1\"\nWorldBegin");
-  EXPECT_NE(warning(aces, "the image is written in linear sRGB, not \"aces2065-1\"").find("scene.pbrt:1"), std::string::npos);
+  EXPECT_TRUE(aces.warnings.empty()) << aces.warnings[0];
+  EXPECT_EQ(aces.scene.settings.display.space, OutputSpace::kAces2065);
   EXPECT_NE(error("Film \"rgb\" \"string colorspace\" \"prophoto\"\nWorldBegin").find("unknown colour space \"prophoto\""), std::string::npos);
 }
 

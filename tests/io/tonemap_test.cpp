@@ -173,9 +173,22 @@ TEST(Tonemap, ScenesSetTheirDisplayAndTheCommandLineOverridesIt) {
   render(set, "curved", "--tonemap clamp");
   write_image((dir / "expected.png").string(), exr, false, Display{-1.5f, ToneCurve::kClamp});
   EXPECT_EQ(bytes_of(dir / "curved.png"), bytes_of(dir / "expected.png"));
+  // The colour space converts the linear outputs alone, and reads back as the same radiance;
+  // the command line's replaces the scene's.
+  render(scene("space.json", R"(, "color_space": "rec2020")"), "rec2020");
+  const Image wide = read_image((dir / "rec2020.exr").string()), plain = read_image((dir / "plain.exr").string());
+  ASSERT_EQ(wide.rgb.size(), plain.rgb.size());
+  for (size_t i = 0; i < wide.rgb.size(); ++i) EXPECT_NEAR(wide.rgb[i], plain.rgb[i], 1e-5f * (1 + plain.rgb[i]));
+  EXPECT_EQ(bytes_of(dir / "rec2020.png"), bytes_of(dir / "plain.png"));
+  render(scene("space.json", R"(, "color_space": "rec2020")"), "back", "--color-space srgb");
+  EXPECT_EQ(read_image((dir / "back.exr").string()).rgb, read_image((dir / "plain.exr").string()).rgb);
+  auto bad_space = test::run(tray + " render '" + set + "' -q -o '" + (dir / "bad.exr").string() + "' --color-space xyz");
+  EXPECT_EQ(bad_space.status, 2);
+  EXPECT_NE(bad_space.output.find("--color-space: unknown colour space \"xyz\""), std::string::npos) << bad_space.output;
   // Bad values are errors with their place in the file.
   for (auto [display, message] : {std::pair{R"(, "tonemap": "filmic")", "render.tonemap: unknown tone curve \"filmic\""},
                                   std::pair{R"(, "exposure": 100)", "render.exposure"},
+                                  std::pair{R"(, "color_space": "adobe")", "render.color_space: unknown colour space \"adobe\""},
                                   std::pair{R"(, "tonemap": 1)", "render.tonemap"}}) {
     auto r = test::run(tray + " render '" + scene("bad.json", display) + "' -q -o '" + (dir / "bad.png").string() + "'");
     EXPECT_EQ(r.status, 2) << r.output;
