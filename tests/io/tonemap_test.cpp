@@ -140,6 +140,17 @@ TEST(Tonemap, ConvertAndRenderTakeExposureAndCurve) {
   auto resumed = test::run(tray + " render -q --resume '" + (dir / "ck.exr").string() + "'");
   ASSERT_EQ(resumed.status, 0) << resumed.output;
   EXPECT_EQ(bytes_of(dir / "r.png"), bytes_of(dir / "expected.png"));
+  // And the colour space of the linear outputs: resumed, the same EXR bytes, which differ from
+  // those of linear sRGB.
+  auto wide = test::run(tray + " render '" + (dir / "s.json").string() + "' -q --exr-float --color-space acescg -o '" +
+                        (dir / "w.exr").string() + "' --checkpoint '" + (dir / "ckw.exr").string() + "'");
+  ASSERT_EQ(wide.status, 0) << wide.output;
+  const std::string wide_bytes = bytes_of(dir / "w.exr");
+  EXPECT_NE(wide_bytes, bytes_of(dir / "r.exr"));
+  fs::remove(dir / "w.exr");
+  auto wide_resumed = test::run(tray + " render -q --resume '" + (dir / "ckw.exr").string() + "'");
+  ASSERT_EQ(wide_resumed.status, 0) << wide_resumed.output;
+  EXPECT_EQ(bytes_of(dir / "w.exr"), wide_bytes);
 }
 
 TEST(Tonemap, ScenesSetTheirDisplayAndTheCommandLineOverridesIt) {
