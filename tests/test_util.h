@@ -45,11 +45,35 @@ inline double pixel_mean(const Film& f, int x, int y, int c) {
   return p.count ? p.sum[c].value() / double(p.count) : 0.0;
 }
 
+// The folders temp_dir made, removed when the test program exits (kept when
+// TRAY_KEEP_TEST_FILES is set, to look at what a failing test wrote).
+class TempDirs {
+ public:
+  ~TempDirs() {
+    if (std::getenv("TRAY_KEEP_TEST_FILES")) return;
+    std::error_code ec;
+    for (const auto& p : m_paths) std::filesystem::remove_all(p, ec);
+  }
+  void add(const std::filesystem::path& p) {
+    for (const auto& q : m_paths)
+      if (q == p) return;
+    m_paths.push_back(p);
+  }
+
+ private:
+  std::vector<std::filesystem::path> m_paths;
+};
+inline TempDirs& temp_dirs() {
+  static TempDirs dirs;
+  return dirs;
+}
+
 // A fresh, empty folder under the system's temporary folder.
 inline std::filesystem::path temp_dir(const std::string& name) {
   auto p = std::filesystem::temp_directory_path() / ("tray-test-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
+  temp_dirs().add(p);
   return p;
 }
 
