@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 #include <stdexcept>
 
@@ -272,12 +273,13 @@ int leaf_triangles_sse(const Bvh::Leaf4& leaf, Vec3 o, const RayShear& sh, float
   __m128 m = _mm_min_ps(tm, _mm_shuffle_ps(tm, tm, _MM_SHUFFLE(2, 3, 0, 1)));
   m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
   const int lane = __builtin_ctz(uint32_t(_mm_movemask_ps(_mm_cmpeq_ps(tm, m)) & hit_mask));
-  alignas(16) float ts[4], b1[4], b2[4];
-  _mm_store_ps(ts, t);
-  _mm_store_ps(b1, _mm_mul_ps(v, inv));
-  _mm_store_ps(b2, _mm_mul_ps(w, inv));
-  t_out = ts[lane];
-  uv_out = {b1[lane], b2[lane]};
+  // The lane's values moved to lane 0 in registers, and uv written by one 8-byte store: the
+  // caller reads uv as one 8-byte load, which two 4-byte stores could not forward to.
+  static_assert(sizeof(Vec2) == 2 * sizeof(float));
+  const __m128i pick = _mm_set1_epi32(lane);
+  t_out = _mm_cvtss_f32(_mm_permutevar_ps(t, pick));
+  const __m128 uv = _mm_unpacklo_ps(_mm_permutevar_ps(_mm_mul_ps(v, inv), pick), _mm_permutevar_ps(_mm_mul_ps(w, inv), pick));
+  _mm_storel_pi(reinterpret_cast<__m64*>(&uv_out), uv);
   return lane;
 }
 #endif
@@ -297,6 +299,32 @@ struct StackEntry {
   uint32_t code;
   float t;
 };
+
+// The slots of `mask` ordered by their entry distances t_near (insertion sort of at most 8),
+// ties in slot order, as keys (t's bits above the slot: t >= +0, whose bits order as the
+// floats do). Sorting integers keeps the entries in registers, where moving 8- and 4-byte
+// halves of structures around made loads wait on stores they could not be forwarded from.
+// Returns the number of slots.
+inline int sorted_slots(uint32_t mask, const float* t_near, uint64_t* keys) {
+  int n = 0;
+  for (; mask; mask &= mask - 1) {
+    const uint32_t slot = uint32_t(__builtin_ctz(mask));
+    const uint64_t key = uint64_t(std::bit_cast<uint32_t>(t_near[slot])) << 32 | slot;
+    int j = n++;
+    while (j > 0 && keys[j - 1] > key) {
+      keys[j] = keys[j - 1];
+      --j;
+    }
+    keys[j] = key;
+  }
+  return n;
+}
+// The same keys in slot order, for queries that take any hit.
+inline int sorted_slots_unsorted(uint32_t mask, uint64_t* keys) {
+  int n = 0;
+  for (; mask; mask &= mask - 1) keys[n++] = uint32_t(__builtin_ctz(mask));
+  return n;
+}
 
 }  // namespace
 
@@ -416,31 +444,19 @@ bool Bvh::traverse(const Ray& ray, Hit* hit) const {
 #endif
         mask = test_boxes_scalar(node, rb, t_max, t_near);
       if (mask == 0) goto pop;
-      int first = __builtin_ctz(mask);
-      mask &= mask - 1;
-      if (mask == 0) {
-        code = node.child[first];
+      if ((mask & (mask - 1)) == 0) {
+        code = node.child[__builtin_ctz(mask)];
         continue;
       }
-      // Several children: order them by entry distance (insertion sort of at most 8), visit the
-      // nearest and push the others, farthest first.
-      StackEntry hits[kWidth];
-      int nh = 0;
-      hits[nh++] = {node.child[first], t_near[first]};
-      while (mask) {
-        int i = __builtin_ctz(mask);
-        mask &= mask - 1;
-        StackEntry e{node.child[i], t_near[i]};
-        int j = nh++;
-        if constexpr (!kAnyHit)
-          while (j > 0 && hits[j - 1].t > e.t) {
-            hits[j] = hits[j - 1];
-            --j;
-          }
-        hits[j] = e;
+      // Several children: visit the nearest and push the others, farthest first (any-hit
+      // queries in slot order).
+      uint64_t keys[kWidth];
+      const int nh = kAnyHit ? sorted_slots_unsorted(mask, keys) : sorted_slots(mask, t_near, keys);
+      for (int i = nh - 1; i > 0; --i) {
+        const int slot = int(keys[i] & 7);
+        stack[sp++] = {node.child[slot], t_near[slot]};
       }
-      for (int i = nh - 1; i > 0; --i) stack[sp++] = hits[i];
-      code = hits[0].code;
+      code = node.child[keys[0] & 7];
     }
     if (test_leaf<kSimd, kAnyHit>(code, ray, shear, t_max, hit)) {
       if constexpr (kAnyHit) return true;
@@ -547,27 +563,29 @@ Bvh::PairResult Bvh::traverse_pair(const Ray& ray, Hit& hit, const Ray& shadow) 
         rays = rays_of(first);
         continue;
       }
-      // The children the closest-hit ray enters, by entry distance (insertion sort, as in
-      // traverse), then those only the shadow ray enters.
-      PairEntry hits[kWidth];
-      int nh = 0;
-      for (uint32_t m = ma; m; m &= m - 1) {
-        int i = __builtin_ctz(m);
-        PairEntry e{node.child[i], t_near[i], rays_of(i)};
-        int j = nh++;
-        while (j > 0 && hits[j - 1].t > e.t) {
-          hits[j] = hits[j - 1];
-          --j;
-        }
-        hits[j] = e;
+      // The children the closest-hit ray enters, by entry distance (as in traverse), then
+      // those only the shadow ray enters, pushed first so that they are visited last.
+      for (uint32_t m = ms & ~ma; m;) {
+        const int slot = 31 - __builtin_clz(m);  // the highest first, as they are popped last
+        m &= ~(1u << slot);
+        stack[sp++] = {node.child[slot], kInfinity, 2u};
       }
-      for (uint32_t m = ms & ~ma; m; m &= m - 1) {
-        int i = __builtin_ctz(m);
-        hits[nh++] = {node.child[i], kInfinity, 2u};
+      uint64_t keys[kWidth];
+      const int nh = sorted_slots(ma, t_near, keys);
+      if (nh == 0) {
+        // Only the shadow ray goes on: visit the last child pushed, its lowest slot.
+        const PairEntry& e = stack[--sp];
+        code = e.code;
+        rays = 2u;
+        continue;
       }
-      for (int i = nh - 1; i > 0; --i) stack[sp++] = hits[i];
-      code = hits[0].code;
-      rays = hits[0].rays;
+      for (int i = nh - 1; i > 0; --i) {
+        const int slot = int(keys[i] & 7);
+        stack[sp++] = {node.child[slot], t_near[slot], rays_of(slot)};
+      }
+      const int slot = int(keys[0] & 7);
+      code = node.child[slot];
+      rays = rays_of(slot);
     }
     if ((rays & 1) && test_leaf<kSimd, false>(code, ray, sha, t_max, &hit)) found = true;
     if ((rays & 2) && test_leaf<kSimd, true>(code, shadow, shs, t_shadow, nullptr)) blocked = true;

@@ -47,8 +47,10 @@ struct Triangle {
     float b1 = h.uv.x, b2 = h.uv.y, b0 = 1 - b1 - b2;
     SurfacePoint s;
     s.p = p[0] * b0 + p[1] * b1 + p[2] * b2;
-    s.ng = normalize(face_normal());
-    s.ns = s.ng;
+    // From a local, not by reading s.ng back: that load would straddle two stores of s.
+    const Vec3 ng = normalize(face_normal());
+    s.ng = ng;
+    s.ns = ng;
     if (has_normals) {
       Vec3 ns = n[0] * b0 + n[1] * b1 + n[2] * b2;
       float l = length(ns);

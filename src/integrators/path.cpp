@@ -77,18 +77,22 @@ void sample_lights(const Vertex& v, VertexNumbers& u, std::vector<PendingLight>&
   const Scene& scene = v.scene;
   if (scene.lights.empty()) return;
   const int n = scene.settings.light_samples;
-  PendingLight p;
+  // Each sample is written in place at the end of `out` and dropped when it cannot contribute:
+  // a copy of a sample just written field by field would load across those stores, which the
+  // CPU cannot forward.
+  auto add = [&](const Light& light, int32_t slot, float prob, Vec2 ul) {
+    if (!light_sample(v, light, slot, prob, float(n), ul, out.emplace_back())) out.pop_back();
+  };
   if (scene.light_sampler.mode() == LightSelection::kAll) {
     for (const Light& light : scene.lights)
-      for (int k = 0; k < n; ++k)
-        if (light_sample(v, light, -1, 1.0f, float(n), u.get_2d(), p)) out.push_back(p);
+      for (int k = 0; k < n; ++k) add(light, -1, 1.0f, u.get_2d());
     return;
   }
   for (int k = 0; k < n; ++k) {
     LightPick pick;
     const bool picked = scene.light_sampler.pick(v.sp.p, v.sp.ng, u.get_1d(), pick);
     const Vec2 u_light = u.get_2d();  // drawn whether or not a light was picked
-    if (picked && light_sample(v, scene.lights[pick.light], pick.slot, pick.prob, float(n), u_light, p)) out.push_back(p);
+    if (picked) add(scene.lights[pick.light], pick.slot, pick.prob, u_light);
   }
 }
 

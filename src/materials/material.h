@@ -156,18 +156,16 @@ inline std::optional<BsdfSample> Material::sample(Vec3 wo, float u_select, Vec2 
   if (m_count == 1) {
     // One component: its selection probability is 1 and u_select is its own number.
     auto s = tray::sample(m_components[0].brdf, wo, u_select, u);
-    if (s) {
-      s->f = s->f * m_components[0].weight;
-      if (s->pdf_is_proportional) [[unlikely]] {
-        // A random walk's weight f / pdf, kept, with the density MIS needs (bsdf_sample.h).
-        const float p = tray::pdf(m_components[0].brdf, wo, s->wi);
-        if (!(p > 0)) return std::nullopt;
-        s->f = s->f * (p / s->pdf);
-        s->pdf = p;
-        s->pdf_is_proportional = false;
-      }
+    if (!s) return std::nullopt;
+    if (s->pdf_is_proportional) [[unlikely]] {
+      // A random walk's weight f / pdf, kept, with the density MIS needs (bsdf_sample.h).
+      const float p = tray::pdf(m_components[0].brdf, wo, s->wi);
+      if (!(p > 0)) return std::nullopt;
+      return BsdfSample{s->wi, s->f * m_components[0].weight * (p / s->pdf), p, s->flags};
     }
-    return s;
+    // A new value rather than s changed in place: copying a partly rewritten s out would
+    // load across its separate stores, which the CPU cannot forward.
+    return BsdfSample{s->wi, s->f * m_components[0].weight, s->pdf, s->flags};
   }
   int k = 0;
   float acc = m_select[0];

@@ -112,12 +112,19 @@ bool StratifiedSampler::fill_block() {
 #ifdef TRAY_SAMPLER_AVX2
   if (m_dim >= uint32_t(kCachedDims)) return false;
   // Lanes past the cached seeds read the arrays' zero padding and are never handed out.
-  const uint32_t end = std::min(m_dim + 8, uint32_t(kCachedDims));
+  const uint32_t end = std::min(m_dim + kBlock, uint32_t(kCachedDims));
   cache_seeds(end);
-  auto load = [&](const uint32_t* a) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + m_dim)); };
-  const __m256i j = permute_pow2_8(m_index & (m_pow2 - 1), m_log2, load(m_shuffle_lo), _mm256_or_si256(load(m_shuffle_hi), _mm256_set1_epi32(1)));
-  _mm256_store_ps(m_block_first, scramble_to_float8(j, load(m_scramble_lo)));
-  _mm256_store_ps(m_block_second, scramble_to_float8(sobol_dim1_reversed8(j, m_pow2), load(m_scramble_hi)));
+  // Two groups of eight lanes: their chains of dependent multiplications are independent, so
+  // the CPU runs them side by side.
+  auto load = [&](const uint32_t* a, uint32_t k) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + m_dim + k)); };
+  const uint32_t index = m_index & (m_pow2 - 1);
+  const __m256i one = _mm256_set1_epi32(1);
+  const __m256i j0 = permute_pow2_8(index, m_log2, load(m_shuffle_lo, 0), _mm256_or_si256(load(m_shuffle_hi, 0), one));
+  const __m256i j1 = permute_pow2_8(index, m_log2, load(m_shuffle_lo, 8), _mm256_or_si256(load(m_shuffle_hi, 8), one));
+  _mm256_store_ps(m_block_first, scramble_to_float8(j0, load(m_scramble_lo, 0)));
+  _mm256_store_ps(m_block_first + 8, scramble_to_float8(j1, load(m_scramble_lo, 8)));
+  _mm256_store_ps(m_block_second, scramble_to_float8(sobol_dim1_reversed8(j0, m_pow2), load(m_scramble_hi, 0)));
+  _mm256_store_ps(m_block_second + 8, scramble_to_float8(sobol_dim1_reversed8(j1, m_pow2), load(m_scramble_hi, 8)));
   m_block_begin = m_dim;
   m_block_end = end;
   return true;

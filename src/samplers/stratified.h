@@ -50,8 +50,8 @@ class StratifiedSampler {
 
   // Sobol: the sample index shuffled per dimension, then the radical inverse (and for 2D
   // also Sobol's second dimension) Owen-scrambled per dimension. With AVX2 the numbers come
-  // from a block of eight dimensions computed side by side (fill_block): the camera's two
-  // dimensions and the first path vertex's share one, and so on along the path.
+  // from a block of sixteen dimensions computed side by side (fill_block): the camera's two
+  // dimensions and the first two path vertices' share one, and so on along the path.
   float get_1d() {
     if (m_pattern != Pattern::kSobol) return get_1d_strata();
     if (m_dim < m_block_end || (m_simd && fill_block())) return m_block_first[m_dim++ - m_block_begin];
@@ -102,19 +102,20 @@ class StratifiedSampler {
     return {u32_to_float(owen_scramble_reversed(j, uint32_t(d.scramble))),
             u32_to_float(owen_scramble_reversed(sobol_dim1_reversed(j), uint32_t(d.scramble >> 32)))};
   }
-  // Computes the numbers of dimensions m_dim to m_dim + 7 (fewer past the cached seeds) of the
-  // current sample into the block (with m_simd only); false when m_dim is past the cached
-  // seeds.
+  // Computes the numbers of dimensions m_dim to m_dim + kBlock - 1 (fewer past the cached
+  // seeds) of the current sample into the block (with m_simd only); false when m_dim is past
+  // the cached seeds.
   bool fill_block();
 
   // A dimension's seeds depend on the pixel, not on the sample: the samples of a pixel, which
   // are taken one after the other, share them. They are cached as four arrays of 32-bit
-  // halves, which get_dims loads eight dimensions at a time (the arrays have room for the
-  // eight lanes past the last cached dimension).
+  // halves, which fill_block loads eight dimensions at a time (the arrays have room for the
+  // lanes of a block past the last cached dimension).
   struct DimSeeds {
     uint64_t shuffle, scramble;
   };
   static constexpr int kCachedDims = 64;
+  static constexpr uint32_t kBlock = 16;  // two groups of eight AVX2 lanes
   void cache_seeds(uint32_t dims) {
     for (; m_cached < int(dims); ++m_cached) {
       uint64_t shuffle = dim_hash(uint32_t(m_cached), 0), scramble = dim_hash(uint32_t(m_cached), 1);
@@ -146,9 +147,9 @@ class StratifiedSampler {
   // The block: dimensions [m_block_begin, m_block_end) of the current sample, each dimension's
   // first number and, for pairs, its second.
   uint32_t m_block_begin = 0, m_block_end = 0;
-  alignas(32) float m_block_first[8] = {}, m_block_second[8] = {};
-  alignas(32) uint32_t m_shuffle_lo[kCachedDims + 8] = {}, m_shuffle_hi[kCachedDims + 8] = {};
-  alignas(32) uint32_t m_scramble_lo[kCachedDims + 8] = {}, m_scramble_hi[kCachedDims + 8] = {};
+  alignas(32) float m_block_first[kBlock] = {}, m_block_second[kBlock] = {};
+  alignas(32) uint32_t m_shuffle_lo[kCachedDims + kBlock] = {}, m_shuffle_hi[kCachedDims + kBlock] = {};
+  alignas(32) uint32_t m_scramble_lo[kCachedDims + kBlock] = {}, m_scramble_hi[kCachedDims + kBlock] = {};
 };
 
 }  // namespace tray
