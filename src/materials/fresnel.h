@@ -8,10 +8,10 @@
 //
 // Dielectric: the exact Fresnel equations for s- and p-polarised waves, averaged (Born & Wolf,
 // "Principles of Optics", section 1.5). Conductor: the same equations with a complex index
-// eta + i k, evaluated in complex arithmetic, which is exact for an absorbing medium seen from a
-// non-absorbing one (pbrt-v4, section 9.3.6).
+// eta + i k, which are exact for an absorbing medium seen from a non-absorbing one (pbrt-v4,
+// section 9.3.6), written in real arithmetic.
 #pragma once
-#include <complex>
+#include <cmath>
 #include <optional>
 
 #include "core/math.h"
@@ -61,17 +61,25 @@ inline float fresnel_dielectric(float cos_i, float eta) {
 }
 
 // Fresnel reflectance of a conductor of complex index eta + i k (k >= 0) seen from outside, for
-// unpolarised light; cos_i in [0, 1].
+// unpolarised light; cos_i in [0, 1]. The complex equations reduced to real arithmetic: with
+// a^2 + b^2 = |eta^2 - k^2 - sin^2 + 2 i eta k| and a = Re sqrt(eta^2 - k^2 - sin^2 + 2 i eta k)
+// (Born & Wolf, section 14.2; the form of pbrt-v3's FrConductor), R_s and R_p follow without
+// complex division, whose library routine took a tenth of a metal scene's time. Within 3e-7 of
+// the complex equations in double precision (tests/materials/conductor_test.cpp).
 inline float fresnel_conductor(float cos_i, float eta, float k) {
-  using C = std::complex<float>;
-  cos_i = clamp(cos_i, 0.0f, 1.0f);
-  C n(eta, k);
-  C sin2_t = (1.0f - cos_i * cos_i) / (n * n);
-  // The principal square root gives the transmitted wave that decays into the metal.
-  C cos_t = std::sqrt(1.0f - sin2_t);
-  C r_s = (cos_i - n * cos_t) / (cos_i + n * cos_t);
-  C r_p = (n * cos_i - cos_t) / (n * cos_i + cos_t);
-  return 0.5f * (std::norm(r_s) + std::norm(r_p));
+  const float c = clamp(cos_i, 0.0f, 1.0f);
+  const float c2 = c * c, s2 = 1.0f - c2;
+  const float eta2 = eta * eta, k2 = k * k;
+  const float t0 = eta2 - k2 - s2;
+  const float a2b2 = std::sqrt(t0 * t0 + 4.0f * eta2 * k2);
+  // a^2 = (a2b2 + t0) / 2, which cancels when t0 < 0 (strong absorption, or eta < 1): there
+  // the same value as 2 eta^2 k^2 / (a2b2 - t0), since (a2b2 + t0)(a2b2 - t0) = 4 eta^2 k^2.
+  const float a = t0 < 0 ? std::sqrt(2.0f * eta2 * k2 / (a2b2 - t0)) : std::sqrt(0.5f * (a2b2 + t0));
+  const float t1 = a2b2 + c2, t2 = 2.0f * c * a;
+  const float r_s = t1 + t2 > 0 ? (t1 - t2) / (t1 + t2) : 1.0f;
+  const float t3 = c2 * a2b2 + s2 * s2, t4 = t2 * s2;
+  const float r_p = t3 + t4 > 0 ? r_s * (t3 - t4) / (t3 + t4) : r_s;
+  return 0.5f * (r_s + r_p);
 }
 
 // Per channel.
