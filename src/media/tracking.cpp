@@ -12,7 +12,7 @@ Rgb medium_transmittance(const Medium& m, Vec3 o, Vec3 d, float dist, Pcg32& rng
     const float mu = seg.majorant.max();
     if (!(mu > 0)) continue;  // an empty cell
     for (float t = seg.t0;;) {
-      const float next = t + -std::log1p(-rng.next_float()) / mu;
+      const float next = t + rng.next_exponential() / mu;
       if (!(next < seg.t1)) break;
       if (++collisions > kMaxCollisions || !(next > t)) return Rgb(0.0f);
       t = next;

@@ -54,7 +54,7 @@ Collision delta_track(const Medium& m, Vec3 o, Vec3 d, float t_end, int hero, Pc
     const Rgb maj = seg.majorant;
     const float mh = maj[hero];
     for (float t = seg.t0;;) {
-      const float dt = mh > 0 ? -std::log1p(-rng.next_float()) / mh : kInfinity;
+      const float dt = mh > 0 ? rng.next_exponential() / mh : kInfinity;
       if (!(t + dt < seg.t1)) {  // through to the cell's end
         const Rgb tm = exp_neg(maj, seg.t1 - t);
         beta *= tm * (1.0f / tm[hero]);

@@ -3,6 +3,11 @@
 #include <cmath>
 #include <cstdint>
 
+#if defined(TRAY_SIMD_AVX2) && defined(__AVX2__)
+#include <immintrin.h>
+#define TRAY_NOISE_AVX2 1
+#endif
+
 namespace tray {
 namespace {
 
@@ -48,22 +53,73 @@ float weight(float t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 float weight_derivative(float t) { return 30 * t * t * (t * (t - 2) + 1); }
 float lerp(float t, float a, float b) { return a + t * (b - a); }
 
+// The blend of the eight corners' values w[c] (corner c = x + 2y + 4z offsets) by the weights
+// of the fraction (dx, dy, dz).
+float blend(const float* w, float dx, float dy, float dz) {
+  const float wx = weight(dx), wy = weight(dy), wz = weight(dz);
+  const float y0 = lerp(wy, lerp(wx, w[0], w[1]), lerp(wx, w[2], w[3]));
+  const float y1 = lerp(wy, lerp(wx, w[4], w[5]), lerp(wx, w[6], w[7]));
+  return lerp(wz, y0, y1);
+}
+
+// The lattice cell of p: its corner (each coordinate & 255) and p's fraction within it; false
+// when a coordinate is beyond float's exact integers (or not finite), which has no fraction.
+bool lattice_cell(Vec3 p, int* i, float* d) {
+  const double fx = std::floor(double(p.x)), fy = std::floor(double(p.y)), fz = std::floor(double(p.z));
+  if (!(std::fabs(fx) < 1e7 && std::fabs(fy) < 1e7 && std::fabs(fz) < 1e7)) return false;
+  d[0] = float(double(p.x) - fx), d[1] = float(double(p.y) - fy), d[2] = float(double(p.z) - fz);
+  i[0] = int(fx) & 255, i[1] = int(fy) & 255, i[2] = int(fz) & 255;
+  return true;
+}
+
 }  // namespace
 
+float perlin_noise_scalar(Vec3 p) {
+  int i[3];
+  float d[3];
+  if (!lattice_cell(p, i, d)) return 0;
+  const int ix = i[0], iy = i[1], iz = i[2];
+  const float dx = d[0], dy = d[1], dz = d[2];
+  const float w[8] = {grad(ix, iy, iz, dx, dy, dz),
+                      grad(ix + 1, iy, iz, dx - 1, dy, dz),
+                      grad(ix, iy + 1, iz, dx, dy - 1, dz),
+                      grad(ix + 1, iy + 1, iz, dx - 1, dy - 1, dz),
+                      grad(ix, iy, iz + 1, dx, dy, dz - 1),
+                      grad(ix + 1, iy, iz + 1, dx - 1, dy, dz - 1),
+                      grad(ix, iy + 1, iz + 1, dx, dy - 1, dz - 1),
+                      grad(ix + 1, iy + 1, iz + 1, dx - 1, dy - 1, dz - 1)};
+  return blend(w, dx, dy, dz);
+}
+
 float perlin_noise(Vec3 p) {
-  // A coordinate beyond float's exact integers (or not finite) has no fraction left: 0.
-  const double fx = std::floor(double(p.x)), fy = std::floor(double(p.y)), fz = std::floor(double(p.z));
-  if (!(std::fabs(fx) < 1e7 && std::fabs(fy) < 1e7 && std::fabs(fz) < 1e7)) return 0;
-  const float dx = float(double(p.x) - fx), dy = float(double(p.y) - fy), dz = float(double(p.z) - fz);
-  const int ix = int(fx) & 255, iy = int(fy) & 255, iz = int(fz) & 255;
-  const float w000 = grad(ix, iy, iz, dx, dy, dz), w100 = grad(ix + 1, iy, iz, dx - 1, dy, dz);
-  const float w010 = grad(ix, iy + 1, iz, dx, dy - 1, dz), w110 = grad(ix + 1, iy + 1, iz, dx - 1, dy - 1, dz);
-  const float w001 = grad(ix, iy, iz + 1, dx, dy, dz - 1), w101 = grad(ix + 1, iy, iz + 1, dx - 1, dy, dz - 1);
-  const float w011 = grad(ix, iy + 1, iz + 1, dx, dy - 1, dz - 1), w111 = grad(ix + 1, iy + 1, iz + 1, dx - 1, dy - 1, dz - 1);
-  const float wx = weight(dx), wy = weight(dy), wz = weight(dz);
-  const float y0 = lerp(wy, lerp(wx, w000, w100), lerp(wx, w010, w110));
-  const float y1 = lerp(wy, lerp(wx, w001, w101), lerp(wx, w011, w111));
-  return lerp(wz, y0, y1);
+#ifdef TRAY_NOISE_AVX2
+  // The eight corners' gradients side by side, with the scalar grad's operations on each lane
+  // (so the same bits): its branches on the hash were a coin toss per corner.
+  int i[3];
+  float d[3];
+  if (!lattice_cell(p, i, d)) return 0;
+  const int px0 = perm(i[0]), px1 = perm(i[0] + 1);
+  const int pxy[4] = {perm(px0 + i[1]), perm(px1 + i[1]), perm(px0 + i[1] + 1), perm(px1 + i[1] + 1)};
+  alignas(32) int32_t hashes[8];
+  for (int c = 0; c < 8; ++c) hashes[c] = perm(pxy[c & 3] + i[2] + (c >> 2)) & 15;
+  const __m256i h = _mm256_load_si256(reinterpret_cast<const __m256i*>(hashes));
+  const __m256 ox = _mm256_sub_ps(_mm256_set1_ps(d[0]), _mm256_setr_ps(0, 1, 0, 1, 0, 1, 0, 1));
+  const __m256 oy = _mm256_sub_ps(_mm256_set1_ps(d[1]), _mm256_setr_ps(0, 0, 1, 1, 0, 0, 1, 1));
+  const __m256 oz = _mm256_sub_ps(_mm256_set1_ps(d[2]), _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1));
+  auto below = [&](int n) { return _mm256_cmpgt_epi32(_mm256_set1_epi32(n), h); };
+  auto equals = [&](int n) { return _mm256_cmpeq_epi32(h, _mm256_set1_epi32(n)); };
+  const __m256i twelve_or_13 = _mm256_or_si256(equals(12), equals(13));
+  const __m256 u = _mm256_blendv_ps(oy, ox, _mm256_castsi256_ps(_mm256_or_si256(below(8), twelve_or_13)));
+  const __m256 v = _mm256_blendv_ps(oz, oy, _mm256_castsi256_ps(_mm256_or_si256(below(4), twelve_or_13)));
+  // Negation flips the sign bit: bit 0 of the hash negates u, bit 1 negates v.
+  const __m256 su = _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_and_si256(h, _mm256_set1_epi32(1)), 31));
+  const __m256 sv = _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_and_si256(h, _mm256_set1_epi32(2)), 30));
+  alignas(32) float w[8];
+  _mm256_store_ps(w, _mm256_add_ps(_mm256_xor_ps(u, su), _mm256_xor_ps(v, sv)));
+  return blend(w, d[0], d[1], d[2]);
+#else
+  return perlin_noise_scalar(p);
+#endif
 }
 
 Vec3 perlin_noise_gradient(Vec3 p) {

@@ -13,6 +13,9 @@
 namespace tray {
 
 float perlin_noise(Vec3 p);
+// The same noise without SIMD: the portable build's perlin_noise, and what the x86-64-v3
+// build's eight-lane version is checked against bit for bit.
+float perlin_noise_scalar(Vec3 p);
 // The gradient of perlin_noise at p (pbrt's DNoise), analytic: the blend weights' derivatives
 // times the corners' values plus the weights times the corners' gradients.
 Vec3 perlin_noise_gradient(Vec3 p);

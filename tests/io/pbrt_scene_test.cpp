@@ -552,7 +552,9 @@ Shape "curve" "point3 P" [0 0 0  1 0 0  2 0 0  3 0 0]
       Vec3 a, b, c;
       mesh.vertices(f, a, b, c);
       const Vec3 centre = (a + b + c) / 3.0f, out(0, centre.y, centre.z);
-      if (!emits) EXPECT_GT(dot(cross(b - a, c - a), out), 0) << "triangle " << f;
+      if (!emits) {
+        EXPECT_GT(dot(cross(b - a, c - a), out), 0) << "triangle " << f;
+      }
       const Vec3 n = mesh.geom.normals[mesh.geom.indices[3 * f]];
       EXPECT_EQ(dot(n, out) > 0, !emits) << "normal of triangle " << f;
     }

@@ -2,7 +2,9 @@
 // period 256; fbm and turbulence as sums of it.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "core/rng.h"
 #include "textures/noise.h"
@@ -25,6 +27,20 @@ TEST(PerlinNoise, IsZeroOnTheLatticeAndBoundedBetween) {
   EXPECT_LT(lo, -0.6f);
   EXPECT_LE(hi, 1.1f);
   EXPECT_GE(lo, -1.1f);
+}
+
+// The x86-64-v3 build computes the eight corners in AVX2 lanes: every bit as the scalar noise,
+// at random points of every sign and scale, near lattice planes, and past the exact integers.
+TEST(PerlinNoise, EightLanesGiveTheScalarBits) {
+  Pcg32 rng(7, 3);
+  auto same = [](Vec3 p) { return std::bit_cast<uint32_t>(perlin_noise(p)) == std::bit_cast<uint32_t>(perlin_noise_scalar(p)); };
+  for (int i = 0; i < 200000; ++i) {
+    const float scale = std::ldexp(1.0f, int(rng.next_below(24)) - 8);
+    const Vec3 p = (Vec3(rng.next_float(), rng.next_float(), rng.next_float()) * 2.0f - Vec3(1.0f)) * scale;
+    ASSERT_TRUE(same(p)) << p.x << " " << p.y << " " << p.z;
+  }
+  for (float x : {-256.0f, -1.0f, -1e-7f, 0.0f, 1e-7f, 0.5f, 255.999f, 256.0f, 1e8f, -1e8f})
+    for (float y : {-3.25f, 0.0f, 17.5f}) EXPECT_TRUE(same(Vec3(x, y, 0.75f))) << x << " " << y;
 }
 
 // Mean zero: the gradients' signs are symmetric. Points far apart are nearly independent, so
