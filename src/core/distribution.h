@@ -10,6 +10,19 @@
 
 namespace tray {
 
+// The index of the first of the n sorted values above x (std::upper_bound), n >= 1, by a
+// binary search whose steps are selects rather than branches: in sampling, each step's
+// comparison is a coin toss that a branch would mispredict.
+inline size_t first_above(const double* v, size_t n, double x) {
+  const double* base = v;
+  while (n > 1) {
+    const size_t half = n / 2;
+    base = base[half] <= x ? base + half : base;
+    n -= half;
+  }
+  return size_t(base - v) + (*base <= x);
+}
+
 class Distribution1D {
  public:
   Distribution1D() = default;
