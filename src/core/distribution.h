@@ -13,8 +13,9 @@ namespace tray {
 // The index of the first of the n sorted values above x (std::upper_bound), n >= 1, by a
 // binary search whose steps are selects rather than branches: in sampling, each step's
 // comparison is a coin toss that a branch would mispredict.
-inline size_t first_above(const double* v, size_t n, double x) {
-  const double* base = v;
+template <typename T>
+size_t first_above(const T* v, size_t n, T x) {
+  const T* base = v;
   while (n > 1) {
     const size_t half = n / 2;
     base = base[half] <= x ? base + half : base;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/distribution.h"
 #include "core/math.h"
 
 namespace tray {
@@ -108,7 +109,7 @@ float PixelFilter::Axis::pdf(float x) const {
 
 float PixelFilter::Axis::sample(float u, float& weight) const {
   // The last bin whose cumulative mass is at most u: never one of no mass.
-  int i = int(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin()) - 1;
+  int i = int(first_above(cdf.data(), cdf.size(), u)) - 1;
   i = std::clamp(i, 0, kBins - 1);
   const float lo = cdf[size_t(i)], hi = cdf[size_t(i) + 1];
   const float t = hi > lo ? std::clamp((u - lo) / (hi - lo), 0.0f, 1.0f) : 0.5f;

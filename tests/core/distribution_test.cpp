@@ -28,6 +28,12 @@ TEST(Distribution, FirstAboveIsUpperBound) {
     for (size_t i = 0; i < n; ++i) probes.insert(probes.end(), {v[i], v[i] + 0.25 * rng.next_float()});
     for (double p : probes)
       ASSERT_EQ(first_above(v.data(), n, p), size_t(std::upper_bound(v.begin(), v.end(), p) - v.begin())) << n << " " << p;
+    // The same in single precision (mesh lights' and pixel filters' tables).
+    std::vector<float> vf(v.begin(), v.end());
+    for (double p : probes) {
+      const float pf = float(p);
+      ASSERT_EQ(first_above(vf.data(), n, pf), size_t(std::upper_bound(vf.begin(), vf.end(), pf) - vf.begin())) << n << " " << pf;
+    }
   }
 }
 
