@@ -22,7 +22,9 @@ Distribution1D::Distribution1D(std::span<const float> f) : m_f(f.begin(), f.end(
 float Distribution1D::sample(float u, float& pdf, size_t& cell) const {
   const size_t n = m_f.size();
   // The last cell whose cdf does not exceed u.
-  size_t i = first_above(m_cdf.data(), m_cdf.size(), double(u));
+  // std::upper_bound's branches rather than first_above's selects: on environment maps the
+  // selects were faster in some scenes and slower in others (docs/performance.md).
+  size_t i = size_t(std::upper_bound(m_cdf.begin(), m_cdf.end(), double(u)) - m_cdf.begin());
   i = std::clamp<size_t>(i, 1, n) - 1;
   while (i + 1 < n && m_cdf[i + 1] - m_cdf[i] == 0 && double(u) >= m_cdf[i + 1]) ++i;
   cell = i;

@@ -11,8 +11,9 @@
 namespace tray {
 
 // The index of the first of the n sorted values above x (std::upper_bound), n >= 1, by a
-// binary search whose steps are selects rather than branches: in sampling, each step's
-// comparison is a coin toss that a branch would mispredict.
+// binary search whose steps are selects rather than branches: where each step's comparison is
+// a coin toss (a pixel filter's offsets), branches mispredict half of them; where the same
+// cells come up again and again, branches that run ahead win.
 template <typename T>
 size_t first_above(const T* v, size_t n, T x) {
   const T* base = v;
