@@ -571,6 +571,8 @@ ImageFormat image_format_for(const std::string& path) {
   if (ext == ".pfm") return ImageFormat::kPfm;
   if (ext == ".jpg" || ext == ".jpeg") return ImageFormat::kJpeg;
   if (ext == ".hdr") return ImageFormat::kHdr;
+  if (ext.empty())
+    throw InputError(fmt::format("{}: error: the file name has no extension to tell its image format (expected .exr, .png, .jpg, .hdr or .pfm)", path));
   throw InputError(fmt::format("{}: error: unsupported image format \"{}\" (expected .exr, .png, .jpg, .hdr or .pfm)", path, ext));
 }
 

@@ -472,6 +472,11 @@ TEST(ImageIo, JpegAndHdrOutputsReadBackAsWritten) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("(expected .exr, .png, .jpg, .hdr or .pfm)"), std::string::npos) << e.what();
   }
+  // No extension at all (or a name that is only one, which the file system reads as a name).
+  for (const char* name : {"out/render", "out/.exr"}) {
+    const std::string error = test::input_error_of([&] { image_format_for(name); });
+    EXPECT_NE(error.find("has no extension to tell its image format"), std::string::npos) << name << ": " << error;
+  }
   auto dir = test::temp_dir("jpeg-hdr");
   const int w = 40, h = 24;
   Image img;
