@@ -12,6 +12,22 @@
 namespace tray {
 namespace {
 
+// Chi-square of the cells' counts from `samples` draws against samples f_i / sum f, over the
+// cells of nonzero f, at significance 1e-4.
+void expect_counts_fit(const std::vector<float>& f, const std::vector<double>& count, int samples) {
+  double sum = 0;
+  for (float v : f) sum += v;
+  double chi2 = 0;
+  int dof = -1;
+  for (size_t i = 0; i < f.size(); ++i) {
+    if (f[i] == 0) continue;
+    const double expected = samples * f[i] / sum;
+    chi2 += (count[i] - expected) * (count[i] - expected) / expected;
+    ++dof;
+  }
+  EXPECT_GT(stats::chi2_survival(chi2, dof), 1e-4) << chi2 << " with " << dof << " degrees of freedom";
+}
+
 // first_above is std::upper_bound: on sorted values with runs of equal ones, for x below, at,
 // between and above them.
 TEST(Distribution, FirstAboveIsUpperBound) {
@@ -60,15 +76,7 @@ TEST(Distribution, OneDimensionalSamplesFollowTheFunction) {
     EXPECT_FLOAT_EQ(d.pdf(std::min(x, 0.99999f)), pdf);
     count[cell] += 1;
   }
-  double chi2 = 0;
-  int dof = -1;
-  for (size_t i = 0; i < f.size(); ++i) {
-    if (f[i] == 0) continue;
-    const double expected = samples * f[i] / sum;
-    chi2 += (count[i] - expected) * (count[i] - expected) / expected;
-    ++dof;
-  }
-  EXPECT_GT(stats::chi2_survival(chi2, dof), 1e-4) << chi2 << " with " << dof << " degrees of freedom";
+  expect_counts_fit(f, count, samples);
 }
 
 // Every u of the sampler's grid (multiples of 2^-24) lands in a cell of nonzero value, even
@@ -109,15 +117,7 @@ TEST(Distribution, TwoDimensionalSamplesFollowTheTable) {
     EXPECT_NEAR(d.pdf(p), pdf, 1e-5f * pdf);
     count[size_t(y * w + x)] += 1;
   }
-  double chi2 = 0;
-  int dof = -1;
-  for (size_t i = 0; i < f.size(); ++i) {
-    if (f[i] == 0) continue;
-    const double expected = samples * f[i] / sum;
-    chi2 += (count[i] - expected) * (count[i] - expected) / expected;
-    ++dof;
-  }
-  EXPECT_GT(stats::chi2_survival(chi2, dof), 1e-4) << chi2 << " with " << dof << " degrees of freedom";
+  expect_counts_fit(f, count, samples);
 }
 
 }  // namespace
