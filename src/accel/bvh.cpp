@@ -320,7 +320,7 @@ inline int sorted_slots(uint32_t mask, const float* t_near, uint64_t* keys) {
   return n;
 }
 // The same keys in slot order, for queries that take any hit.
-inline int sorted_slots_unsorted(uint32_t mask, uint64_t* keys) {
+inline int slots_in_order(uint32_t mask, uint64_t* keys) {
   int n = 0;
   for (; mask; mask &= mask - 1) keys[n++] = uint32_t(__builtin_ctz(mask));
   return n;
@@ -451,7 +451,7 @@ bool Bvh::traverse(const Ray& ray, Hit* hit) const {
       // Several children: visit the nearest and push the others, farthest first (any-hit
       // queries in slot order).
       uint64_t keys[kWidth];
-      const int nh = kAnyHit ? sorted_slots_unsorted(mask, keys) : sorted_slots(mask, t_near, keys);
+      const int nh = kAnyHit ? slots_in_order(mask, keys) : sorted_slots(mask, t_near, keys);
       for (int i = nh - 1; i > 0; --i) {
         const int slot = int(keys[i] & 7);
         stack[sp++] = {node.child[slot], t_near[slot]};

@@ -123,10 +123,9 @@ float perlin_noise(Vec3 p) {
 }
 
 Vec3 perlin_noise_gradient(Vec3 p) {
-  const double fx = std::floor(double(p.x)), fy = std::floor(double(p.y)), fz = std::floor(double(p.z));
-  if (!(std::fabs(fx) < 1e7 && std::fabs(fy) < 1e7 && std::fabs(fz) < 1e7)) return Vec3(0.0f);
-  const float d[3] = {float(double(p.x) - fx), float(double(p.y) - fy), float(double(p.z) - fz)};
-  const int i[3] = {int(fx) & 255, int(fy) & 255, int(fz) & 255};
+  int i[3];
+  float d[3];
+  if (!lattice_cell(p, i, d)) return Vec3(0.0f);
   const float w[3] = {weight(d[0]), weight(d[1]), weight(d[2])};
   const float dw[3] = {weight_derivative(d[0]), weight_derivative(d[1]), weight_derivative(d[2])};
   Vec3 g(0.0f);
