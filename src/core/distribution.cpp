@@ -1,6 +1,8 @@
 #include "core/distribution.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 
 #include "core/math.h"
 
@@ -17,14 +19,31 @@ Distribution1D::Distribution1D(std::span<const float> f) : m_f(f.begin(), f.end(
     for (size_t i = 1; i <= n; ++i) m_cdf[i] = double(i) / double(n);
   }
   m_cdf[n] = 1.0;
+  // j / m and u m are exact in double for a power of two m, so the cell j = floor(u m) of a
+  // float u is that of the table's boundaries.
+  if (n + 1 < size_t(UINT32_MAX)) {
+    const size_t m = std::bit_ceil(n);
+    m_guide.resize(m + 1);
+    m_guide_scale = double(m);
+    for (size_t j = 0; j <= m; ++j)
+      m_guide[j] = uint32_t(std::upper_bound(m_cdf.begin(), m_cdf.end(), double(j) / double(m)) - m_cdf.begin());
+  }
+}
+
+size_t Distribution1D::upper_index(double u) const {
+  if (m_guide_scale > 0 && u >= 0 && u < 1) {
+    const size_t j = size_t(u * m_guide_scale);
+    // cdf[k] <= j / m <= u for every k below guide[j]; cdf[guide[j + 1]] > (j + 1) / m > u.
+    const auto lo = m_cdf.begin() + m_guide[j], hi = m_cdf.begin() + m_guide[j + 1];
+    return size_t(std::upper_bound(lo, hi, u) - m_cdf.begin());
+  }
+  return size_t(std::upper_bound(m_cdf.begin(), m_cdf.end(), u) - m_cdf.begin());
 }
 
 float Distribution1D::sample(float u, float& pdf, size_t& cell) const {
   const size_t n = m_f.size();
   // The last cell whose cdf does not exceed u.
-  // std::upper_bound's branches rather than first_above's selects: on environment maps the
-  // selects were faster in some scenes and slower in others (docs/performance.md).
-  size_t i = size_t(std::upper_bound(m_cdf.begin(), m_cdf.end(), double(u)) - m_cdf.begin());
+  size_t i = upper_index(double(u));
   i = std::clamp<size_t>(i, 1, n) - 1;
   while (i + 1 < n && m_cdf[i + 1] - m_cdf[i] == 0 && double(u) >= m_cdf[i + 1]) ++i;
   cell = i;

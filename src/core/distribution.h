@@ -36,10 +36,21 @@ class Distribution1D {
   float sample(float u, float& pdf, size_t& cell) const;
   float pdf(float x) const;
   float value(size_t i) const { return m_f[i]; }
+  // The cumulative table, n + 1 values from 0 to 1, and the first index k with cdf[k] > u (as
+  // std::upper_bound over the whole table; n + 1 when there is none).
+  std::span<const double> cdf() const { return m_cdf; }
+  size_t upper_index(double u) const;
 
  private:
   std::vector<float> m_f;
   std::vector<double> m_cdf;  // size n + 1, cdf[n] == 1
+  // A guide table (Chen and Asau 1974, "On generating random variates from an empirical
+  // distribution"): guide[j] is upper_index(j / m) for j = 0..m, m a power of two. A u in
+  // [j / m, (j + 1) / m) has its index between guide[j] and guide[j + 1], a range of about one
+  // cell, so a search touches one or two lines of the cdf instead of log2(n) of them: on
+  // environment maps those loads missed the caches. m = 0 without a table.
+  std::vector<uint32_t> m_guide;
+  double m_guide_scale = 0;  // m
   double m_integral = 0;
 };
 

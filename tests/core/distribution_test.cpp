@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <vector>
 
 #include "core/distribution.h"
+#include "core/math.h"
 #include "core/rng.h"
 #include "stats/chi2.h"
 
@@ -50,6 +53,34 @@ TEST(Distribution, FirstAboveIsUpperBound) {
       const float pf = float(p);
       ASSERT_EQ(first_above(vf.data(), n, pf), size_t(std::upper_bound(vf.begin(), vf.end(), pf) - vf.begin())) << n << " " << pf;
     }
+  }
+}
+
+// The guide table's search is std::upper_bound over the whole cdf: for tables of every size
+// (powers of two and not, runs of zero cells, one large cell among tiny ones), at each cdf
+// value, the floats beside it, the table's boundaries j / m, random numbers, and outside [0, 1).
+TEST(Distribution, GuidedSearchIsUpperBound) {
+  Pcg32 rng(11, 13);
+  for (int trial = 0; trial < 600; ++trial) {
+    const size_t n = 1 + rng.next_below(trial < 300 ? 40 : 3000);
+    std::vector<float> f(n);
+    for (float& v : f) {
+      const float r = rng.next_float();
+      v = r < 0.3f ? 0.0f : r < 0.35f ? 1e4f * rng.next_float() : rng.next_float();
+    }
+    const Distribution1D d(f);
+    const auto cdf = d.cdf();
+    ASSERT_EQ(cdf.size(), n + 1);
+    std::vector<double> probes = {-0.5, -0.0, 0.0, 1.0, 1.5, double(kOneMinusEpsilon)};
+    for (double c : cdf) {
+      const float cf = float(c);
+      probes.insert(probes.end(), {c, double(cf), double(std::nextafter(cf, 0.0f)), double(std::nextafter(cf, 1.0f))});
+    }
+    const size_t m = std::bit_ceil(n);
+    for (size_t j = 0; j <= m; ++j) probes.push_back(double(j) / double(m));
+    for (int k = 0; k < 200; ++k) probes.push_back(double(rng.next_float()));
+    for (double u : probes)
+      ASSERT_EQ(d.upper_index(u), size_t(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin())) << n << " " << u;
   }
 }
 
