@@ -33,12 +33,14 @@ inline void add_contribution(const RenderSettings& cfg, Rgb c, int bounces, int 
 template <typename Emit>
 inline void escaped_emission(const Scene& scene, Vec3 dir, bool specular, float pdf_dir, Vec3 prev_p, Vec3 prev_n, Emit&& emit) {
   for (uint32_t i : scene.infinite_lights) {
-    Rgb Le = escaped_emitted(scene.lights[i], dir);
+    const bool weighted = !specular && scene.settings.mis;
+    float pdf_li = 0;
+    Rgb Le = escaped_emitted(scene.lights[i], dir, weighted ? &pdf_li : nullptr);
     if (Le.is_black()) continue;
     if (specular) {
       emit(Le, 1.0f, false);
-    } else if (scene.settings.mis) {
-      float pl = float(scene.settings.light_samples) * scene.light_sampler.escaped_pdf(scene.lights, i, prev_p, prev_n, dir);
+    } else if (weighted) {
+      float pl = float(scene.settings.light_samples) * scene.light_sampler.escaped_pdf(i, prev_p, prev_n, pdf_li);
       emit(Le, power_heuristic(pdf_dir, pl), true);
     }
   }

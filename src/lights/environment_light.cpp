@@ -41,8 +41,10 @@ Vec3 EnvironmentLight::uv_to_direction(Vec2 uv) {
   return {st * std::sin(phi), std::cos(theta), -st * std::cos(phi)};
 }
 
-Rgb EnvironmentLight::emitted(Vec3 world_dir) const {
-  Vec2 uv = direction_to_uv(normalize(to_local.vector(world_dir)));
+Rgb EnvironmentLight::emitted(Vec3 world_dir, float* pdf) const {
+  const Vec3 d = normalize(to_local.vector(world_dir));
+  const Vec2 uv = direction_to_uv(d);
+  if (pdf) *pdf = pdf_at(d, uv);
   int x = cell_index(uv.x, map->width), y = cell_index(uv.y, map->height);
   return map->texels[size_t(y) * map->width + x] * scale;
 }
@@ -62,8 +64,11 @@ std::optional<LightSample> EnvironmentLight::sample_li(Vec3, Vec2 u) const {
 }
 
 float EnvironmentLight::pdf_li(Vec3 world_dir) const {
-  Vec3 d = normalize(to_local.vector(world_dir));
-  Vec2 uv = direction_to_uv(d);
+  const Vec3 d = normalize(to_local.vector(world_dir));
+  return pdf_at(d, direction_to_uv(d));
+}
+
+float EnvironmentLight::pdf_at(Vec3 d, Vec2 uv) const {
   float sin_t = safe_sqrt(1 - d.y * d.y);
   if (sin_t <= 0) return 0;
   return map->distribution.pdf(uv) / (2 * kPi * kPi * sin_t);

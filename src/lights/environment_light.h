@@ -35,7 +35,11 @@ struct EnvironmentLight {
   // Builds the map and its sampling distribution from linear RGB pixels.
   static std::shared_ptr<EnvironmentMap> make_map(int width, int height, std::vector<Rgb> texels);
 
-  Rgb emitted(Vec3 world_dir) const;
+  Rgb emitted(Vec3 world_dir) const { return emitted(world_dir, nullptr); }
+  // The radiance and, when pdf is not null, pdf_li(world_dir) into *pdf: the direction's cell
+  // found once for both (an inverse cosine and tangent, which a ray that escapes needs for its
+  // MIS weight as well).
+  Rgb emitted(Vec3 world_dir, float* pdf) const;
   std::optional<LightSample> sample_li(Vec3 ref, Vec2 u) const;
   float pdf_li(Vec3 world_dir) const;
   double power() const {
@@ -45,6 +49,10 @@ struct EnvironmentLight {
   // The (u, v) image coordinates of a light-frame direction and back.
   static Vec2 direction_to_uv(Vec3 d);
   static Vec3 uv_to_direction(Vec2 uv);
+
+ private:
+  // pdf_li of the light-frame direction d, whose image coordinates are uv.
+  float pdf_at(Vec3 d, Vec2 uv) const;
 };
 
 }  // namespace tray

@@ -24,10 +24,15 @@ inline Rgb surface_emitted(const Light& l, uint32_t tri, Vec3 ng, Vec3 w, const 
   return Rgb(0.0f);
 }
 
-// Radiance from an infinite light along a ray that left the scene in direction dir.
-inline Rgb escaped_emitted(const Light& l, Vec3 dir) {
-  if (auto* c = std::get_if<ConstantInfiniteLight>(&l)) return c->emitted(dir);
-  if (auto* e = std::get_if<EnvironmentLight>(&l)) return e->emitted(dir);
+// Radiance from an infinite light along a ray that left the scene in direction dir and, when
+// pdf_li is not null, the solid-angle density with which the light's sample_li picks dir.
+inline Rgb escaped_emitted(const Light& l, Vec3 dir, float* pdf_li = nullptr) {
+  if (auto* c = std::get_if<ConstantInfiniteLight>(&l)) {
+    if (pdf_li) *pdf_li = c->pdf_li(dir);
+    return c->emitted(dir);
+  }
+  if (auto* e = std::get_if<EnvironmentLight>(&l)) return e->emitted(dir, pdf_li);
+  if (pdf_li) *pdf_li = 0;
   return Rgb(0.0f);
 }
 
@@ -58,12 +63,6 @@ inline float surface_pdf_li(const Light& l, int32_t slot, Vec3 ref, Vec3 p, Vec3
   float cos_l = std::fabs(dot(n, d)) / std::sqrt(r2);
   if (cos_l == 0) return 0;
   return r2 / (cos_l * m->area[size_t(slot)]);
-}
-
-inline float escaped_pdf_li(const Light& l, Vec3 dir) {
-  if (auto* c = std::get_if<ConstantInfiniteLight>(&l)) return c->pdf_li(dir);
-  if (auto* e = std::get_if<EnvironmentLight>(&l)) return e->pdf_li(dir);
-  return 0;
 }
 
 // Out of line (light.cpp): the dispatch over eight kinds of lights, inlined where a path samples

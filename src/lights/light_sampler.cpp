@@ -242,8 +242,4 @@ float LightSampler::surface_pdf_general(const std::vector<Light>& lights, uint32
   return probability(i, slot, ref, ref_n) * surface_pdf_li(l, slot, ref, p, n);
 }
 
-float LightSampler::escaped_pdf(const std::vector<Light>& lights, uint32_t i, Vec3 ref, Vec3 ref_n, Vec3 dir) const {
-  return probability(i, -1, ref, ref_n) * escaped_pdf_li(lights[i], dir);
-}
-
 }  // namespace tray

@@ -54,8 +54,9 @@ class LightSampler {
     if (m_single >= 0 && m_single_slot < 0) return surface_pdf_li(lights[i], ref, p, n);  // the only light
     return surface_pdf_general(lights, i, tri, ref, ref_n, p, n);
   }
-  // The same for infinite light i, reached by a ray that left the scene in direction dir.
-  float escaped_pdf(const std::vector<Light>& lights, uint32_t i, Vec3 ref, Vec3 ref_n, Vec3 dir) const;
+  // The same for infinite light i, reached by a ray that left the scene in a direction that the
+  // light's own sample_li picks with density pdf_li (escaped_emitted gives both).
+  float escaped_pdf(uint32_t i, Vec3 ref, Vec3 ref_n, float pdf_li) const { return probability(i, -1, ref, ref_n) * pdf_li; }
 
  private:
   LightSelection m_mode = LightSelection::kAll;

@@ -44,7 +44,9 @@ struct Layer {
   // The depth at which a walk from depth z along w meets the medium, a free path drawn with
   // uniform u (unit extinction).
   static float free_flight(float z, Vec3 w, float u) {
-    const float dz = -std::log1p(-u) * std::fabs(w.z);
+    // -log(1 - u) by logf: u is a multiple of 2^-24 (Pcg32::next_float), so 1 - u is exact
+    // and logf as accurate as log1pf (Pcg32::next_exponential).
+    const float dz = -std::log(1.0f - u) * std::fabs(w.z);
     return w.z > 0 ? z + dz : z - dz;
   }
   // Russian roulette past a walk's third vertex once its weight is below 1/4 (pbrt-v4's rule):
