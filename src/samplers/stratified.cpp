@@ -134,7 +134,21 @@ bool StratifiedSampler::fill_block() {
 }
 
 void StratifiedSampler::get_dims(const uint8_t* widths, int n, float* out) {
-  for (int i = 0; i < n; ++i) {
+  int i = 0;
+  if (m_pattern == Pattern::kSobol) {
+    // Whole runs of dimensions out of the block at once, without get_1d's checks per dimension.
+    while (i < n && (m_dim < m_block_end || (m_simd && fill_block()))) {
+      const int run = std::min(n - i, int(m_block_end - m_dim));
+      const uint32_t lane = m_dim - m_block_begin;
+      for (int k = 0; k < run; ++k) {
+        *out++ = m_block_first[lane + uint32_t(k)];
+        if (widths[i + k] == 2) *out++ = m_block_second[lane + uint32_t(k)];
+      }
+      m_dim += uint32_t(run);
+      i += run;
+    }
+  }
+  for (; i < n; ++i) {
     if (widths[i] == 1) {
       *out++ = get_1d();
     } else {
