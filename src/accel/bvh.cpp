@@ -395,6 +395,16 @@ void Bvh::build(const SceneGeometry& g) {
     for (uint32_t i = n - g.instance_count(); i < n; ++i) alone[i] = 1;
     opt.alone = alone;
   }
+  // Shapes and cut-outs are tested one by one, each about as costly as a leaf's four triangle
+  // lanes together: counted as a block each, they leave the leaves of triangles. In the Cornell
+  // box the quad light shared the ceiling's leaf, and every ray toward the ceiling tested it.
+  std::vector<uint8_t> scalar;
+  for (uint32_t i = 0; i < n && !g.is_instance(i); ++i)  // instances have leaves of their own
+    if (!g.is_triangle(i) && !g.is_fibre_triangle(i)) {
+      if (scalar.empty()) scalar.assign(n, 0);
+      scalar[i] = 1;
+    }
+  opt.scalar = scalar;
   BinaryBvh bin = build_binary_bvh(boxes, opt);
   m_nodes.reserve(bin.node_count / 4 + 2);
   m_leaves.reserve(bin.node_count / 2 + 1);

@@ -8,7 +8,8 @@
 // up to 4 primitives in the lanes of one Leaf4: triangles keep their vertices there, as
 // structures of arrays, and are tested four at a time with the watertight algorithm of Woop,
 // Benthin and Wald 2013 (the ray's shear computed once per ray); other shapes and instances
-// are tested through the scene geometry. The SAH counts leaves in blocks of four, so leaves fill up.
+// are tested through the scene geometry. The SAH counts leaves in blocks of four, so leaves fill up,
+// and each shape or cut-out tested one by one as a block of its own, so they leave the triangles' leaves.
 // The triangles of fibre tubes (SceneGeometry::is_fibre_triangle) are triangle lanes too, seen
 // from their front only.
 #pragma once

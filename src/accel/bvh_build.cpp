@@ -10,6 +10,7 @@
 #include <bit>
 #include <mutex>
 #include <numeric>
+#include <stdexcept>
 
 #include "core/huge_pages.h"
 
@@ -40,11 +41,17 @@ inline int bin_index(float c, float lo, float scale, int bins) {
   return f > 0 ? (f < float(bins - 1) ? int(f) : bins - 1) : 0;
 }
 
+// id's top bit marks a primitive of BuildOptions::scalar, where the binning reads it with the
+// box.
+constexpr uint32_t kScalarBit = 0x80000000u;
 struct PrimRef {
   Bounds3 box;
   Vec3 c;
   uint32_t id;
 };
+// A reference counted in a bin: the number of references in the low 32 bits, of scalar ones
+// in the high 32.
+inline uint64_t bin_count(const PrimRef& r) { return 1 + (uint64_t(r.id >> 31) << 32); }
 
 #ifdef TRAY_BUILD_SSE
 // A reference's box corners and centre in SSE lanes 0-2. Each load runs on into the fields
@@ -67,6 +74,12 @@ struct Builder {
   const int block_shift = std::has_single_bit(block) ? std::countr_zero(block) : -1;
   float blocks(uint32_t n) const {
     return float(block_shift >= 0 ? (n + block - 1) >> block_shift : (n + block - 1) / block);
+  }
+  // The SAH cost of a leaf of the references a bin count holds: blocks of lanes, and a block
+  // for each scalar reference.
+  float leaf_cost(uint64_t count) const {
+    const uint32_t all = uint32_t(count), scalar = uint32_t(count >> 32);
+    return blocks(all - scalar) + float(scalar);
   }
 
   // A new node in the calling worker's storage. Looking the storage up costs a thread-id
@@ -142,7 +155,7 @@ struct Builder {
       }
     };
     Box4 box[3][kMaxBins];
-    uint32_t count[3][kMaxBins];
+    uint64_t count[3][kMaxBins];  // bin_count's sums
 
     void clear(int bins) {
       for (int a = 0; a < 3; ++a)
@@ -185,7 +198,7 @@ struct Builder {
           Bins::Box4& x = b.box[a][k[a]];
           _mm_store_ps(x.lo, _mm_min_ps(_mm_load_ps(x.lo), blo));
           _mm_store_ps(x.hi, _mm_max_ps(_mm_load_ps(x.hi), bhi));
-          b.count[a][k[a]]++;
+          b.count[a][k[a]] += bin_count(ref);
         }
       }
 #else
@@ -195,7 +208,7 @@ struct Builder {
           Bins::Box4& x = b.box[a][k];
           const Bounds3& box = refs[i].box;
           for (int c = 0; c < 3; ++c) x.lo[c] = std::min(x.lo[c], box.lo[c]), x.hi[c] = std::max(x.hi[c], box.hi[c]);
-          b.count[a][k]++;
+          b.count[a][k] += bin_count(refs[i]);
         }
 #endif
     };
@@ -214,11 +227,18 @@ struct Builder {
     for (const Bins& l : local) out.add(l, bins);
   }
 
+  // The bin count of all the references binned (every reference lands in one bin of each axis).
+  static uint64_t node_count(const Bins& binned, int bins) {
+    uint64_t c = 0;
+    for (int k = 0; k < bins; ++k) c += binned.count[0][k];
+    return c;
+  }
+
   // Whether refs[begin, end), more than one, hold a primitive that wants a leaf of its own.
   bool holds_one_alone(uint32_t begin, uint32_t end) const {
     if (opt.alone.empty() || end - begin < 2) return false;
     for (uint32_t i = begin; i < end; ++i)
-      if (opt.alone[refs[i].id]) return true;
+      if (opt.alone[refs[i].id & ~kScalarBit]) return true;
     return false;
   }
 
@@ -245,12 +265,12 @@ struct Builder {
     bin(begin, end, cbox, bins, binned);
     for (int axis = 0; axis < 3; ++axis) {
       if (!(ext[axis] > 0 && ext[axis] < kInfinity)) continue;
-      const uint32_t* bcount = binned.count[axis];
+      const uint64_t* bcount = binned.count[axis];
       float right_area[kMaxBins];
-      uint32_t right_count[kMaxBins];
+      uint64_t right_count[kMaxBins];
       Bins::Box4 acc;
       acc.clear();
-      uint32_t cnt = 0;
+      uint64_t cnt = 0;
       // A split after an empty bin costs exactly what the split after the nonempty bin before
       // it costs, and loses to it (ties go to the lowest bin): only splits after nonempty bins
       // are evaluated, and only the right sides those need. Most nodes are small, and most of
@@ -270,7 +290,7 @@ struct Builder {
         acc.expand(binned.box[axis][b]);
         cnt += bcount[b];
         if (right_count[b + 1] == 0) continue;
-        float cost = acc.bounds().surface_area() * blocks(cnt) + right_area[b + 1] * blocks(right_count[b + 1]);
+        float cost = acc.bounds().surface_area() * leaf_cost(cnt) + right_area[b + 1] * leaf_cost(right_count[b + 1]);
         if (cost < best_cost) {
           best_cost = cost;
           best_axis = axis;
@@ -280,7 +300,8 @@ struct Builder {
     }
     float area = std::max(box.surface_area(), 1e-30f);
     float split_cost = opt.traversal_cost + best_cost / area;
-    if (n <= uint32_t(opt.max_leaf_size) && (best_axis < 0 || blocks(n) <= split_cost) && !holds_one_alone(begin, end))
+    if (n <= uint32_t(opt.max_leaf_size) && (best_axis < 0 || leaf_cost(node_count(binned, bins)) <= split_cost) &&
+        !holds_one_alone(begin, end))
       return leaf();
 
     // The two halves' bounds are gathered as the partition tests each reference (exactly once,
@@ -326,6 +347,7 @@ struct Builder {
 
 BinaryBvh build_binary_bvh(std::span<const Bounds3> boxes, const BuildOptions& opt) {
   BinaryBvh out;
+  if (boxes.size() > kScalarBit) throw std::length_error("the bvh builder holds at most 2^31 primitives");
   std::vector<PrimRef> refs;
   refs.reserve(boxes.size());
   advise_huge_pages(refs.data(), boxes.size() * sizeof(PrimRef));
@@ -334,7 +356,7 @@ BinaryBvh build_binary_bvh(std::span<const Bounds3> boxes, const BuildOptions& o
     Vec3 c = boxes[i].center();
     for (int a = 0; a < 3; ++a)
       if (!(std::fabs(c[a]) < kInfinity)) c[a] = 0;  // the sorts below need ordered keys
-    refs[i] = {boxes[i], c, uint32_t(i)};
+    refs[i] = {boxes[i], c, uint32_t(i) | (!opt.scalar.empty() && opt.scalar[i] ? kScalarBit : 0u)};
   });
   if (refs.empty()) return out;
   Builder b{refs, opt, {}};
@@ -343,7 +365,7 @@ BinaryBvh build_binary_bvh(std::span<const Bounds3> boxes, const BuildOptions& o
   out.root = b.build(0, uint32_t(refs.size()), 0, box, cbox);
   for (const auto& d : b.nodes) out.node_count += d.size();
   out.order.resize(refs.size());
-  for (size_t i = 0; i < refs.size(); ++i) out.order[i] = refs[i].id;
+  for (size_t i = 0; i < refs.size(); ++i) out.order[i] = refs[i].id & ~kScalarBit;
   for (auto& d : b.nodes) out.storage.push_back(std::move(d));
   return out;
 }

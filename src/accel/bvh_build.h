@@ -37,6 +37,10 @@ struct BuildOptions {
   // is a traversal of their own, so that a ray tests only those whose boxes it enters. Empty:
   // none.
   std::span<const uint8_t> alone;
+  // Primitives (by index, nonzero) that a leaf tests one by one rather than in its lanes
+  // (analytic shapes, cut-outs): each costs a whole block in the SAH, so that rays meet them
+  // only where they enter their own boxes. Empty: none.
+  std::span<const uint8_t> scalar;
 };
 
 BinaryBvh build_binary_bvh(std::span<const Bounds3> boxes, const BuildOptions& options);

@@ -295,6 +295,49 @@ TEST(BvhBuild, PrimitivesMarkedAloneGetLeavesOfTheirOwn) {
   }
 }
 
+// A primitive tested one by one (BuildOptions::scalar: a shape, a cut-out) costs the SAH a block
+// of its own, so it leaves the leaf of the triangles whose box holds it: the Cornell box's
+// light under its ceiling. Unmarked, the three share one leaf, which every ray toward the
+// ceiling would test whole.
+TEST(BvhBuild, PrimitivesTestedOneByOneLeaveTheTrianglesLeaves) {
+  std::vector<Bounds3> boxes(3);
+  for (int k = 0; k < 2; ++k) {  // the two triangles of a ceiling: each one's box is the square
+    boxes[size_t(k)].expand(Vec3(0, 1, 0));
+    boxes[size_t(k)].expand(Vec3(1, 1, 1));
+  }
+  boxes[2].expand(Vec3(0.4f, 0.99f, 0.4f));  // the light just below it
+  boxes[2].expand(Vec3(0.6f, 0.99f, 0.6f));
+  const std::vector<uint8_t> scalar = {0, 0, 1};
+  for (bool mark : {false, true}) {
+    BuildOptions opt;
+    opt.max_leaf_size = 4;
+    opt.block_size = 4;
+    opt.traversal_cost = 0.25f;
+    if (mark) opt.scalar = scalar;
+    BinaryBvh bvh = build_binary_bvh(boxes, opt);
+    std::vector<int> seen(boxes.size(), 0);
+    int light_with_triangles = 0;
+    std::vector<const BuildNode*> stack{bvh.root};
+    while (!stack.empty()) {
+      const BuildNode* n = stack.back();
+      stack.pop_back();
+      if (!n->is_leaf()) {
+        stack.push_back(n->child[0]);
+        stack.push_back(n->child[1]);
+        continue;
+      }
+      bool light = false;
+      for (uint32_t k = n->begin; k < n->begin + n->count; ++k) {
+        ++seen[bvh.order[k]];
+        light |= bvh.order[k] == 2;
+      }
+      light_with_triangles += light && n->count > 1;
+    }
+    for (int s : seen) ASSERT_EQ(s, 1);
+    EXPECT_EQ(light_with_triangles, mark ? 0 : 1) << mark;
+  }
+}
+
 // The bvh's closest hits (primitive and t) and occlusion against brute force for `rays`
 // random rays from the box [-3, 3]^3; counts the rays that hit.
 void expect_bvh_agrees_with_brute_force(const SceneGeometry& g, int rays, uint64_t seed, int& hits) {
