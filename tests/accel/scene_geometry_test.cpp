@@ -86,7 +86,9 @@ bool hit_any(const SceneGeometry& g, const Accels& accels, Vec3 o, Vec3 d, float
     Hit hb;
     EXPECT_EQ(a.intersect(ray, hb), any) << name;
     EXPECT_EQ(a.occluded(ray), any) << name;
-    if (any) EXPECT_NEAR(hb.t, best.t, 1e-5f) << name;
+    if (any) {
+      EXPECT_NEAR(hb.t, best.t, 1e-5f) << name;
+    }
   };
   check(accels.simd, "bvh");
   check(accels.scalar, "bvh, scalar");
