@@ -8,7 +8,15 @@ if [[ $# -lt 2 ]]; then
   echo "usage: $0 A_BENCH B_BENCH [ROUNDS] [SPP]" >&2
   exit 2
 fi
-a=$1 b=$2 rounds=${3:-12} spp=${4:-8}
+rounds=${3:-12} spp=${4:-8}
+# Both binaries run from fresh copies: on this project's machine a binary as the linker wrote it
+# rendered a scene 12 % slower than a byte-for-byte copy of itself (the page cache's layout of
+# its code: a copy is written in one sequential pass), which would count in the ratio.
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cp "$1" "$tmp/a"
+cp "$2" "$tmp/b"
+a=$tmp/a b=$tmp/b
 seconds() { "$1" --spp "$spp" --threads 2 --runs 1 | grep -o '"median_seconds":[0-9.]*' | cut -d: -f2; }
 ta=() tb=() ratios=()
 for ((i = 0; i < rounds; ++i)); do

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #if defined(TRAY_SIMD_AVX2) && defined(__AVX2__)
 #include <immintrin.h>
@@ -46,19 +47,19 @@ Vec2 StratifiedSampler::get_2d_strata() {
 namespace {
 
 #ifdef TRAY_SAMPLER_AVX2
-// reverse_bits on eight lanes: the byte swap by a shuffle, then the same nibble, pair and bit
-// swaps.
+// reverse_bits on eight lanes: the byte swap by a shuffle, then each byte's bits reversed by
+// two look-ups of its nibbles in a table of sixteen (a shuffle each).
 inline __m256i reverse_bits8(__m256i v) {
   const __m256i bswap = _mm256_setr_epi8(3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12,  //
                                          3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12);
-  auto swap = [](__m256i x, int shift, uint32_t mask) {
-    const __m256i m = _mm256_set1_epi32(int(mask));
-    return _mm256_or_si256(_mm256_and_si256(_mm256_srli_epi32(x, shift), m), _mm256_slli_epi32(_mm256_and_si256(x, m), shift));
-  };
+  // A nibble's four bits reversed, as the byte's low nibble (for its high one) and high nibble.
+  alignas(16) static constexpr uint8_t kReversed[16] = {0x0, 0x8, 0x4, 0xc, 0x2, 0xa, 0x6, 0xe, 0x1, 0x9, 0x5, 0xd, 0x3, 0xb, 0x7, 0xf};
+  const __m256i to_low = _mm256_broadcastsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(kReversed)));
+  const __m256i to_high = _mm256_slli_epi16(to_low, 4);  // entries below 16: no bit crosses a byte
+  const __m256i nibble = _mm256_set1_epi8(0x0f);
   v = _mm256_shuffle_epi8(v, bswap);
-  v = swap(v, 4, 0x0f0f0f0fu);
-  v = swap(v, 2, 0x33333333u);
-  return swap(v, 1, 0x55555555u);
+  const __m256i lo = _mm256_and_si256(v, nibble), hi = _mm256_and_si256(_mm256_srli_epi16(v, 4), nibble);
+  return _mm256_or_si256(_mm256_shuffle_epi8(to_high, lo), _mm256_shuffle_epi8(to_low, hi));
 }
 
 inline __m256i mul8(__m256i a, uint32_t b) { return _mm256_mullo_epi32(a, _mm256_set1_epi32(int(b))); }
