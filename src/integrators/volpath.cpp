@@ -115,14 +115,19 @@ Rgb equiangular_lights(const Scene& scene, Vec3 o, Vec3 d, float t_begin, float 
     const float delta = dot(c - o, d);
     const float dist = length(c - (o + d * delta));
     if (!(dist > 0)) continue;  // a ray through the light itself: a set of measure zero
-    const float theta_a = std::atan2(t_begin - delta, dist);
-    const float theta_b = t_end < kInfinity ? std::atan2(t_end - delta, dist) : 0.5f * kPi;
-    if (!(theta_b > theta_a)) continue;
-    const float theta = theta_a + u_t * (theta_b - theta_a);
-    const float x = dist * std::tan(theta);
+    // With a = tan(theta_a) and b = tan(theta_b), the angle between the ends is
+    // atan2(b - a, 1 + a b) (their sine and cosine over cos(theta_a) cos(theta_b) > 0), or
+    // atan2(1, a) up to theta_b = pi / 2; and tan(theta_a + phi) = (a + tan phi) / (1 - a tan phi).
+    // One inverse tangent instead of two, and b - a from the segment's length, without the
+    // cancellation of two nearly equal angles.
+    const float a = (t_begin - delta) / dist;
+    const float span = t_end < kInfinity ? std::atan2((t_end - t_begin) / dist, 1 + a * ((t_end - delta) / dist)) : std::atan2(1.0f, a);
+    if (!(span > 0)) continue;
+    const float tp = std::tan(u_t * span);
+    const float x = dist * ((a + tp) / (1 - a * tp));
     const float t = delta + x;
     if (!(t >= t_begin && t < t_end)) continue;
-    const float pdf = dist / ((theta_b - theta_a) * (dist * dist + x * x));
+    const float pdf = dist / (span * (dist * dist + x * x));
     const Vec3 p = o + d * t;
     auto ls = sample_li(l, -1, p, Vec2(0.5f, 0.5f));
     if (!ls) continue;
