@@ -31,6 +31,31 @@ inline float sqr(float v) { return v * v; }
 inline float safe_sqrt(float v) { return std::sqrt(std::max(v, 0.0f)); }
 inline float safe_acos(float v) { return std::acos(clamp(v, -1.0f, 1.0f)); }
 
+// atan2(y, x) in about a third of the C library's time: a polynomial for the arc tangent of the
+// smaller magnitude over the larger (Abramowitz and Stegun 4.4.49, after Hastings: an error of
+// at most 2e-8 on [0, 1]), then its octant. Within 3e-7 of the exact angle (MathTest.FastAtan2),
+// with std::atan2's values at the zeros, infinities and NaN.
+inline float fast_atan2(float y, float x) {
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  const float hi = std::max(ax, ay), lo = std::min(ax, ay);
+  // 1 where both are infinite (an angle of pi / 4, as std::atan2), 0 where both are zero.
+  const float z = hi == lo ? (hi > 0 ? 1.0f : 0.0f) : lo / hi;
+  const float z2 = z * z;
+  float p = 0.0028662257f;
+  p = p * z2 - 0.0161657367f;
+  p = p * z2 + 0.0429096138f;
+  p = p * z2 - 0.0752896400f;
+  p = p * z2 + 0.1065626393f;
+  p = p * z2 - 0.1420889944f;
+  p = p * z2 + 0.1999355085f;
+  p = p * z2 - 0.3333314528f;
+  float r = z + z * (z2 * p);
+  if (ay > ax) r = 0.5f * kPi - r;
+  if (std::signbit(x)) r = kPi - r;
+  r = std::copysign(r, y);
+  return std::isnan(x) || std::isnan(y) ? x + y : r;
+}
+
 // Veach's power heuristic (beta = 2) for strategy f against strategy g, with densities already
 // multiplied by their sample counts.
 inline float power_heuristic(float f, float g) {

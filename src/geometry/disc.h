@@ -3,6 +3,7 @@
 #pragma once
 #include "core/bounds.h"
 #include "core/frame.h"
+#include "core/math.h"
 #include "core/ray.h"
 #include "core/warp.h"
 #include "geometry/surface.h"
@@ -34,7 +35,7 @@ struct Disc {
     float x = dot(q, frame.s), y = dot(q, frame.t);
     float d2 = x * x + y * y;
     if (d2 > r * r) return false;
-    float phi = std::atan2(y, x);
+    float phi = fast_atan2(y, x);
     if (phi < 0) phi += 2 * kPi;
     t = th;
     uv = {std::sqrt(d2) / r, phi * kInv2Pi};
@@ -69,7 +70,7 @@ struct Disc {
     Vec2 d = square_to_disc_concentric(u);
     AreaSample s{c + frame.s * (d.x * r) + frame.t * (d.y * r), frame.n, 1.0f / area(), Vec2()};
     if (with_uv) {
-      float phi = std::atan2(d.y, d.x);
+      float phi = fast_atan2(d.y, d.x);
       if (phi < 0) phi += 2 * kPi;
       s.uv = Vec2(std::sqrt(d.x * d.x + d.y * d.y), phi * kInv2Pi);
     }

@@ -43,7 +43,7 @@ struct Sphere {
 
   Vec2 param(Vec3 p) const {
     Vec3 d = (p - c) / r;
-    float phi = std::atan2(d.y, d.x);
+    float phi = fast_atan2(d.y, d.x);
     if (phi < 0) phi += 2 * kPi;
     return {phi * kInv2Pi, safe_acos(d.z) * kInvPi};
   }

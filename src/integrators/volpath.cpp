@@ -121,7 +121,7 @@ Rgb equiangular_lights(const Scene& scene, Vec3 o, Vec3 d, float t_begin, float 
     // One inverse tangent instead of two, and b - a from the segment's length, without the
     // cancellation of two nearly equal angles.
     const float a = (t_begin - delta) / dist;
-    const float span = t_end < kInfinity ? std::atan2((t_end - t_begin) / dist, 1 + a * ((t_end - delta) / dist)) : std::atan2(1.0f, a);
+    const float span = t_end < kInfinity ? fast_atan2((t_end - t_begin) / dist, 1 + a * ((t_end - delta) / dist)) : fast_atan2(1.0f, a);
     if (!(span > 0)) continue;
     const float tp = std::tan(u_t * span);
     const float x = dist * ((a + tp) / (1 - a * tp));

@@ -30,7 +30,7 @@ std::shared_ptr<EnvironmentMap> EnvironmentLight::make_map(int width, int height
 
 Vec2 EnvironmentLight::direction_to_uv(Vec3 d) {
   float theta = safe_acos(d.y);
-  float phi = std::atan2(d.x, -d.z);
+  float phi = fast_atan2(d.x, -d.z);
   float u = 0.5f + phi * kInv2Pi;
   return {std::clamp(u, 0.0f, kOneMinusEpsilon), std::clamp(theta * kInvPi, 0.0f, kOneMinusEpsilon)};
 }

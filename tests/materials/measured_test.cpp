@@ -259,7 +259,9 @@ TEST(Measured, AbsurdTablesGiveFiniteValues) {
     EXPECT_TRUE(m.eval(wo, wi).is_finite());
     EXPECT_TRUE(std::isfinite(m.pdf(wo, wi)));
     const auto s = m.sample(wo, 0.5f, Vec2(rng.next_float(), rng.next_float()));
-    if (s) EXPECT_TRUE(s->f.is_finite() && std::isfinite(s->pdf));
+    if (s) {
+      EXPECT_TRUE(s->f.is_finite() && std::isfinite(s->pdf));
+    }
   }
 }
 

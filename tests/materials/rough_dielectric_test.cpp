@@ -45,7 +45,9 @@ TEST(ChiSquare, RoughDielectricOneLobe) {
       for (int i = 0; i < 2000; ++i) {
         const Vec3 wo = direction(theta, 30);
         auto s = one.sample(wo, rng.next_float(), Vec2(rng.next_float(), rng.next_float()));
-        if (s) EXPECT_EQ(bool(s->flags & kLobeReflection), only == Lobes::kReflection) << what;
+        if (s) {
+          EXPECT_EQ(bool(s->flags & kLobeReflection), only == Lobes::kReflection) << what;
+        }
       }
     }
 }

@@ -185,7 +185,9 @@ TEST(Medium, MajorantWalkBoundsSigmaTAlongAnyRay) {
       t = seg.t1;
       ++segments;
     }
-    if (hit) EXPECT_NEAR(t, t1, 1e-4f) << "ray " << k;
+    if (hit) {
+      EXPECT_NEAR(t, t1, 1e-4f) << "ray " << k;
+    }
   }
   EXPECT_GT(segments, 400);
 }
