@@ -13,7 +13,7 @@ namespace tray {
 
 std::string temp_path_for(const std::string& path) {
   fs::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + fmt::format(".tmp{}", ::getpid()))).string();
+  return (p.parent_path() / fmt::format(".{}.tmp{}", p.filename().string(), ::getpid())).string();
 }
 
 void discard_file(const std::string& tmp) {

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include <fmt/core.h>
+
 #include "core/error.h"
 #include "io/tensor_file.h"
 #include "io/tensor_writer.h"
@@ -74,7 +76,7 @@ TEST(TensorFile, OverlappingFieldsCannotMultiplyTheFile) {
   // Many fields naming the same bytes would copy them over and over: their sizes may add up to
   // the file's at most.
   std::vector<Array> fields;
-  for (int i = 0; i < 50; ++i) fields.push_back(floats("f" + std::to_string(i), {256}, std::vector<float>(256, 1.0f)));
+  for (int i = 0; i < 50; ++i) fields.push_back(floats(fmt::format("f{}", i), {256}, std::vector<float>(256, 1.0f)));
   std::vector<uint8_t> b = encode(fields);
   // Point every field at the first one's data.
   uint64_t first = 0;

@@ -27,7 +27,12 @@ inline Array bytes(std::string name, const std::string& s) {
 // The file's bytes: header, field table, then each field's data in order.
 inline std::vector<uint8_t> encode(const std::vector<Array>& fields) {
   std::vector<uint8_t> out;
-  auto put = [&](const void* p, size_t n) { out.insert(out.end(), static_cast<const uint8_t*>(p), static_cast<const uint8_t*>(p) + n); };
+  // resize and memcpy rather than insert, of which GCC 12 warns falsely (-Wstringop-overflow).
+  auto put = [&](const void* p, size_t n) {
+    const size_t at = out.size();
+    out.resize(at + n);
+    if (n) std::memcpy(out.data() + at, p, n);
+  };
   put("tensor_file", 12);
   const uint8_t version[2] = {1, 0};
   put(version, 2);
