@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <span>
 
 #include "accel/accelerator.h"
 #include "accel/bvh_build.h"
@@ -247,6 +248,22 @@ TEST(Accel, CutOutsStopTheirFractionOfRays) {
   }
 }
 
+// The leaves of a binary tree, each given as its primitives (a span of the tree's order).
+template <typename Visit>
+void for_each_leaf(const BinaryBvh& bvh, Visit&& visit) {
+  std::vector<const BuildNode*> stack{bvh.root};
+  while (!stack.empty()) {
+    const BuildNode* n = stack.back();
+    stack.pop_back();
+    if (n->is_leaf()) {
+      visit(std::span<const uint32_t>(bvh.order.data() + n->begin, n->count));
+    } else {
+      stack.push_back(n->child[0]);
+      stack.push_back(n->child[1]);
+    }
+  }
+}
+
 // Primitives marked alone (instances) get leaves of their own, also where their boxes
 // coincide; the others still share leaves, and the tree covers every primitive once.
 TEST(BvhBuild, PrimitivesMarkedAloneGetLeavesOfTheirOwn) {
@@ -271,21 +288,13 @@ TEST(BvhBuild, PrimitivesMarkedAloneGetLeavesOfTheirOwn) {
     BinaryBvh bvh = build_binary_bvh(boxes, opt);
     std::vector<int> seen(boxes.size(), 0);
     int shared_alone = 0, shared_leaves = 0;
-    std::vector<const BuildNode*> stack{bvh.root};
-    while (!stack.empty()) {
-      const BuildNode* n = stack.back();
-      stack.pop_back();
-      if (!n->is_leaf()) {
-        stack.push_back(n->child[0]);
-        stack.push_back(n->child[1]);
-        continue;
+    for_each_leaf(bvh, [&](std::span<const uint32_t> prims) {
+      shared_leaves += prims.size() > 1;
+      for (uint32_t p : prims) {
+        ++seen[p];
+        shared_alone += prims.size() > 1 && alone[p];
       }
-      shared_leaves += n->count > 1;
-      for (uint32_t k = n->begin; k < n->begin + n->count; ++k) {
-        ++seen[bvh.order[k]];
-        shared_alone += n->count > 1 && alone[bvh.order[k]];
-      }
-    }
+    });
     for (int s : seen) ASSERT_EQ(s, 1);
     EXPECT_GT(shared_leaves, 100) << mark;
     if (mark)
@@ -317,22 +326,14 @@ TEST(BvhBuild, PrimitivesTestedOneByOneLeaveTheTrianglesLeaves) {
     BinaryBvh bvh = build_binary_bvh(boxes, opt);
     std::vector<int> seen(boxes.size(), 0);
     int light_with_triangles = 0;
-    std::vector<const BuildNode*> stack{bvh.root};
-    while (!stack.empty()) {
-      const BuildNode* n = stack.back();
-      stack.pop_back();
-      if (!n->is_leaf()) {
-        stack.push_back(n->child[0]);
-        stack.push_back(n->child[1]);
-        continue;
-      }
+    for_each_leaf(bvh, [&](std::span<const uint32_t> prims) {
       bool light = false;
-      for (uint32_t k = n->begin; k < n->begin + n->count; ++k) {
-        ++seen[bvh.order[k]];
-        light |= bvh.order[k] == 2;
+      for (uint32_t p : prims) {
+        ++seen[p];
+        light |= p == 2;
       }
-      light_with_triangles += light && n->count > 1;
-    }
+      light_with_triangles += light && prims.size() > 1;
+    });
     for (int s : seen) ASSERT_EQ(s, 1);
     EXPECT_EQ(light_with_triangles, mark ? 0 : 1) << mark;
   }
