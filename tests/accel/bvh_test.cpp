@@ -248,6 +248,16 @@ TEST(Accel, CutOutsStopTheirFractionOfRays) {
   }
 }
 
+// The builder's settings as the 8-wide BVH uses them: leaves of up to four, counted in blocks of
+// four lanes, a node's test a quarter of a leaf's.
+BuildOptions bvh_options() {
+  BuildOptions opt;
+  opt.max_leaf_size = 4;
+  opt.block_size = 4;
+  opt.traversal_cost = 0.25f;
+  return opt;
+}
+
 // The leaves of a binary tree, each given as its primitives (a span of the tree's order).
 template <typename Visit>
 void for_each_leaf(const BinaryBvh& bvh, Visit&& visit) {
@@ -280,10 +290,7 @@ TEST(BvhBuild, PrimitivesMarkedAloneGetLeavesOfTheirOwn) {
     alone.push_back(i % 3 == 0);
   }
   for (bool mark : {false, true}) {
-    BuildOptions opt;
-    opt.max_leaf_size = 4;
-    opt.block_size = 4;
-    opt.traversal_cost = 0.25f;
+    BuildOptions opt = bvh_options();
     if (mark) opt.alone = alone;
     BinaryBvh bvh = build_binary_bvh(boxes, opt);
     std::vector<int> seen(boxes.size(), 0);
@@ -318,10 +325,7 @@ TEST(BvhBuild, PrimitivesTestedOneByOneLeaveTheTrianglesLeaves) {
   boxes[2].expand(Vec3(0.6f, 0.99f, 0.6f));
   const std::vector<uint8_t> scalar = {0, 0, 1};
   for (bool mark : {false, true}) {
-    BuildOptions opt;
-    opt.max_leaf_size = 4;
-    opt.block_size = 4;
-    opt.traversal_cost = 0.25f;
+    BuildOptions opt = bvh_options();
     if (mark) opt.scalar = scalar;
     BinaryBvh bvh = build_binary_bvh(boxes, opt);
     std::vector<int> seen(boxes.size(), 0);
