@@ -9,9 +9,17 @@
 #include <type_traits>
 #include <vector>
 
+#include <tbb/cache_aligned_allocator.h>
+
 namespace tray {
 
 namespace {
+
+// A thread's scratch storage, written at every path vertex, in cache lines of its own: in a
+// heap line shared with the scene's data, each write would take the line from the other cores
+// reading that data.
+template <typename T>
+using ScratchVector = std::vector<T, tbb::cache_aligned_allocator<T>>;
 
 struct Vertex {
   const Scene& scene;
@@ -53,8 +61,8 @@ bool light_sample(const Vertex& v, const Light& l, int32_t slot, float prob, flo
 // below the maximum depth draws them all, used or not (a mirror draws light numbers too), so
 // that a dimension means the same thing in every path.
 struct VertexNumbers {
-  explicit VertexNumbers(std::vector<float>& numbers) : light(numbers) {}
-  std::vector<float>& light;  // what sample_lights asks for, in its order, then the others
+  explicit VertexNumbers(ScratchVector<float>& numbers) : light(numbers) {}
+  ScratchVector<float>& light;  // what sample_lights asks for, in its order, then the others
   size_t next = 0;
   float select = 0;  // BRDF component
   Vec2 bsdf;         // BRDF direction
@@ -68,12 +76,12 @@ struct VertexNumbers {
 };
 
 // Storage for the light numbers and samples, allocated once per thread.
-thread_local std::vector<float> t_light_numbers;
-thread_local std::vector<PendingLight> t_pending;
+thread_local ScratchVector<float> t_light_numbers;
+thread_local ScratchVector<PendingLight> t_pending;
 
 // Next-event estimation at a vertex with a non-delta material, with the vertex's numbers:
 // appends the light samples that may contribute, in the order their contributions are summed.
-void sample_lights(const Vertex& v, VertexNumbers& u, std::vector<PendingLight>& out) {
+void sample_lights(const Vertex& v, VertexNumbers& u, ScratchVector<PendingLight>& out) {
   const Scene& scene = v.scene;
   if (scene.lights.empty()) return;
   const int n = scene.settings.light_samples;
@@ -167,7 +175,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
   const std::vector<uint8_t>& widths = vertex_widths(all_lights, shadow_rays);
   const size_t light_floats = size_t(shadow_rays) * (all_lights ? 2 : 3);
   VertexNumbers u{t_light_numbers};
-  std::vector<PendingLight>& pending = t_pending;
+  ScratchVector<PendingLight>& pending = t_pending;
   if (max_depth > 0) draw_vertex_numbers(sampler, widths, light_floats, 1 >= cfg.rr_depth, u);
   Hit hit;
   ++stats.rays;
