@@ -30,6 +30,16 @@ struct Triangle {
   Vec3 n[3];  // shading normals, used when has_normals
   Vec2 t[3] = {{0, 0}, {1, 0}, {1, 1}};
   bool has_normals = false;
+  // The unit face normal, once cache_normal has stored it (Scene::prepare does): a hit then
+  // reads it instead of waiting on a square root and a division.
+  bool has_unit_normal = false;
+  Vec3 stored_unit_normal;
+
+  void cache_normal() {
+    stored_unit_normal = normalize(face_normal());
+    has_unit_normal = true;
+  }
+  Vec3 unit_normal() const { return has_unit_normal ? stored_unit_normal : normalize(face_normal()); }
 
   Bounds3 bounds() const {
     Bounds3 b;
@@ -48,7 +58,7 @@ struct Triangle {
     SurfacePoint s;
     s.p = p[0] * b0 + p[1] * b1 + p[2] * b2;
     // From a local, not by reading s.ng back: that load would straddle two stores of s.
-    const Vec3 ng = normalize(face_normal());
+    const Vec3 ng = unit_normal();
     s.ng = ng;
     s.ns = ng;
     if (has_normals) {
@@ -67,7 +77,7 @@ struct Triangle {
   AreaSample sample_area(Vec2 u) const {
     Vec2 b = square_to_triangle(u);
     Vec3 q = p[0] * (1 - b.x - b.y) + p[1] * b.x + p[2] * b.y;
-    return {q, normalize(face_normal()), 1.0f / area(), t[0] * (1 - b.x - b.y) + t[1] * b.x + t[2] * b.y};
+    return {q, unit_normal(), 1.0f / area(), t[0] * (1 - b.x - b.y) + t[1] * b.x + t[2] * b.y};
   }
 };
 

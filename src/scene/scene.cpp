@@ -72,6 +72,14 @@ void Scene::prepare() {
   bind_fibre_offsets();
   camera = Camera(camera_desc, settings.width, settings.height);
   pixel_filter = PixelFilter(settings.filter);
+  // Triangle shapes' unit normals, computed once rather than at every hit. Meshes' are not
+  // stored: the extra load of a large mesh's normal cost more than the arithmetic it saved.
+  auto cache_normals = [](std::vector<Shape>& ss) {
+    for (Shape& s : ss)
+      if (auto* t = std::get_if<Triangle>(&s.geometry)) t->cache_normal();
+  };
+  cache_normals(shapes);
+  for (Object& o : objects) cache_normals(o.shapes);
   // The objects' accelerators first: the scene's sees each instance through its object's.
   tbb::parallel_for(size_t(0), objects.size(), [&](size_t i) {
     Object& o = objects[i];

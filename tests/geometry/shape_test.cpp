@@ -144,5 +144,31 @@ TEST(Shape, AreaSamplesCarryTheirSurfaceCoordinates) {
   }
 }
 
+// A triangle's stored unit normal is the one it computes at each hit: hits and area samples
+// are the same bits with it or without it.
+TEST(Shape, TriangleStoredNormalIsTheComputedOne) {
+  Triangle plain;
+  plain.p[0] = Vec3(0.3f, -1.2f, 7.1f), plain.p[1] = Vec3(5.9f, 0.4f, 6.2f), plain.p[2] = Vec3(-2.2f, 3.3f, 9.8f);
+  Triangle stored = plain;
+  stored.cache_normal();
+  ASSERT_TRUE(stored.has_unit_normal);
+  EXPECT_FALSE(plain.has_unit_normal);
+  // The normal of the counter-clockwise side, of unit length.
+  EXPECT_GT(dot(stored.stored_unit_normal, plain.face_normal()), 0.0f);
+  EXPECT_NEAR(length(stored.stored_unit_normal), 1.0f, 1e-6f);
+  for (int i = 0; i < 16; ++i) {
+    const Vec2 u((float(i % 4) + 0.5f) / 4, (float(i / 4) + 0.25f) / 4);
+    const Hit h{1.0f, 0, Vec2(u.x * 0.5f, u.y * 0.5f)};
+    const Ray r{Vec3(0, 0, 0), Vec3(0, 0, 1), kInfinity};
+    const SurfacePoint a = plain.surface(r, h), b = stored.surface(r, h);
+    EXPECT_EQ(a.ng, b.ng);
+    EXPECT_EQ(a.ns, b.ns);
+    EXPECT_EQ(a.p, b.p);
+    const AreaSample sa = plain.sample_area(u), sb = stored.sample_area(u);
+    EXPECT_EQ(sa.n, sb.n);
+    EXPECT_EQ(sa.p, sb.p);
+  }
+}
+
 }  // namespace
 }  // namespace tray
