@@ -147,6 +147,7 @@ void Scene::prepare() {
       a->cut_out = cut_out ? &materials[size_t(a->material)] : nullptr;
       a->mean_opacity = cut_out ? mean_opacity[size_t(a->material)] : 1.0f;
       a->textures = textures;
+      if (auto* t = std::get_if<Triangle>(&a->shape)) t->cache_normal();  // its own copy of the shape
     }
   }
   infinite_lights.clear();
