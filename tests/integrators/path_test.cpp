@@ -155,23 +155,27 @@ TEST(DirectLighting, PointLitPlaneMatchesPixelByPixel) {
 // the irradiance differs from its central value by less than 10^-5.
 TEST(DirectLighting, DiscLitPlaneCentre) {
   const float rho = 0.7f, Le = 3.0f, R = 0.5f, h = 1.0f;
-  std::string json = fmt::format(R"({{
-    "render": {{"resolution": [8, 8], "spp": 2048, "max_depth": 1, "seed": 5}},
-    "camera": {{"fov": 0.02, "look_at": {{"eye": [0, 0.5, 3], "target": [0, 0, 0]}}}},
-    "materials": [{{"name": "m", "type": "lambertian", "albedo": {}}}],
-    "shapes": [
-      {{"type": "quad", "corner": [-5, 0, 5], "edge_u": [10, 0, 0], "edge_v": [0, 0, -10], "material": "m"}},
-      {{"type": "disc", "center": [0, {}, 0], "normal": [0, -1, 0], "radius": {}, "emission": {{"radiance": {}}}}}
-    ]
-  }})", rho, h, R, Le);
-  Film film = render_json(json);
-  std::vector<double> v;
-  for (int y = 0; y < film.height(); ++y)
-    for (int x = 0; x < film.width(); ++x) v.push_back(pixel_mean(film, x, y, 0));
-  auto [m, se] = mean_se(v);
-  double expected = rho * Le * R * R / (R * R + h * h);
-  EXPECT_NEAR(m, expected, 5 * se) << "standard error " << se;
-  EXPECT_LT(se, 2e-3 * expected);
+  // One shadow ray a vertex, and twelve, whose contributions average to the same value.
+  for (int light_samples : {1, 12}) {
+    SCOPED_TRACE(fmt::format("light_samples {}", light_samples));
+    std::string json = fmt::format(R"({{
+      "render": {{"resolution": [8, 8], "spp": 2048, "max_depth": 1, "seed": 5, "light_samples": {}}},
+      "camera": {{"fov": 0.02, "look_at": {{"eye": [0, 0.5, 3], "target": [0, 0, 0]}}}},
+      "materials": [{{"name": "m", "type": "lambertian", "albedo": {}}}],
+      "shapes": [
+        {{"type": "quad", "corner": [-5, 0, 5], "edge_u": [10, 0, 0], "edge_v": [0, 0, -10], "material": "m"}},
+        {{"type": "disc", "center": [0, {}, 0], "normal": [0, -1, 0], "radius": {}, "emission": {{"radiance": {}}}}}
+      ]
+    }})", light_samples, rho, h, R, Le);
+    Film film = render_json(json);
+    std::vector<double> v;
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x) v.push_back(pixel_mean(film, x, y, 0));
+    auto [m, se] = mean_se(v);
+    double expected = rho * Le * R * R / (R * R + h * h);
+    EXPECT_NEAR(m, expected, 5 * se) << "standard error " << se;
+    EXPECT_LT(se, 2e-3 * expected);
+  }
 }
 
 // Only light reflected by at least one surface: with max_depth 0 the plane is black, and the
