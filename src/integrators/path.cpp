@@ -59,24 +59,31 @@ bool light_sample(const Vertex& v, const Light& l, int32_t slot, float prob, flo
 // before the vertex's ray is traced: they do not depend on what the ray hits, and drawing
 // them first lets the CPU overlap the sampler's arithmetic with the traversal. Every vertex
 // below the maximum depth draws them all, used or not (a mirror draws light numbers too), so
-// that a dimension means the same thing in every path.
+// that a dimension means the same thing in every path. Dimension d's numbers are first[d] and,
+// for a pair, second[d] (the samplers' get_dims).
 struct VertexNumbers {
-  explicit VertexNumbers(ScratchVector<float>& numbers) : light(numbers) {}
-  ScratchVector<float>& light;  // what sample_lights asks for, in its order, then the others
-  size_t next = 0;
+  explicit VertexNumbers(ScratchVector<float>& storage, size_t dims) {
+    const size_t stride = dims + StratifiedSampler::kDimsSlack;
+    if (storage.size() < 2 * stride) storage.resize(2 * stride);
+    first = storage.data();
+    second = first + stride;
+  }
+  float* first;
+  float* second;
+  size_t next = 0;  // what sample_lights asks for, in its order, then the others
   float select = 0;  // BRDF component
   Vec2 bsdf;         // BRDF direction
   float roulette = 1;
 
-  float get_1d() { return light[next++]; }
+  float get_1d() { return first[next++]; }
   Vec2 get_2d() {
-    next += 2;
-    return {light[next - 2], light[next - 1]};
+    ++next;
+    return {first[next - 1], second[next - 1]};
   }
 };
 
 // Storage for the light numbers and samples, allocated once per thread.
-thread_local ScratchVector<float> t_light_numbers;
+thread_local ScratchVector<float> t_vertex_numbers;
 thread_local ScratchVector<PendingLight> t_pending;
 
 // Next-event estimation at a vertex with a non-delta material, with the vertex's numbers:
@@ -123,13 +130,12 @@ const std::vector<uint8_t>& vertex_widths(bool all, int64_t shadow_rays) {
 }
 
 template <typename S>
-void draw_vertex_numbers(S& sampler, const std::vector<uint8_t>& widths, size_t light_floats, bool roulette, VertexNumbers& u) {
-  u.light.resize(light_floats + 4);
-  sampler.get_dims(widths.data(), int(widths.size()) - (roulette ? 0 : 1), u.light.data());
+void draw_vertex_numbers(S& sampler, const std::vector<uint8_t>& widths, size_t light_dims, bool roulette, VertexNumbers& u) {
+  sampler.get_dims(widths.data(), int(widths.size()) - (roulette ? 0 : 1), u.first, u.second);
   u.next = 0;
-  u.select = u.light[light_floats];
-  u.bsdf = {u.light[light_floats + 1], u.light[light_floats + 2]};
-  if (roulette) u.roulette = u.light[light_floats + 3];
+  u.select = u.first[light_dims];
+  u.bsdf = {u.first[light_dims + 1], u.second[light_dims + 1]};
+  if (roulette) u.roulette = u.first[light_dims + 2];
 }
 
 }  // namespace
@@ -173,10 +179,10 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
                                     (scene.light_sampler.mode() == LightSelection::kAll ? int64_t(scene.lights.size()) : 1);
   const bool all_lights = scene.light_sampler.mode() == LightSelection::kAll;
   const std::vector<uint8_t>& widths = vertex_widths(all_lights, shadow_rays);
-  const size_t light_floats = size_t(shadow_rays) * (all_lights ? 2 : 3);
-  VertexNumbers u{t_light_numbers};
+  const size_t light_dims = size_t(shadow_rays) * (all_lights ? 1 : 2);
+  VertexNumbers u{t_vertex_numbers, widths.size()};
   ScratchVector<PendingLight>& pending = t_pending;
-  if (max_depth > 0) draw_vertex_numbers(sampler, widths, light_floats, 1 >= cfg.rr_depth, u);
+  if (max_depth > 0) draw_vertex_numbers(sampler, widths, light_dims, 1 >= cfg.rr_depth, u);
   Hit hit;
   ++stats.rays;
   bool found = scene.intersect(ray, hit);
@@ -232,7 +238,7 @@ Rgb path_li(const Scene& scene, Ray ray, S& sampler, PathStats& stats, PathAovs*
         }
       }
     }
-    if (next && depth + 1 < max_depth) draw_vertex_numbers(sampler, widths, light_floats, depth + 2 >= cfg.rr_depth, u);
+    if (next && depth + 1 < max_depth) draw_vertex_numbers(sampler, widths, light_dims, depth + 2 >= cfg.rr_depth, u);
 
     // The shadow rays, the first one together with the next ray; the light samples that reach
     // their light add up in their order.

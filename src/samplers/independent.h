@@ -17,10 +17,13 @@ class IndependentSampler {
     float a = m_rng.next_float();
     return {a, m_rng.next_float()};
   }
-  // get_1d (width 1) and get_2d (width 2) for n dimensions, in order (see StratifiedSampler).
-  void get_dims(const uint8_t* widths, int n, float* out) {
-    for (int i = 0; i < n; ++i)
-      for (int k = 0; k < widths[i]; ++k) *out++ = m_rng.next_float();
+  // get_1d (width 1) and get_2d (width 2) for n dimensions, in order, dimension i's numbers in
+  // first[i] and second[i] (see StratifiedSampler).
+  void get_dims(const uint8_t* widths, int n, float* first, float* second) {
+    for (int i = 0; i < n; ++i) {
+      first[i] = m_rng.next_float();
+      if (widths[i] == 2) second[i] = m_rng.next_float();
+    }
   }
   void use_simd(bool) {}  // one PCG32 stream: nothing to compute side by side
 

@@ -134,28 +134,35 @@ bool StratifiedSampler::fill_block() {
 #endif
 }
 
-void StratifiedSampler::get_dims(const uint8_t* widths, int n, float* out) {
+void StratifiedSampler::get_dims(const uint8_t* widths, int n, float* first, float* second) {
   int i = 0;
   if (m_pattern == Pattern::kSobol) {
-    // Whole runs of dimensions out of the block at once, without get_1d's checks per dimension.
+    // Whole runs of dimensions out of the block at once, without get_1d's checks per dimension
+    // or a branch on each width: a block's width of both arrays, from the run's first lane.
     while (i < n && (m_dim < m_block_end || (m_simd && fill_block()))) {
       const int run = std::min(n - i, int(m_block_end - m_dim));
       const uint32_t lane = m_dim - m_block_begin;
-      for (int k = 0; k < run; ++k) {
-        *out++ = m_block_first[lane + uint32_t(k)];
-        if (widths[i + k] == 2) *out++ = m_block_second[lane + uint32_t(k)];
+#ifdef TRAY_SAMPLER_AVX2
+      static_assert(kBlock == 16);
+      for (uint32_t k = 0; k < kBlock; k += 8) {
+        _mm256_storeu_ps(first + i + k, _mm256_loadu_ps(m_block_first + lane + k));
+        _mm256_storeu_ps(second + i + k, _mm256_loadu_ps(m_block_second + lane + k));
       }
+#else
+      std::copy_n(m_block_first + lane, kBlock, first + i);
+      std::copy_n(m_block_second + lane, kBlock, second + i);
+#endif
       m_dim += uint32_t(run);
       i += run;
     }
   }
   for (; i < n; ++i) {
     if (widths[i] == 1) {
-      *out++ = get_1d();
+      first[i] = get_1d();
     } else {
       Vec2 v = get_2d();
-      *out++ = v.x;
-      *out++ = v.y;
+      first[i] = v.x;
+      second[i] = v.y;
     }
   }
 }

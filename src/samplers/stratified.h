@@ -67,9 +67,11 @@ class StratifiedSampler {
   }
 
   // The numbers of the next n dimensions at once, as get_1d (width 1) and get_2d (width 2)
-  // would give them one after the other: widths[i] numbers for dimension i, written to out in
-  // order.
-  void get_dims(const uint8_t* widths, int n, float* out);
+  // would give them one after the other: dimension i's first number in first[i] and, for width
+  // 2, its second in second[i]. Both arrays need room for n + kDimsSlack numbers: runs of the
+  // SIMD block are copied whole, past n (and second[i] of a width-1 dimension may be written).
+  static constexpr int kDimsSlack = 16;
+  void get_dims(const uint8_t* widths, int n, float* first, float* second);
 
   // Whether Sobol numbers are computed eight dimensions at a time in AVX2 lanes (the default
   // when built for x86-64-v3) or one by one; the integer arithmetic, and so every bit, is the
@@ -116,6 +118,7 @@ class StratifiedSampler {
   };
   static constexpr int kCachedDims = 64;
   static constexpr uint32_t kBlock = 16;  // two groups of eight AVX2 lanes
+  static_assert(kDimsSlack >= int(kBlock));
   void cache_seeds(uint32_t dims) {
     for (; m_cached < int(dims); ++m_cached) {
       uint64_t shuffle = dim_hash(uint32_t(m_cached), 0), scramble = dim_hash(uint32_t(m_cached), 1);
@@ -146,8 +149,10 @@ class StratifiedSampler {
   bool m_simd = kSimd;
   // The block: dimensions [m_block_begin, m_block_end) of the current sample, each dimension's
   // first number and, for pairs, its second.
+  // Each holds kBlock numbers and as many of padding, so that get_dims copies a whole block's
+  // width from any lane.
   uint32_t m_block_begin = 0, m_block_end = 0;
-  alignas(32) float m_block_first[kBlock] = {}, m_block_second[kBlock] = {};
+  alignas(32) float m_block_first[2 * kBlock] = {}, m_block_second[2 * kBlock] = {};
   alignas(32) uint32_t m_shuffle_lo[kCachedDims + kBlock] = {}, m_shuffle_hi[kCachedDims + kBlock] = {};
   alignas(32) uint32_t m_scramble_lo[kCachedDims + kBlock] = {}, m_scramble_hi[kCachedDims + kBlock] = {};
 };

@@ -98,7 +98,7 @@ TEST(Sampler, ValuesArePureFunctionsOfSeedPixelIndexAndDimension) {
 
 TEST(Sampler, BatchedDimensionsEqualOneByOneDraws) {
   // get_dims, mixed with single get_1d / get_2d draws, gives the bits of the scalar get_1d /
-  // get_2d called in turn, for the SIMD code (blocks of eight dimensions) and the scalar code,
+  // get_2d called in turn, for the SIMD code (blocks of sixteen dimensions) and the scalar code,
   // with spp of one (no shuffle), below and above 256 (one and four tables), and dimensions
   // well past the cached ones.
   std::vector<uint8_t> widths;
@@ -142,8 +142,14 @@ TEST(Sampler, BatchedDimensionsEqualOneByOneDraws) {
                         }
                       continue;
                     }
-                    b.get_dims(widths.data() + at, int(n), out);
-                    for (size_t d = at; d < at + n; ++d) out += widths[d];
+                    // Each array with just the slack get_dims asks for, so that a copy past it
+                    // shows under AddressSanitizer.
+                    std::vector<float> first(n + StratifiedSampler::kDimsSlack), second(n + StratifiedSampler::kDimsSlack);
+                    b.get_dims(widths.data() + at, int(n), first.data(), second.data());
+                    for (size_t d = at; d < at + n; ++d) {
+                      *out++ = first[d - at];
+                      if (widths[d] == 2) *out++ = second[d - at];
+                    }
                   }
                   got.resize(expected.size());
                   for (size_t d = 0; d < expected.size(); ++d)
