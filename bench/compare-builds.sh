@@ -9,17 +9,18 @@ if [[ $# -lt 2 ]]; then
   exit 2
 fi
 rounds=${3:-12} spp=${4:-8}
-# Both binaries run from fresh copies: on this project's machine a binary as the linker wrote it
-# rendered a scene 12 % slower than a byte-for-byte copy of itself (the page cache's layout of
-# its code: a copy is written in one sequential pass), which would count in the ratio.
+# Both binaries run from fresh copies, new ones every round: on this project's machine the same
+# bytes rendered up to 5 % faster or slower from one copy of the file to another (where the page
+# cache put its code), so one copy of each would carry a lasting bias into every round's ratio.
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-cp "$1" "$tmp/a"
-cp "$2" "$tmp/b"
-a=$tmp/a b=$tmp/b
 seconds() { "$1" --spp "$spp" --threads 2 --runs 1 | grep -o '"median_seconds":[0-9.]*' | cut -d: -f2; }
 ta=() tb=() ratios=()
 for ((i = 0; i < rounds; ++i)); do
+  rm -f "$tmp"/a* "$tmp"/b*
+  a=$tmp/a$i b=$tmp/b$i
+  cp "$1" "$a"
+  cp "$2" "$b"
   x=$(seconds "$a")
   y=$(seconds "$b")
   ta+=("$x") tb+=("$y") ratios+=("$(awk -v x="$x" -v y="$y" 'BEGIN { printf "%.4f", y / x }')")
