@@ -12,11 +12,13 @@ void MeshLight::finish(const Mesh& m) {
   geometry = &m;
   cdf.resize(triangles.size());
   area.resize(triangles.size());
+  normal.resize(triangles.size());
   double acc = 0;
   for (size_t i = 0; i < triangles.size(); ++i) {
     Vec3 a, b, c;
     m.vertices(triangles[i], a, b, c);
     area[i] = 0.5f * length(cross(b - a, c - a));
+    normal[i] = m.winding_normal(triangles[i]);
     acc += double(area[i]);
     cdf[i] = float(acc);
   }
@@ -63,22 +65,31 @@ std::optional<LightSample> MeshLight::sample_triangle_li(uint32_t s, Vec3 ref, V
 // A uniform point on the triangle of entry i, its solid-angle density from ref being that of
 // the area density 1 / area_norm.
 std::optional<LightSample> MeshLight::sample_point(size_t i, Vec3 ref, Vec2 u, float area_norm) const {
+  // What Mesh::surface gives at the point, without what the sample does not read: the
+  // winding's normal stored, the shading normal only for the side it turns that normal to, and
+  // the texture coordinates only for a texture or a cut-out.
+  const uint32_t tri = triangles[i];
   Vec3 a, b, c;
-  geometry->vertices(triangles[i], a, b, c);
+  geometry->vertices(tri, a, b, c);
   Vec2 bc = square_to_triangle(u);
   Vec3 p = a * (1 - bc.x - bc.y) + b * bc.x + c * bc.y;
-  const SurfacePoint sp = geometry->surface(triangles[i], bc);
-  const Vec3 n = sp.ng;
+  Vec3 n = normal[i], ns = n;
+  geometry->shade(tri, bc, n, ns);
   Vec3 d = p - ref;
   float r2 = dot(d, d);
   if (r2 == 0) return std::nullopt;
   Vec3 wi = d / std::sqrt(r2);
   float cos_l = std::fabs(dot(n, wi));
   if (cos_l == 0) return std::nullopt;
-  Rgb L = (two_sided || dot(n, -wi) > 0) ? radiance_at(i, TexturePoint{sp.uv, sp.p, n}) : Rgb(0.0f);
-  if (cut_outs) {
-    const Material& m = (*cut_outs)[geometry->material_of(triangles[i])];
-    if (m.has_alpha()) L *= opacity(m, *textures, TexturePoint{sp.uv, sp.p, n});
+  if (!two_sided && !(dot(n, -wi) > 0)) return std::nullopt;
+  const bool textured = !texture.empty() && texture[i] >= 0;
+  const Material* cut_out = cut_outs ? &(*cut_outs)[geometry->material_of(tri)] : nullptr;
+  if (cut_out && !cut_out->has_alpha()) cut_out = nullptr;
+  Rgb L = radiance[i];
+  if (textured || cut_out) {
+    const TexturePoint q{geometry->uv(tri, bc), p, n};
+    if (textured) L = radiance_at(i, q);
+    if (cut_out) L *= opacity(*cut_out, *textures, q);
   }
   if (L.is_black()) return std::nullopt;
   return LightSample{L, wi, p, n, r2 / (cos_l * area_norm), false, false};

@@ -21,6 +21,7 @@ struct MeshLight {
   std::vector<int32_t> slot;          // per mesh triangle: its entry in `triangles`, or -1
   std::vector<float> cdf;             // by area, over `triangles`; back() == 1
   std::vector<float> area;            // per entry of `triangles`
+  std::vector<Vec3> normal;           // per entry: its triangle's Mesh::winding_normal
   float total_area = 0;
   bool two_sided = false;
   // Emission textures: empty, or per entry a scene texture that multiplies its radiance (-1:
@@ -34,8 +35,8 @@ struct MeshLight {
   const std::vector<Material>* cut_outs = nullptr;
   const std::vector<float>* mean_opacity = nullptr;  // Scene::mean_opacity, with cut_outs
 
-  // Fills cdf and total_area from the mesh (call once the mesh is in world space), and with
-  // `textures` set, each textured entry's texture_mean over its triangle.
+  // Fills cdf, area, normal and total_area from the mesh (call once the mesh is in world
+  // space), and with `textures` set, each textured entry's texture_mean over its triangle.
   void finish(const Mesh& m);
 
   Rgb emitted(uint32_t tri, Vec3 n, Vec3 w, const TexturePoint& q) const {

@@ -36,16 +36,35 @@ struct Mesh {
     s.p = p0 * b0 + p1 * b.x + p2 * b.y;
     s.ng = normalize(cross(p1 - p0, p2 - p0));
     s.ns = s.ng;
-    if (!geom.normals.empty()) {
-      Vec3 n = geom.normals[i[0]] * b0 + geom.normals[i[1]] * b.x + geom.normals[i[2]] * b.y;
-      float l = length(n);
-      if (l > 0) {
-        s.ns = n / l;
-        if (dot(s.ns, s.ng) < 0) s.ng = -s.ng;
-      }
-    }
-    s.uv = geom.uvs.empty() ? b : geom.uvs[i[0]] * b0 + geom.uvs[i[1]] * b.x + geom.uvs[i[2]] * b.y;
+    shade(tri, b, s.ng, s.ns);
+    s.uv = uv(tri, b);
     return s;
+  }
+  // The unit normal of triangle tri's winding (surface's ng before shade turns it).
+  Vec3 winding_normal(uint32_t tri) const {
+    Vec3 p0, p1, p2;
+    vertices(tri, p0, p1, p2);
+    return normalize(cross(p1 - p0, p2 - p0));
+  }
+  // With vertex normals: sets ns to the smooth shading normal at barycentrics b, and turns ng
+  // to its side. Without them, leaves both as they are.
+  void shade(uint32_t tri, Vec2 b, Vec3& ng, Vec3& ns) const {
+    if (geom.normals.empty()) return;
+    const uint32_t* i = &geom.indices[3 * size_t(tri)];
+    float b0 = 1 - b.x - b.y;
+    Vec3 n = geom.normals[i[0]] * b0 + geom.normals[i[1]] * b.x + geom.normals[i[2]] * b.y;
+    float l = length(n);
+    if (l > 0) {
+      ns = n / l;
+      if (dot(ns, ng) < 0) ng = -ng;
+    }
+  }
+  // The texture coordinates at barycentrics b (b itself when the mesh has none).
+  Vec2 uv(uint32_t tri, Vec2 b) const {
+    if (geom.uvs.empty()) return b;
+    const uint32_t* i = &geom.indices[3 * size_t(tri)];
+    float b0 = 1 - b.x - b.y;
+    return geom.uvs[i[0]] * b0 + geom.uvs[i[1]] * b.x + geom.uvs[i[2]] * b.y;
   }
   // dp/du of triangle tri from the texture coordinates (the barycentrics when there are none).
   Vec3 dpdu(uint32_t tri) const {

@@ -153,6 +153,51 @@ TEST(LightSampler, PowersOfHugeScenesGiveFiniteProbabilities) {
 namespace tray {
 namespace {
 
+// A mesh light's sample is the mesh's own surface point: the position, and the geometric
+// normal turned to the side of the vertex normals, bit for bit as Mesh::surface gives them at
+// the same barycentrics; a one-sided emitter then sends light only to that side.
+TEST(MeshLight, SamplesAreTheMeshSurfacePoints) {
+  Mesh m;
+  auto& g = m.geom;
+  g.positions = {{-1, -1, 2}, {1, -1, 2.5f}, {1, 1, 2}, {-1, 1, 1.5f}};
+  g.indices = {0, 1, 2, 0, 2, 3};
+  // Both windings face about +z. The first triangle's vertex normals agree; the second's turn
+  // from +z to -z across it, so its geometric normal faces one way or the other by the point.
+  g.normals = {{0.1f, 0, 1}, {0, 0.2f, 1}, {0.1f, 0.1f, 0.2f}, {0, 0, -1}};
+  g.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  MeshLight light;
+  for (uint32_t t = 0; t < 2; ++t) {
+    light.triangles.push_back(t);
+    light.radiance.push_back(Rgb(1, 2, 3));
+  }
+  light.finish(m);
+  int front = 0, back = 0;
+  for (uint32_t t = 0; t < 2; ++t)
+    for (int i = 0; i < 400; ++i) {
+      const Vec2 u((float(i % 20) + 0.37f) / 20, (float(i / 20) + 0.61f) / 20);
+      const SurfacePoint sp = m.surface(t, square_to_triangle(u));
+      for (float z : {0.0f, 4.0f}) {
+        const Vec3 ref(0.1f, -0.2f, z);
+        auto s = light.sample_triangle_li(t, ref, u);
+        if (dot(sp.ng, ref - sp.p) <= 0) {
+          EXPECT_FALSE(s) << "triangle " << t << " sample " << i << " seen from behind";
+          continue;
+        }
+        ASSERT_TRUE(s) << t << " " << i;
+        ++(z == 0 ? front : back);  // z = 0 is below the mesh
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_EQ(std::bit_cast<uint32_t>(s->p[k]), std::bit_cast<uint32_t>(sp.p[k])) << t << " " << i;
+          EXPECT_EQ(std::bit_cast<uint32_t>(s->n[k]), std::bit_cast<uint32_t>(sp.ng[k])) << t << " " << i;
+        }
+        EXPECT_EQ(s->L.b, 3.0f);
+      }
+    }
+  // The point above (z = 4) is lit by the first triangle and part of the second, the point
+  // below (z = 0) by the rest of the second.
+  EXPECT_GT(back, 400);
+  EXPECT_GT(front, 50);
+}
+
 // Emission textures: a light sample's radiance is the light's radiance times the texture at
 // the sampled point, for analytic shapes and for meshes (whose uvs place the texture).
 TEST(TexturedEmission, SamplesCarryTheTextureAtTheirPoint) {
