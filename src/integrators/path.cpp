@@ -70,7 +70,7 @@ struct VertexNumbers {
   }
   float* first;
   float* second;
-  size_t next = 0;  // what sample_lights asks for, in its order, then the others
+  size_t next = 0;    // the next dimension for sample_lights, whose come first, in its order
   float select = 0;  // BRDF component
   Vec2 bsdf;         // BRDF direction
   float roulette = 1;
