@@ -8,10 +8,11 @@
 
 namespace tray {
 
-Distribution1D::Distribution1D(std::span<const float> f) : m_f(f.begin(), f.end()), m_cdf(f.size() + 1, 0.0) {
-  const size_t n = m_f.size();
-  for (size_t i = 0; i < n; ++i) m_cdf[i + 1] = m_cdf[i] + double(std::max(m_f[i], 0.0f)) / double(n);
+Distribution1D::Distribution1D(std::span<const float> f) : m_pdf(f.size()), m_cdf(f.size() + 1, 0.0) {
+  const size_t n = f.size();
+  for (size_t i = 0; i < n; ++i) m_cdf[i + 1] = m_cdf[i] + double(std::max(f[i], 0.0f)) / double(n);
   m_integral = m_cdf[n];
+  for (size_t i = 0; i < n; ++i) m_pdf[i] = m_integral > 0 ? float(double(f[i]) / m_integral) : 1.0f;
   if (m_integral > 0) {
     for (size_t i = 1; i <= n; ++i) m_cdf[i] /= m_integral;
   } else {
@@ -41,7 +42,7 @@ size_t Distribution1D::upper_index(double u) const {
 }
 
 float Distribution1D::sample(float u, float& pdf, size_t& cell) const {
-  const size_t n = m_f.size();
+  const size_t n = m_pdf.size();
   // The last cell whose cdf does not exceed u.
   size_t i = upper_index(double(u));
   i = std::clamp<size_t>(i, 1, n) - 1;
@@ -49,14 +50,13 @@ float Distribution1D::sample(float u, float& pdf, size_t& cell) const {
   cell = i;
   double width = m_cdf[i + 1] - m_cdf[i];
   double t = width > 0 ? (double(u) - m_cdf[i]) / width : 0.5;
-  pdf = m_integral > 0 ? float(double(m_f[i]) / m_integral) : 1.0f;
+  pdf = m_pdf[i];
   float x = float((double(i) + std::clamp(t, 0.0, 1.0)) / double(n));
   return std::min(x, kOneMinusEpsilon);
 }
 
 float Distribution1D::pdf(float x) const {
-  size_t i = size_t(cell_index(x, int(m_f.size())));
-  return m_integral > 0 ? float(double(m_f[i]) / m_integral) : 1.0f;
+  return m_pdf[size_t(cell_index(x, int(m_pdf.size())))];
 }
 
 Distribution2D::Distribution2D(std::span<const float> f, int width, int height) : m_height(height) {

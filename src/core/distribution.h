@@ -30,19 +30,22 @@ class Distribution1D {
   Distribution1D() = default;
   explicit Distribution1D(std::span<const float> f);
 
-  size_t size() const { return m_f.size(); }
+  size_t size() const { return m_pdf.size(); }
   double integral() const { return m_integral; }  // of the step function over [0, 1)
   // A continuous sample in [0, 1) with density pdf = f(x) / integral; also its cell.
   float sample(float u, float& pdf, size_t& cell) const;
   float pdf(float x) const;
-  float value(size_t i) const { return m_f[i]; }
+  float cell_pdf(size_t i) const { return m_pdf[i]; }  // the density over cell i
   // The cumulative table, n + 1 values from 0 to 1, and the first index k with cdf[k] > u (as
   // std::upper_bound over the whole table; n + 1 when there is none).
   std::span<const double> cdf() const { return m_cdf; }
   size_t upper_index(double u) const;
 
  private:
-  std::vector<float> m_f;
+  // Each cell's density f / integral (1 everywhere when f is all zero), computed once: the
+  // samples and densities of environment maps read it at every path vertex, where a division
+  // in double precision took as long as the rest of the lookup.
+  std::vector<float> m_pdf;
   std::vector<double> m_cdf;  // size n + 1, cdf[n] == 1
   // A guide table (Chen and Asau 1974, "On generating random variates from an empirical
   // distribution"): guide[j] is upper_index(j / m) for j = 0..m, m a power of two. A u in

@@ -226,7 +226,7 @@ TEST(Volpath, PointLightsInFogArePickedByPower) {
   Scene scene;
   Film film = render_json(json, 0, &scene);
   ASSERT_EQ(scene.positional_power.size(), 2u);
-  EXPECT_NEAR(scene.positional_power.value(0) / scene.positional_power.value(1), 80.0, 1e-3);
+  EXPECT_NEAR(scene.positional_power.cell_pdf(0) / scene.positional_power.cell_pdf(1), 80.0, 1e-3);
   expect_film_matches(
       film,
       [&](int x, int y, int) {
