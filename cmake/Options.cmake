@@ -24,7 +24,10 @@ endif()
 set(TRAY_PGO "" CACHE STRING "Profile-guided optimisation: generate or use (scripts/release runs both)")
 set(TRAY_PGO_DIR "${CMAKE_BINARY_DIR}/pgo-profile" CACHE PATH "Where the PGO profile is written and read")
 if(TRAY_PGO STREQUAL "generate")
-  target_compile_options(tray_options INTERFACE -fprofile-generate "-fprofile-dir=${TRAY_PGO_DIR}")
+  # Atomic counters: the scene's preparation (the BVH's build, for one) runs on every core
+  # whatever the render's --threads, and counters raced on by two threads make a profile that
+  # the "use" build rejects as inconsistent.
+  target_compile_options(tray_options INTERFACE -fprofile-generate -fprofile-update=atomic "-fprofile-dir=${TRAY_PGO_DIR}")
   target_link_options(tray_options INTERFACE -fprofile-generate)
 elseif(TRAY_PGO STREQUAL "use")
   # Code the training never ran is optimised as usual, not for size; files without a profile
