@@ -5,6 +5,11 @@
 
 #include "core/math.h"
 
+#if defined(TRAY_SIMD_AVX2) && defined(__AVX2__)
+#include <immintrin.h>
+#define TRAY_LIGHT_AVX2 1
+#endif
+
 namespace tray {
 
 namespace {
@@ -87,6 +92,103 @@ double ImportanceBounds::eval(Vec3 p, Vec3 n) const {
     imp *= std::max(cos_q, 0.0);
   }
   return std::isfinite(imp) && imp > 0 ? imp : 0;
+}
+
+void ImportanceBounds4::set(int k, const ImportanceBounds& b) {
+  phi[k] = b.phi;
+  cx[k] = b.cx, cy[k] = b.cy, cz[k] = b.cz, r[k] = b.r;
+  wx[k] = b.wx, wy[k] = b.wy, wz[k] = b.wz, cos_o[k] = b.cos_o;
+  sin_o[k] = b.sin_o, cos_e[k] = b.cos_e;
+  two_sided = (two_sided & ~(1u << k)) | (uint32_t(b.two_sided) << k);
+}
+
+ImportanceBounds ImportanceBounds4::lane(int k) const {
+  ImportanceBounds b;
+  b.phi = phi[k];
+  b.cx = cx[k], b.cy = cy[k], b.cz = cz[k], b.r = r[k];
+  b.wx = wx[k], b.wy = wy[k], b.wz = wz[k], b.cos_o = cos_o[k];
+  b.sin_o = sin_o[k], b.cos_e = cos_e[k];
+  b.two_sided = (two_sided >> k) & 1;
+  return b;
+}
+
+bool ImportanceBounds4::simd_available() {
+#ifdef TRAY_LIGHT_AVX2
+  return true;
+#else
+  return false;
+#endif
+}
+
+#ifdef TRAY_LIGHT_AVX2
+namespace {
+
+// ImportanceBounds::eval in four lanes. std::max(v, c) is maxpd(c, v), which returns v when v
+// is NaN as std::max does; its branches become selects, the early returns last.
+void eval_avx2(const ImportanceBounds4& b, Vec3 p, Vec3 n, double* out) {
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+  const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+  auto wide = [](const float* v) { return _mm256_cvtps_pd(_mm_load_ps(v)); };
+  auto sqrt0 = [&](__m256d v) { return _mm256_sqrt_pd(_mm256_max_pd(zero, v)); };
+  // sub_clamped: (1, 0) where a <= b (cos_a >= cos_b), else the difference's cosine and sine.
+  auto sub_clamped = [&](__m256d ca, __m256d sa, __m256d cb, __m256d sb, __m256d& c_out, __m256d& s_out) {
+    const __m256d le = _mm256_cmp_pd(ca, cb, _CMP_GE_OQ);
+    const __m256d c = _mm256_add_pd(_mm256_mul_pd(ca, cb), _mm256_mul_pd(sa, sb));
+    const __m256d s = _mm256_sub_pd(_mm256_mul_pd(sa, cb), _mm256_mul_pd(ca, sb));
+    c_out = _mm256_blendv_pd(c, one, le);
+    s_out = _mm256_blendv_pd(s, zero, le);
+  };
+  const __m256d phi = _mm256_load_pd(b.phi);
+  const __m256d tx = _mm256_sub_pd(_mm256_set1_pd(double(p.x)), wide(b.cx));
+  const __m256d ty = _mm256_sub_pd(_mm256_set1_pd(double(p.y)), wide(b.cy));
+  const __m256d tz = _mm256_sub_pd(_mm256_set1_pd(double(p.z)), wide(b.cz));
+  const __m256d d2c = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(tx, tx), _mm256_mul_pd(ty, ty)), _mm256_mul_pd(tz, tz));
+  const __m256d rr = wide(b.r), r2 = _mm256_mul_pd(rr, rr);
+  const __m256d inside = _mm256_cmp_pd(d2c, r2, _CMP_NGT_UQ);
+  const __m256d inside_imp = _mm256_div_pd(phi, _mm256_max_pd(_mm256_set1_pd(1e-300), r2));
+  const __m256d inv_d = _mm256_div_pd(one, _mm256_sqrt_pd(d2c));
+  const __m256d wix = _mm256_mul_pd(tx, inv_d), wiy = _mm256_mul_pd(ty, inv_d), wiz = _mm256_mul_pd(tz, inv_d);
+  const __m256d sin_b = _mm256_mul_pd(rr, inv_d), cos_b = sqrt0(_mm256_sub_pd(one, _mm256_mul_pd(sin_b, sin_b)));
+  __m256d cos_w = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(wide(b.wx), wix), _mm256_mul_pd(wide(b.wy), wiy)),
+                                _mm256_mul_pd(wide(b.wz), wiz));
+  const __m256i bits = _mm256_set_epi64x(8, 4, 2, 1);
+  const __m256d two_sided =
+      _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(b.two_sided), bits), bits));
+  cos_w = _mm256_blendv_pd(cos_w, _mm256_and_pd(cos_w, abs_mask), two_sided);
+  const __m256d sin_w = sqrt0(_mm256_sub_pd(one, _mm256_mul_pd(cos_w, cos_w)));
+  __m256d cos_x, sin_x, cos_p, sin_p;
+  sub_clamped(cos_w, sin_w, wide(b.cos_o), wide(b.sin_o), cos_x, sin_x);
+  sub_clamped(cos_x, sin_x, cos_b, sin_b, cos_p, sin_p);
+  const __m256d culled = _mm256_cmp_pd(cos_p, wide(b.cos_e), _CMP_LE_OQ);
+  __m256d imp = _mm256_div_pd(_mm256_mul_pd(phi, cos_p), d2c);
+  if (n.x != 0 || n.y != 0 || n.z != 0) {
+    const __m256d cos_i = _mm256_and_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(wix, _mm256_set1_pd(double(n.x))), _mm256_mul_pd(wiy, _mm256_set1_pd(double(n.y)))),
+                      _mm256_mul_pd(wiz, _mm256_set1_pd(double(n.z)))),
+        abs_mask);
+    const __m256d sin_i = sqrt0(_mm256_sub_pd(one, _mm256_mul_pd(cos_i, cos_i)));
+    __m256d cos_q, sin_q;
+    sub_clamped(cos_i, sin_i, cos_b, sin_b, cos_q, sin_q);
+    imp = _mm256_mul_pd(imp, _mm256_max_pd(zero, cos_q));
+  }
+  // Finite and positive, else 0 (NaN fails both comparisons).
+  const __m256d valid = _mm256_and_pd(_mm256_cmp_pd(imp, zero, _CMP_GT_OQ), _mm256_cmp_pd(imp, _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
+  __m256d res = _mm256_and_pd(imp, valid);
+  res = _mm256_andnot_pd(culled, res);
+  res = _mm256_blendv_pd(res, inside_imp, inside);
+  res = _mm256_and_pd(res, _mm256_cmp_pd(phi, zero, _CMP_GT_OQ));
+  _mm256_storeu_pd(out, res);
+}
+
+}  // namespace
+#endif
+
+void ImportanceBounds4::eval(Vec3 p, Vec3 n, double* out, bool simd) const {
+#ifdef TRAY_LIGHT_AVX2
+  if (simd) return eval_avx2(*this, p, n, out);
+#endif
+  (void)simd;
+  for (int k = 0; k < 4; ++k) out[k] = lane(k).eval(p, n);
 }
 
 double LightBounds::importance(Vec3 p, Vec3 n) const {

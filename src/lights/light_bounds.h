@@ -5,6 +5,8 @@
 // "Importance Sampling of Many Lights with Adaptive Tree Splitting" (eq. 3), as in pbrt-v4
 // sec. 12.6.3.
 #pragma once
+#include <cstdint>
+
 #include "core/bounds.h"
 #include "core/vec.h"
 
@@ -39,6 +41,24 @@ struct ImportanceBounds {
   explicit ImportanceBounds(const LightBounds& b);
   // LightBounds::importance, for a unit normal n (or zero).
   double eval(Vec3 p, Vec3 n) const;
+};
+
+// Four ImportanceBounds side by side, lane by lane (a light BVH node's children), evaluated
+// together: in AVX2 lanes of doubles where tray is built for x86-64-v3, otherwise one lane
+// after another. Both give each lane ImportanceBounds::eval's bits: the lanes repeat its
+// operations in its order, with selects where it branches. An empty lane has importance 0.
+struct alignas(32) ImportanceBounds4 {
+  double phi[4] = {0, 0, 0, 0};
+  float cx[4] = {}, cy[4] = {}, cz[4] = {}, r[4] = {};
+  float wx[4] = {}, wy[4] = {}, wz[4] = {}, cos_o[4] = {};
+  float sin_o[4] = {}, cos_e[4] = {};
+  uint32_t two_sided = 0;  // bit k: lane k
+
+  void set(int lane, const ImportanceBounds& b);
+  ImportanceBounds lane(int k) const;
+  // The four importances at p, for a unit normal n (or zero). simd false: lane by lane.
+  void eval(Vec3 p, Vec3 n, double* out, bool simd = true) const;
+  static bool simd_available();
 };
 
 // cos(x + y) for angles x, y in [0, pi] given by their cosines and sines, or -1 when x + y is

@@ -25,11 +25,46 @@ double saoh(const LightBounds& b, double kr) {
   return b.phi * orientation_measure(b.cos_o, b.cos_e) * kr * double(b.box.surface_area());
 }
 
+// The children of the node that collapses binary inner node `id`: its two, then, while there is
+// room, the inner child of the largest power x bounding sphere area opened into its own two (as
+// the scene BVH opens the child of largest area). Returns their number.
+template <typename BinaryNode>
+int four_children(const std::vector<BinaryNode>& nodes, uint32_t id, uint32_t* kids) {
+  kids[0] = id + 1, kids[1] = nodes[id].link;
+  int n = 2;
+  while (n < 4) {
+    int best = -1;
+    double best_size = -1;
+    for (int k = 0; k < n; ++k) {
+      const BinaryNode& c = nodes[kids[k]];
+      const double size = c.importance.phi * double(c.importance.r) * double(c.importance.r);
+      if (!c.leaf() && size > best_size) best = k, best_size = size;
+    }
+    if (best < 0) break;
+    const uint32_t open = kids[best];
+    kids[best] = open + 1;
+    kids[n++] = nodes[open].link;
+  }
+  return n;
+}
+
+// How many nodes collapsing the binary subtree at inner node `id` makes.
+template <typename BinaryNode>
+size_t count_collapsed(const std::vector<BinaryNode>& nodes, uint32_t id) {
+  uint32_t kids[4];
+  const int n = four_children(nodes, id, kids);
+  size_t count = 1;
+  for (int k = 0; k < n; ++k)
+    if (!nodes[kids[k]].leaf()) count += count_collapsed(nodes, kids[k]);
+  return count;
+}
+
 }  // namespace
 
 void LightBvh::build(std::vector<LightEntry> entries) {
   m_refs.clear();
   m_nodes.clear();
+  m_single = false;
   if (entries.size() >= kLeaf) throw std::length_error("the light BVH holds at most 2^31 lights");
   m_leaf_of.assign(entries.size(), kNone);
   m_refs.reserve(entries.size());
@@ -40,8 +75,42 @@ void LightBvh::build(std::vector<LightEntry> entries) {
   auto unused = [](const LightEntry& e) { return !(e.bounds.phi > 0 && std::isfinite(e.bounds.phi) && !e.bounds.box.empty()); };
   entries.erase(std::remove_if(entries.begin(), entries.end(), unused), entries.end());
   if (entries.empty()) return;
-  m_nodes.resize(2 * entries.size() - 1);
-  build_node(0, kNone, entries.data(), uint32_t(entries.size()), 0);
+  if (entries.size() == 1) {
+    m_single = true;
+    Node& root = m_nodes.emplace_back();
+    root.bounds.set(0, ImportanceBounds(entries[0].bounds));
+    root.child[0] = kLeaf | entries[0].light;
+    m_leaf_of[entries[0].light] = 0;
+    return;
+  }
+  std::vector<BinaryNode> binary(2 * entries.size() - 1);
+  build_node(binary, 0, entries.data(), uint32_t(entries.size()), 0);
+  std::vector<LightEntry>().swap(entries);  // the binary tree holds what the nodes need
+  // Sized first: growing by doubling would hold up to twice the nodes beside the binary tree.
+  m_nodes.reserve(count_collapsed(binary, 0));
+  collapse(binary, 0, kNone, 0);
+}
+
+uint32_t LightBvh::collapse(const std::vector<BinaryNode>& nodes, uint32_t id, uint32_t parent, uint32_t slot) {
+  uint32_t kids[4];
+  const int n = four_children(nodes, id, kids);
+  const uint32_t node = uint32_t(m_nodes.size());
+  m_nodes.emplace_back();
+  m_nodes[node].parent = parent;
+  m_nodes[node].slot = slot;
+  for (int k = 0; k < n; ++k) {
+    const BinaryNode& c = nodes[kids[k]];
+    uint32_t code;
+    if (c.leaf()) {
+      code = c.link;
+      m_leaf_of[c.link & ~kLeaf] = node << 2 | uint32_t(k);
+    } else {
+      code = collapse(nodes, kids[k], node, uint32_t(k));
+    }
+    m_nodes[node].bounds.set(k, c.importance);
+    m_nodes[node].child[k] = code;
+  }
+  return node;
 }
 
 namespace {
@@ -77,13 +146,11 @@ struct Bin {
 
 }  // namespace
 
-LightBounds LightBvh::build_node(uint32_t id, uint32_t parent, LightEntry* refs, uint32_t count, int depth) {
-  m_nodes[id].parent = parent;
+LightBounds LightBvh::build_node(std::vector<BinaryNode>& nodes, uint32_t id, LightEntry* refs, uint32_t count, int depth) {
   if (count == 1) {
     const LightBounds& b = refs[0].bounds;
-    m_nodes[id].importance = ImportanceBounds(b);
-    m_nodes[id].link = kLeaf | refs[0].light;
-    m_leaf_of[refs[0].light] = id;
+    nodes[id].importance = ImportanceBounds(b);
+    nodes[id].link = kLeaf | refs[0].light;
     return b;
   }
   Bounds3 box, cbox;
@@ -184,53 +251,66 @@ LightBounds LightBvh::build_node(uint32_t id, uint32_t parent, LightEntry* refs,
       });
   }
   const uint32_t left = id + 1, right = id + 2 * mid;  // the left subtree takes 2 mid - 1 nodes
-  m_nodes[id].link = right;
+  nodes[id].link = right;
   LightBounds lb, rb;
-  auto build_left = [&] { lb = build_node(left, id, refs, mid, depth + 1); };
-  auto build_right = [&] { rb = build_node(right, id, refs + mid, count - mid, depth + 1); };
+  auto build_left = [&] { lb = build_node(nodes, left, refs, mid, depth + 1); };
+  auto build_right = [&] { rb = build_node(nodes, right, refs + mid, count - mid, depth + 1); };
   if (count >= kParallelThreshold)
     tbb::parallel_invoke(build_left, build_right);
   else
     build_left(), build_right();
   LightBounds b = merge(lb, rb);
-  m_nodes[id].importance = ImportanceBounds(b);
+  nodes[id].importance = ImportanceBounds(b);
   return b;
 }
 
 bool LightBvh::pick(Vec3 p, Vec3 n, float u_in, uint32_t& entry, double& pmf) const {
   if (m_nodes.empty()) return false;
+  if (m_single) {
+    entry = m_nodes[0].child[0] & ~kLeaf;
+    pmf = 1;
+    return true;
+  }
   double u = double(u_in);
   pmf = 1;
-  uint32_t id = 0;
-  while (!m_nodes[id].leaf()) {
-    const uint32_t l = id + 1, r = m_nodes[id].link;
-    const double il = m_nodes[l].importance.eval(p, n), ir = m_nodes[r].importance.eval(p, n);
-    if (!(il + ir > 0)) return false;
-    const double pl = il / (il + ir);
-    if (u < pl) {
-      id = l;
-      pmf *= pl;
-      u = std::min(u / pl, 1.0 - 0x1p-53);
-    } else {
-      id = r;
-      pmf *= 1 - pl;
-      u = std::min((u - pl) / (1 - pl), 1.0 - 0x1p-53);
+  uint32_t code = 0;
+  do {
+    const Node& node = m_nodes[code];
+    alignas(32) double imp[4];
+    node.bounds.eval(p, n, imp, m_simd);
+    const double total = ((imp[0] + imp[1]) + imp[2]) + imp[3];
+    if (!(total > 0)) return false;
+    // The child whose share of [0, total) holds u total (the last one with importance when
+    // rounding puts u total at the end), entered with its share; u is rescaled to that share.
+    // Lanes without importance add nothing to the sums, which are total's own.
+    const double ut = u * total;
+    int k = -1;
+    double below = 0, below_k = 0;
+    for (int j = 0; j < 4; ++j) {
+      if (!(imp[j] > 0)) continue;
+      k = j;
+      below_k = below;
+      below += imp[j];
+      if (ut < below) break;
     }
-  }
-  entry = m_nodes[id].link & ~kLeaf;
+    pmf *= imp[k] / total;
+    u = std::clamp((ut - below_k) / imp[k], 0.0, 1.0 - 0x1p-53);
+    code = node.child[k];
+  } while (!(code & kLeaf));
+  entry = code & ~kLeaf;
   return pmf > 0;
 }
 
 double LightBvh::pmf(Vec3 p, Vec3 n, uint32_t i) const {
   if (i >= m_leaf_of.size() || m_leaf_of[i] == kNone) return 0;
+  if (m_single) return 1;
   double pmf = 1;
-  uint32_t id = m_leaf_of[i];
-  for (uint32_t parent = m_nodes[id].parent; parent != kNone; id = parent, parent = m_nodes[id].parent) {
-    const uint32_t l = parent + 1, r = m_nodes[parent].link;
-    const double il = m_nodes[l].importance.eval(p, n), ir = m_nodes[r].importance.eval(p, n);
-    if (!(il + ir > 0)) return 0;
-    const double pl = il / (il + ir);
-    pmf *= id == l ? pl : 1 - pl;
+  for (uint32_t node = m_leaf_of[i] >> 2, slot = m_leaf_of[i] & 3; node != kNone; slot = m_nodes[node].slot, node = m_nodes[node].parent) {
+    alignas(32) double imp[4];
+    m_nodes[node].bounds.eval(p, n, imp, m_simd);
+    const double total = ((imp[0] + imp[1]) + imp[2]) + imp[3];
+    if (!(total > 0)) return 0;
+    pmf *= imp[slot] / total;
   }
   return pmf;
 }

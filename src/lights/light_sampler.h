@@ -30,7 +30,7 @@ struct LightPick {
 class LightSampler {
  public:
   // Mesh lights with more emissive triangles than this are one entry of the light BVH, their
-  // triangles picked by area: the tree takes about 140 bytes a triangle while it is built.
+  // triangles picked by area: the tree takes about 240 bytes a triangle while it is built.
   static constexpr size_t kMaxTriangleEntries = size_t(1) << 21;
 
   // Call once the lights are in world space (mesh lights finished). With bvh, mesh lights of

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "core/rng.h"
 #include "core/warp.h"
 #include "lights/light.h"
+#include "lights/light_bvh.h"
 #include "lights/light_bounds.h"
 #include "lights/light_sampler.h"
 #include "stats/chi2.h"
@@ -115,6 +117,84 @@ TEST(LightBounds, OrientationMeasureIsTheConeIntegral) {
     }
 }
 
+// Four bounds evaluated together, in AVX2 lanes and lane by lane, give each lane
+// ImportanceBounds::eval's bits: at points far away, near, inside the bounding sphere and on
+// its boundary, with and without a normal, for one- and two-sided cones, narrow and wide, and
+// empty lanes.
+TEST(ImportanceBounds4, LanesGiveTheScalarBits) {
+  Pcg32 rng(41, 2);
+  int positive = 0, inside = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    ImportanceBounds4 four;
+    ImportanceBounds one[4];
+    for (int k = 0; k < 4; ++k) {
+      if (trial % 7 == 0 && k == 3) continue;  // an empty lane
+      LightBounds b;
+      const Vec3 c = random_point(rng, 6);
+      b.box = Bounds3{c, c + Vec3(rng.next_float(), rng.next_float(), rng.next_float()) * (trial % 5 == 0 ? 0.0f : 2.0f)};
+      b.w = random_unit(rng);
+      b.cos_o = trial % 3 == 0 ? 1.0f : 2 * rng.next_float() - 1;
+      b.cos_e = trial % 4 == 0 ? 0.0f : rng.next_float();
+      b.phi = 0.01 + 10 * double(rng.next_float());
+      b.two_sided = rng.next_float() < 0.3f;
+      one[k] = ImportanceBounds(b);
+      four.set(k, one[k]);
+    }
+    Vec3 p = random_point(rng, trial % 2 ? 4.0f : 16.0f);
+    if (trial % 11 == 0) p = Vec3(four.cx[0], four.cy[0], four.cz[0]) + Vec3(four.r[0], 0, 0);  // on the sphere
+    const Vec3 n = trial % 6 == 0 ? Vec3(0.0f) : random_unit(rng);
+    alignas(32) double simd[4], lanes[4];
+    four.eval(p, n, simd, true);
+    four.eval(p, n, lanes, false);
+    for (int k = 0; k < 4; ++k) {
+      const double expected = one[k].eval(p, n);
+      ASSERT_EQ(std::bit_cast<uint64_t>(simd[k]), std::bit_cast<uint64_t>(expected)) << "trial " << trial << " lane " << k;
+      ASSERT_EQ(std::bit_cast<uint64_t>(lanes[k]), std::bit_cast<uint64_t>(expected)) << "trial " << trial << " lane " << k;
+      positive += expected > 0;
+      const double dx = double(p.x) - double(one[k].cx), dy = double(p.y) - double(one[k].cy), dz = double(p.z) - double(one[k].cz);
+      inside += expected > 0 && !(dx * dx + dy * dy + dz * dz > double(one[k].r) * double(one[k].r));
+    }
+  }
+  // Every branch of the scalar test was taken often.
+  EXPECT_GT(positive, 20000);
+  EXPECT_GT(inside, 1000);
+  EXPECT_LT(positive, 70000);
+}
+
+// The tree's picks and probabilities are the same bits with its nodes evaluated in AVX2 lanes
+// and lane by lane, over 2,000 emitters (a tree of several levels of four).
+TEST(LightBvh, SimdAndScalarPicksAgree) {
+  Pcg32 rng(5, 77);
+  std::vector<LightEntry> entries;
+  for (uint32_t i = 0; i < 2000; ++i) {
+    Emitter e = random_emitter(rng);
+    e.bounds.box = Bounds3{e.bounds.box.lo * 3.0f, e.bounds.box.hi * 3.0f};
+    entries.push_back({i, -1, e.bounds});
+  }
+  LightBvh simd, scalar;
+  simd.build(entries);
+  scalar.build(entries);
+  scalar.use_simd(false);
+  EXPECT_LT(simd.node_count(), 1200u);  // where a binary tree has 1,999 inner nodes
+  int picked = 0;
+  for (int q = 0; q < 3000; ++q) {
+    const Vec3 p = random_point(rng, 20), n = q % 5 == 0 ? Vec3(0.0f) : random_unit(rng);
+    const float u = rng.next_float();
+    uint32_t ea = 0, eb = 0;
+    double pa = 0, pb = 0;
+    const bool a = simd.pick(p, n, u, ea, pa), b = scalar.pick(p, n, u, eb, pb);
+    ASSERT_EQ(a, b) << "point " << q;
+    if (!a) continue;
+    ++picked;
+    ASSERT_EQ(ea, eb) << "point " << q;
+    ASSERT_EQ(pa, pb) << "point " << q;
+    const uint32_t other = uint32_t(rng.next_float() * 2000) % 2000;
+    ASSERT_EQ(simd.pmf(p, n, other), scalar.pmf(p, n, other)) << "point " << q;
+    ASSERT_NEAR(simd.pmf(p, n, ea), pa, 1e-12 * pa) << "point " << q;
+  }
+  EXPECT_GT(picked, 2000);
+}
+
 // Point, spot, quad, disc, sphere and triangle lights, a mesh light of several triangles and
 // an environment: the bvh selection's probabilities at a point sum to one but for the picks
 // that fail (no light in the cluster reached can light the point), each pick's
@@ -180,7 +260,7 @@ TEST(LightBvh, ProbabilitiesSumToOneAndMatchThePicks) {
     Vec3 p = random_point(rng, 12), n = random_unit(rng);
     double sum = 0;
     for (auto [i, s] : choices) sum += scene.sampler.probability(i, s, p, n);
-    // A pick fails where a cluster could light p but none of its two halves can: the
+    // A pick fails where a cluster could light p but none of its children can: the
     // probabilities then sum to less than one, by the share of failed picks.
     ASSERT_LE(sum, 1.0 + 1e-5) << "point " << q;
     ASSERT_GT(sum, 0.5) << "point " << q;
