@@ -7,22 +7,25 @@ namespace tray {
 Vec3 square_to_uniform_sphere(Vec2 u) {
   float z = 1.0f - 2.0f * u.x;
   float r = safe_sqrt(1.0f - z * z);
-  float phi = 2.0f * kPi * u.y;
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  float sin_phi, cos_phi;
+  sincos_2pi(u.y, sin_phi, cos_phi);
+  return {r * cos_phi, r * sin_phi, z};
 }
 
 Vec3 square_to_uniform_hemisphere(Vec2 u) {
   float z = u.x;
   float r = safe_sqrt(1.0f - z * z);
-  float phi = 2.0f * kPi * u.y;
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  float sin_phi, cos_phi;
+  sincos_2pi(u.y, sin_phi, cos_phi);
+  return {r * cos_phi, r * sin_phi, z};
 }
 
 Vec3 square_to_uniform_cone(Vec2 u, float cos_max) {
   float cos_t = (1.0f - u.x) + u.x * cos_max;
   float sin_t = safe_sqrt(1.0f - cos_t * cos_t);
-  float phi = 2.0f * kPi * u.y;
-  return {sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t};
+  float sin_phi, cos_phi;
+  sincos_2pi(u.y, sin_phi, cos_phi);
+  return {sin_t * cos_phi, sin_t * sin_phi, cos_t};
 }
 
 Vec2 square_to_triangle(Vec2 u) {

@@ -18,6 +18,21 @@ inline void sincos_quarter(float x, float& s, float& c) {
   c = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320 + x2 * (-1.0f / 3628800)))));
 }
 
+// sin and cos of 2 pi u for u in [0, 1], inlined and without branches: the nearest quarter
+// turn k, sincos_quarter of what is left (4u - k is exact), then turned by k quarters with
+// selects. Within 1e-7 of sin and cos of the exact angle (libm's of 2 pi u rounded to a float
+// are up to 4e-7 off); the sampling routines call it for the azimuth of every direction they draw.
+inline void sincos_2pi(float u, float& s, float& c) {
+  const float t = 4.0f * u;
+  const int k = int(t + 0.5f);  // t >= 0: truncation is the floor
+  float s0, c0;
+  sincos_quarter((t - float(k)) * (kPi / 2.0f), s0, c0);
+  const bool odd = k & 1;
+  const float sa = odd ? c0 : s0, ca = odd ? s0 : c0;
+  s = (k & 2) ? -sa : sa;        // quarters 2 and 3: sin < 0
+  c = ((k + 1) & 2) ? -ca : ca;  // quarters 1 and 2: cos < 0
+}
+
 // Shirley-Chiu concentric map (1997) to the unit disc; density 1/pi. Inline, as the
 // cosine-weighted hemisphere below: one of them runs at every diffuse path vertex.
 inline Vec2 square_to_disc_concentric(Vec2 u) {

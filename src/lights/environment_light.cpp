@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/warp.h"
+
 namespace tray {
 
 std::shared_ptr<EnvironmentMap> EnvironmentLight::make_map(int width, int height, std::vector<Rgb> texels) {
@@ -36,9 +38,17 @@ Vec2 EnvironmentLight::direction_to_uv(Vec3 d) {
 }
 
 Vec3 EnvironmentLight::uv_to_direction(Vec2 uv) {
-  float phi = 2 * kPi * (uv.x - 0.5f), theta = kPi * uv.y;
-  float st = std::sin(theta);
-  return {st * std::sin(phi), std::cos(theta), -st * std::cos(phi)};
+  float sin_t;
+  return uv_to_direction(uv, sin_t);
+}
+
+Vec3 EnvironmentLight::uv_to_direction(Vec2 uv, float& sin_t) {
+  // theta = pi v, a half turn of v; phi = 2 pi (u - 1/2), whose sine and cosine are those of
+  // 2 pi u negated.
+  float cos_t, s, c;
+  sincos_2pi(0.5f * uv.y, sin_t, cos_t);
+  sincos_2pi(uv.x, s, c);
+  return {-sin_t * s, cos_t, sin_t * c};
 }
 
 Rgb EnvironmentLight::emitted(Vec3 world_dir, float* pdf) const {
@@ -53,9 +63,10 @@ std::optional<LightSample> EnvironmentLight::sample_li(Vec3, Vec2 u) const {
   float pdf_uv;
   Vec2 uv = map->distribution.sample(u, pdf_uv);
   if (pdf_uv == 0) return std::nullopt;
-  float sin_t = std::sin(kPi * uv.y);
+  float sin_t;
+  const Vec3 local = uv_to_direction(uv, sin_t);
   if (sin_t <= 0) return std::nullopt;
-  Vec3 wi = normalize(to_world.vector(uv_to_direction(uv)));
+  Vec3 wi = normalize(to_world.vector(local));
   // Change of variables (u, v) -> direction: d omega = 2 pi^2 sin(theta) du dv.
   float pdf = pdf_uv / (2 * kPi * kPi * sin_t);
   int x = cell_index(uv.x, map->width), y = cell_index(uv.y, map->height);

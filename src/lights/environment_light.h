@@ -49,6 +49,7 @@ struct EnvironmentLight {
   // The (u, v) image coordinates of a light-frame direction and back.
   static Vec2 direction_to_uv(Vec3 d);
   static Vec3 uv_to_direction(Vec2 uv);
+  static Vec3 uv_to_direction(Vec2 uv, float& sin_theta);  // also sin(theta) = sin(pi v)
 
  private:
   // pdf_li of the light-frame direction d, whose image coordinates are uv.

@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "core/frame.h"
+#include "core/warp.h"
 #include "materials/bsdf_sample.h"
 #include "materials/fresnel.h"
 
@@ -42,9 +43,10 @@ struct Phong {
     if (wo.z == 0) return std::nullopt;
     // Inverting the lobe's distribution of cos(alpha), whose CDF is cos^(n+1).
     float c = std::pow(u.x, 1.0f / (exponent + 1.0f));
-    float s = safe_sqrt(1.0f - c * c), phi = 2.0f * kPi * u.y;
+    float s = safe_sqrt(1.0f - c * c), sin_phi, cos_phi;
+    sincos_2pi(u.y, sin_phi, cos_phi);
     Frame lobe = Frame::from_normal(reflect_z(wo));
-    Vec3 wi = lobe.to_world(Vec3(s * std::cos(phi), s * std::sin(phi), c));
+    Vec3 wi = lobe.to_world(Vec3(s * cos_phi, s * sin_phi, c));
     if (!same_hemisphere(wo, wi)) return std::nullopt;
     float p = lobe_pdf(c);
     if (p == 0) return std::nullopt;

@@ -17,6 +17,7 @@
 #pragma once
 #include "core/math.h"
 #include "core/vec.h"
+#include "core/warp.h"
 
 namespace tray {
 
@@ -75,8 +76,9 @@ struct TrowbridgeReitz {
     Vec3 t2 = cross(v, t1);
     // A uniform point on the disc, then squeezed so that its density is that of the projected
     // hemisphere: the half disc facing away from v is foreshortened by (1 + v.z) / 2.
-    float r = std::sqrt(u.x), phi = 2.0f * kPi * u.y;
-    float p1 = r * std::cos(phi), p2 = r * std::sin(phi);
+    float r = std::sqrt(u.x), sin_phi, cos_phi;
+    sincos_2pi(u.y, sin_phi, cos_phi);
+    float p1 = r * cos_phi, p2 = r * sin_phi;
     float s = 0.5f * (1.0f + v.z);
     p2 = (1.0f - s) * safe_sqrt(1.0f - p1 * p1) + s * p2;
     Vec3 nh = t1 * p1 + t2 * p2 + v * safe_sqrt(1.0f - p1 * p1 - p2 * p2);

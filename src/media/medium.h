@@ -18,6 +18,7 @@
 #include "core/frame.h"
 #include "core/math.h"
 #include "core/transform.h"
+#include "core/warp.h"
 #include "core/vec.h"
 #include "media/cloud.h"
 
@@ -59,9 +60,10 @@ struct HenyeyGreenstein {
     }
     mu = std::clamp(mu, -1.0f, 1.0f);
     float sin_t = std::sqrt(std::max(0.0f, 1 - mu * mu));
-    float phi = 2 * kPi * u.y;
+    float sin_phi, cos_phi;
+    sincos_2pi(u.y, sin_phi, cos_phi);
     Frame f = Frame::from_normal(-wo);
-    return normalize(f.to_world(Vec3(sin_t * std::cos(phi), sin_t * std::sin(phi), mu)));
+    return normalize(f.to_world(Vec3(sin_t * cos_phi, sin_t * sin_phi, mu)));
   }
 };
 

@@ -13,15 +13,17 @@ namespace tray {
 namespace {
 
 // A coarse sphere of 2 * n * n triangles plus one large two-triangle floor, so that triangle
-// sizes differ by two orders of magnitude.
+// sizes differ by two orders of magnitude. The poles' vertices coincide, so that the
+// triangles there are degenerate and removed: sin(pi) in float is 8.7e-8, not 0, and would
+// leave slivers 1e-7 wide, whose t no triangle test computes reliably (docs/rendering.md).
 Mesh sphere_and_floor(int n) {
   Mesh m;
   auto& g = m.geom;
   for (int i = 0; i <= n; ++i)
     for (int j = 0; j < 2 * n; ++j) {
       float th = kPi * float(i) / float(n), ph = 2 * kPi * float(j) / float(2 * n);
-      g.positions.push_back(Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)) * 1.5f +
-                            Vec3(0.3f, 2.1f, -0.7f));
+      const float sin_th = i == 0 || i == n ? 0.0f : std::sin(th);
+      g.positions.push_back(Vec3(sin_th * std::cos(ph), sin_th * std::sin(ph), std::cos(th)) * 1.5f + Vec3(0.3f, 2.1f, -0.7f));
     }
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < 2 * n; ++j) {

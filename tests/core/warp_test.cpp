@@ -1,6 +1,9 @@
 // Chi-square tests of the warps against their densities, and their closed-form properties.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/warp.h"
 #include "stats/chi2.h"
 
@@ -46,6 +49,22 @@ TEST(Warp, EqualAreaMapsAreInverses) {
     EXPECT_NEAR(back.x, u.x, 2e-4f) << u.x << " " << u.y;
     EXPECT_NEAR(back.y, u.y, 2e-4f) << u.x << " " << u.y;
   }
+}
+
+// sin and cos of 2 pi u against the double-precision functions of the exact angle, at every
+// multiple of 2^-20 and at the floats next to the quarter turns, where the turn is chosen.
+TEST(Warp, SinCosOfTurnsAreAccurate) {
+  double worst = 0;
+  auto check = [&](float u) {
+    float s, c;
+    sincos_2pi(u, s, c);
+    const double phi = 2 * M_PI * double(u);
+    worst = std::max({worst, std::fabs(double(s) - std::sin(phi)), std::fabs(double(c) - std::cos(phi))});
+  };
+  for (int i = 0; i <= (1 << 20); ++i) check(float(i) / float(1 << 20));
+  for (float q : {0.125f, 0.25f, 0.375f, 0.5f, 0.625f, 0.75f, 0.875f, 1.0f})
+    for (float u : {std::nextafter(q, 0.0f), q, std::nextafter(q, 2.0f)}) check(u);
+  EXPECT_LT(worst, 0x1p-23);  // the spacing of floats just above 1
 }
 
 TEST(ChiSquare, UniformHemisphere) {
